@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(topomap VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Topology-driven surface mappings with exact feature alignment")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+option(TOPOMAP_BUILD_TESTS "Build the Boost.Test suites" ON)
+option(TOPOMAP_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(TOPOMAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+set(TOPOMAP_EXTERNAL_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data/external"
+    CACHE PATH "Where setup.sh unpacked the libcgal-demo meshes")
+
+# --- dependencies: all from Debian 12 packages, nothing downloaded ---------------------------
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+find_package(CGAL 5.5 REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS unit_test_framework)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(GMP REQUIRED)
+find_package(MPFR REQUIRED)
+find_package(CHOLMOD REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+
+# Warnings for project code only (dependencies are included as SYSTEM by their targets).
+add_library(topomap_warnings INTERFACE)
+target_compile_options(topomap_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(TOPOMAP_SANITIZE)
+  target_compile_options(topomap_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(topomap_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_subdirectory(exact)
+add_subdirectory(src)
+
+if(TOPOMAP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TOPOMAP_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+add_subdirectory(data/generator)

@@ -1,0 +1,84 @@
+// Generates the small closed meshes committed under data/: a torus and the genus-2 and genus-3
+// surfaces obtained as smooth unions of 2 and 3 tori in a row. Their genus is known by
+// construction (each torus adds one handle; neighbouring tubes merge, holes stay open), which is
+// what the tests compare topomap's report against.
+//
+// Surfaces are meshed with CGAL's Delaunay-refinement surface mesher (Manifold_tag), which
+// produces well-shaped triangles. Usage: make_meshes OUT_DIR [--size h]  (h: target edge length)
+#include <CGAL/Complex_2_in_triangulation_3.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/IO/facets_in_complex_2_to_triangle_mesh.h>
+#include <CGAL/boost/graph/IO/polygon_mesh_io.h>
+#include <CGAL/Implicit_surface_3.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/Surface_mesh_default_triangulation_3.h>
+#include <CGAL/make_surface_mesh.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <string>
+
+namespace {
+using Tr = CGAL::Surface_mesh_default_triangulation_3;
+using C2t3 = CGAL::Complex_2_in_triangulation_3<Tr>;
+using GT = Tr::Geom_traits;
+using Sphere = GT::Sphere_3;
+using Point = GT::Point_3;
+using FT = GT::FT;
+using Mesh = CGAL::Surface_mesh<CGAL::Epick::Point_3>;
+
+constexpr double kRadius = 1.0;   // torus circle radius
+constexpr double kTube = 0.35;    // tube radius
+constexpr double kSpacing = 2.0;  // distance between neighbouring torus centres
+constexpr double kBlend = 24.0;   // sharpness of the smooth union
+
+// Signed function of g tori in a row along x (negative inside), smoothly united.
+struct ToriRow {
+  int g;
+  FT operator()(const Point& p) const {
+    double acc = 0;
+    for (int i = 0; i < g; ++i) {
+      const double cx = (i - (g - 1) / 2.0) * kSpacing;
+      const double rho = std::hypot(p.x() - cx, p.y()) - kRadius;
+      const double t = std::sqrt(rho * rho + p.z() * p.z()) - kTube;
+      acc += std::exp(-kBlend * t);
+    }
+    return -std::log(acc) / kBlend;
+  }
+};
+
+bool make(int g, double size, const std::filesystem::path& file) {
+  Tr tr;
+  C2t3 c2t3(tr);
+  const ToriRow f{g};
+  const double half = (g - 1) / 2.0 * kSpacing + kRadius + kTube + 0.5;
+  const Point inside(-(g - 1) / 2.0 * kSpacing + kRadius, 0, 0);  // on the first tube's core
+  CGAL::Implicit_surface_3<GT, ToriRow> surface(f, Sphere(Point(0, 0, 0), half * half), 1e-6);
+
+  if (f(inside) >= 0) return false;
+  CGAL::Surface_mesh_default_criteria_3<Tr> criteria(30.0, size, size / 10);
+  CGAL::make_surface_mesh(c2t3, surface, criteria, CGAL::Manifold_tag());
+  Mesh mesh;
+  CGAL::facets_in_complex_2_to_triangle_mesh(c2t3, mesh);
+  std::cout << file.string() << ": " << mesh.number_of_vertices() << " vertices, "
+            << mesh.number_of_faces() << " faces\n";
+  return CGAL::IO::write_OFF(file.string(), mesh,
+                             CGAL::parameters::stream_precision(std::numeric_limits<double>::max_digits10));
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << "usage: make_meshes OUT_DIR [--size h]\n";
+    return 2;
+  }
+  const std::filesystem::path out = argv[1];
+  double size = 0.06;
+  if (argc == 4 && std::string(argv[2]) == "--size") size = std::stod(argv[3]);
+  std::filesystem::create_directories(out);
+  const bool ok = make(1, size, out / "torus.off") && make(2, size, out / "double_torus.off") &&
+                  make(3, size, out / "triple_torus.off");
+  return ok ? 0 : 1;
+}

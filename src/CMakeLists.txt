@@ -1,0 +1,3 @@
+# One library target per pipeline stage; each stage links only the stages below it.
+add_subdirectory(mesh)
+add_subdirectory(cli)

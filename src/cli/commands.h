@@ -1,0 +1,29 @@
+#pragma once
+// The subcommands of the topomap executable. Each returns the process exit code:
+// 0 success, 1 invalid input (one line on stderr naming the file and the reason), 2 usage error.
+#include "cli/arguments.h"
+
+#include <string>
+#include <vector>
+
+namespace topomap::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitInvalidInput = 1;
+inline constexpr int kExitUsage = 2;
+inline constexpr int kExitInternal = 3;  // a bug in topomap, never the input's fault
+
+struct Command {
+  CommandSpec spec;
+  int (*run)(const Arguments&);
+};
+
+const std::vector<Command>& commands();
+
+int run_info(const Arguments& args);
+int run_demo(const Arguments& args);
+
+// Prints "topomap: error: FILE: REASON" on stderr.
+void report_input_error(const std::string& file, const std::string& reason);
+
+}  // namespace topomap::cli

@@ -1,0 +1,95 @@
+// The topomap command: dispatches to the subcommands in commands.h.
+#include "cli/commands.h"
+
+#include <exception>
+#include <iostream>
+#include <new>
+
+#ifndef TOPOMAP_VERSION
+#define TOPOMAP_VERSION "unknown"
+#endif
+
+namespace topomap::cli {
+
+void report_input_error(const std::string& file, const std::string& reason) {
+  std::cerr << "topomap: error: " << file << ": " << reason << '\n';
+}
+
+const std::vector<Command>& commands() {
+  static const std::vector<Command> all = {
+      {{"info",
+        "Read and validate a mesh (OFF, OBJ or PLY) and report its topology: counts, components,\n"
+        "boundary loops, Euler characteristic, genus, orientability, bounding-box diagonal.",
+        {"MESH"},
+        {{"--json", "", "print one JSON object instead of text"},
+         {"--triangulate", "", "fan-triangulate polygons instead of refusing them"}}},
+       run_info},
+      {{"demo", "Run the pipeline on the bundled example meshes and say what it produced.", {},
+        {{"--data", "DIR", "folder holding the bundled meshes (default: the source tree's data/)"}}},
+       run_demo},
+  };
+  return all;
+}
+
+namespace {
+
+std::string main_usage() {
+  std::string s =
+      "usage: topomap [--help] [--version] COMMAND [ARGS]\n\n"
+      "Continuous, bijective maps between triangle meshes of the same topology.\n\ncommands:\n";
+  for (const auto& c : commands()) {
+    const std::string first_line = c.spec.summary.substr(0, c.spec.summary.find('\n'));
+    s += "  " + c.spec.name + std::string(10 - c.spec.name.size(), ' ') + first_line + "\n";
+  }
+  s += "\n`topomap COMMAND --help` lists a command's options.\n"
+       "exit codes: 0 success, 1 invalid input, 2 usage error, 3 internal error\n";
+  return s;
+}
+
+int dispatch(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty()) {
+    std::cerr << main_usage();
+    return kExitUsage;
+  }
+  if (args[0] == "--help" || args[0] == "-h") {
+    std::cout << main_usage();
+    return kExitOk;
+  }
+  if (args[0] == "--version") {
+    std::cout << "topomap " << TOPOMAP_VERSION << '\n';
+    return kExitOk;
+  }
+  for (const auto& c : commands()) {
+    if (c.spec.name != args[0]) continue;
+    try {
+      const Arguments parsed(c.spec, {args.begin() + 1, args.end()});
+      if (parsed.help()) {
+        std::cout << c.spec.usage();
+        return kExitOk;
+      }
+      return c.run(parsed);
+    } catch (const UsageError& e) {
+      std::cerr << "topomap: usage error: " << e.what() << "\n(see 'topomap " << c.spec.name
+                << " --help')\n";
+      return kExitUsage;
+    }
+  }
+  std::cerr << "topomap: usage error: unknown command '" << args[0] << "' (see 'topomap --help')\n";
+  return kExitUsage;
+}
+
+}  // namespace
+}  // namespace topomap::cli
+
+int main(int argc, char** argv) {
+  try {
+    return topomap::cli::dispatch(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::cerr << "topomap: error: out of memory\n";
+    return topomap::cli::kExitInternal;
+  } catch (const std::exception& e) {
+    std::cerr << "topomap: internal error: " << e.what() << '\n';
+    return topomap::cli::kExitInternal;
+  }
+}
