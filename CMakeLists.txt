@@ -29,7 +29,9 @@ find_package(nlohmann_json 3.10 REQUIRED)
 
 # Warnings for project code only (dependencies are included as SYSTEM by their targets).
 add_library(topomap_warnings INTERFACE)
-target_compile_options(topomap_warnings INTERFACE -Wall -Wextra -Wpedantic)
+target_compile_options(topomap_warnings INTERFACE -Wall -Wextra -Wpedantic
+  # GCC 12 reports a false -Wrestrict inside libstdc++'s string concatenation (GCC bug 105651).
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 if(TOPOMAP_SANITIZE)
   target_compile_options(topomap_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(topomap_warnings INTERFACE -fsanitize=address,undefined)

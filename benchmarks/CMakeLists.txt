@@ -1,1 +1,4 @@
-
+# Benchmarks are programs that print a table and write CSV; they are built, not run, by CTest.
+add_executable(mesh_bench mesh_bench.cpp)
+target_link_libraries(mesh_bench PRIVATE topomap::mesh topomap_warnings)
+target_compile_definitions(mesh_bench PRIVATE TOPOMAP_EXTERNAL_DATA_DIR="${TOPOMAP_EXTERNAL_DATA_DIR}")

@@ -1,1 +1,28 @@
+# Boost.Test suites, one executable per header under test, mirroring src/ and exact/.
+# Tests that need the libcgal-demo meshes read them from TOPOMAP_EXTERNAL_DATA_DIR (setup.sh
+# unpacks them); they fail, not skip, when the data is missing.
+find_package(Boost 1.74 REQUIRED COMPONENTS unit_test_framework)
 
+function(topomap_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} Boost::unit_test_framework topomap_warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE BOOST_TEST_DYN_LINK
+    TOPOMAP_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+    TOPOMAP_EXTERNAL_DATA_DIR="${TOPOMAP_EXTERNAL_DATA_DIR}"
+    TOPOMAP_BINARY="$<TARGET_FILE:topomap>")
+  add_test(NAME ${name} COMMAND ${name} --log_level=test_suite)
+  if(T_LABELS)
+    set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
+  endif()
+endfunction()
+
+topomap_add_test(test_predicates SOURCES exact/test_predicates.cpp LIBS topomap::exact LABELS exact)
+topomap_add_test(test_validate_soup SOURCES mesh/test_validate_soup.cpp LIBS topomap::mesh LABELS mesh)
+topomap_add_test(test_load_mesh SOURCES mesh/test_load_mesh.cpp LIBS topomap::mesh LABELS mesh)
+topomap_add_test(test_topology_report SOURCES mesh/test_topology_report.cpp LIBS topomap::mesh
+                 LABELS "mesh;real-data")
+topomap_add_test(test_write_mesh SOURCES mesh/test_write_mesh.cpp LIBS topomap::mesh LABELS mesh)
+topomap_add_test(test_cli SOURCES cli/test_cli.cpp LIBS nlohmann_json::nlohmann_json LABELS cli)
+add_dependencies(test_cli topomap)

@@ -5,5 +5,6 @@ target_link_libraries(topomap_cli_lib PUBLIC topomap::mesh nlohmann_json::nlohma
 target_compile_definitions(topomap_cli_lib PRIVATE TOPOMAP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 add_executable(topomap main.cpp)
+set_target_properties(topomap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(topomap PRIVATE topomap_cli_lib topomap_warnings)
 target_compile_definitions(topomap PRIVATE TOPOMAP_VERSION="${PROJECT_VERSION}")

@@ -1,6 +1,7 @@
 # topomap::mesh — reading, validating and summarizing input meshes (pipeline stage 1).
 add_library(topomap_mesh STATIC
   mesh_status.cpp
+  format_prescan.cpp
   polygon_soup.cpp
   validate_soup.cpp
   load_mesh.cpp

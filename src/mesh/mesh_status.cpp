@@ -27,6 +27,9 @@ std::string_view name(Status s) {
 std::string MeshIssue::describe() const {
   std::string out(message(status));
   if (!detail.empty()) out += ": " + detail;
+  // Details may quote bytes of a corrupt file: keep the message one printable line.
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
   return out;
 }
 

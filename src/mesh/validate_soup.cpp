@@ -70,7 +70,7 @@ void check_manifold_and_orientation(const PolygonSoup& soup, const Numbering& nu
   std::size_t worst_face = polys.size();
   std::pair<std::size_t, std::size_t> worst_edge{};
   for (const auto& [e, uses] : edges) {
-    if (uses.size() > 2 && uses.front().face < worst_face) {
+    if (uses.size() > 2 && std::pair(uses.front().face, e) < std::pair(worst_face, worst_edge)) {
       worst_face = uses.front().face;
       worst_edge = e;
     }
@@ -116,7 +116,7 @@ void check_manifold_and_orientation(const PolygonSoup& soup, const Numbering& nu
   for (const auto& [e, uses] : edges) {
     if (uses.size() == 2 && uses[0].forward == uses[1].forward) {
       const std::size_t f = std::max(uses[0].face, uses[1].face);
-      if (f < first_bad_face) {
+      if (std::pair(f, e) < std::pair(first_bad_face, first_bad_edge)) {  // deterministic pick
         first_bad_face = f;
         first_bad_edge = e;
       }

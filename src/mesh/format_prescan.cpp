@@ -1,0 +1,307 @@
+#include "mesh/format_prescan.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace topomap::mesh::internal {
+namespace {
+
+// Reads whitespace-separated tokens, skipping '#' comments to the end of the line.
+class Tokens {
+ public:
+  explicit Tokens(std::istream& in) : in_(in) {}
+  bool next(std::string& tok) {
+    tok.clear();
+    int c;
+    while ((c = in_.get()) != EOF) {
+      if (c == '#') {
+        while ((c = in_.get()) != EOF && c != '\n') {
+        }
+        if (!tok.empty()) return true;
+        continue;
+      }
+      if (std::isspace(c)) {
+        if (!tok.empty()) return true;
+        continue;
+      }
+      tok.push_back(static_cast<char>(c));
+    }
+    return !tok.empty();
+  }
+
+ private:
+  std::istream& in_;
+};
+
+bool parse_count(const std::string& s, unsigned long long& out) {
+  if (s.empty() || s.size() > 19 || !std::all_of(s.begin(), s.end(), ::isdigit)) return false;
+  out = std::stoull(s);
+  return true;
+}
+
+// False for tokens that parse to infinity or NaN ("nan", "inf", "1e999"); the readers would
+// only say they could not parse them.
+bool finite_number(const std::string& tok) {
+  char* end = nullptr;
+  const double d = std::strtod(tok.c_str(), &end);
+  return end == tok.c_str() || std::isfinite(d);
+}
+
+std::string counts_text(unsigned long long nv, unsigned long long nf) {
+  return "declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) + " faces";
+}
+
+
+MeshIssue bad_index(std::size_t face, long long index, std::size_t nv) {
+  return MeshIssue{Status::InvalidVertexIndex, "face " + std::to_string(face) + " uses vertex " +
+                                                   std::to_string(index) + " but there are " +
+                                                   std::to_string(nv) + " vertices"};
+}
+
+}  // namespace
+
+// OBJ: vertex coordinates must be finite numbers; face indices (1-based, or negative relative
+// to the vertices so far) must name an existing vertex.
+Prescan prescan_obj(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string line, kw, tok;
+  std::size_t nv = 0, face = 0;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    if (!(ls >> kw)) continue;
+    if (kw == "v") {
+      for (int i = 0; i < 3 && ls >> tok; ++i)
+        if (!finite_number(tok))
+          return {MeshIssue{Status::NonFiniteCoordinate, "vertex " + std::to_string(nv) + " ('" + tok + "')"}, {}};
+      ++nv;
+    } else if (kw == "f") {
+      while (ls >> tok) {
+        const long long i = std::atoll(tok.c_str());  // "12/4/7" -> 12
+        const long long zero_based = i > 0 ? i - 1 : static_cast<long long>(nv) + i;
+        if (i == 0 || zero_based < 0 || zero_based >= static_cast<long long>(nv))
+          return {{}, bad_index(face, i > 0 ? i - 1 : i, nv)};
+      }
+      ++face;
+    }
+  }
+  return {};
+}
+
+// A parsed OFF header keyword: which optional per-vertex values follow the coordinates.
+struct OffVariant {
+  bool texture = false, colour = false, normal = false, four = false;
+  std::size_t fixed_numbers() const { return (four ? 4 : 3) + (normal ? 3 : 0) + (texture ? 2 : 0); }
+};
+
+std::optional<OffVariant> parse_off_keyword(const std::string& k) {
+  if (k.size() < 3 || k.compare(k.size() - 3, 3, "OFF") != 0) return std::nullopt;
+  OffVariant v;
+  std::string prefix = k.substr(0, k.size() - 3);
+  auto take = [&](const std::string& p) {
+    if (prefix.rfind(p, 0) != 0) return false;
+    prefix.erase(0, p.size());
+    return true;
+  };
+  v.texture = take("ST");
+  v.colour = take("C");
+  v.normal = take("N");
+  v.four = take("4");
+  if (!prefix.empty()) return std::nullopt;  // nOFF (dimension n) and unknown variants
+  return v;
+}
+
+bool is_number(const std::string& tok) {
+  char* end = nullptr;
+  std::strtod(tok.c_str(), &end);
+  return end != tok.c_str() && *end == '\0';
+}
+
+bool is_index(const std::string& tok, long long& out) {
+  if (tok.empty() || tok.size() > 18) return false;
+  std::size_t i = tok[0] == '-' ? 1 : 0;
+  if (i == tok.size()) return false;
+  for (std::size_t j = i; j < tok.size(); ++j)
+    if (!std::isdigit(static_cast<unsigned char>(tok[j]))) return false;
+  out = std::stoll(tok);
+  return true;
+}
+
+// The tokens of the next non-blank line (comments removed); false at end of file.
+bool next_line_tokens(std::istream& in, std::vector<std::string>& out, std::size_t& line_no) {
+  std::string line;
+  while (std::getline(in, line)) {
+    ++line_no;
+    std::istringstream ls(line.substr(0, line.find('#')));
+    out.clear();
+    for (std::string t; ls >> t;) out.push_back(t);
+    if (!out.empty()) return true;
+  }
+  return false;
+}
+
+Prescan prescan_off(const std::filesystem::path& file, std::uintmax_t size) {
+  std::ifstream in(file, std::ios::binary);
+  std::vector<std::string> t;
+  std::size_t line_no = 0;
+  auto malformed = [&](const std::string& why) {
+    return Prescan{MeshIssue{Status::FileMalformed, "line " + std::to_string(line_no) + ": " + why}, {}};
+  };
+  if (!next_line_tokens(in, t, line_no)) return malformed("no OFF header");
+  const std::optional<OffVariant> variant = parse_off_keyword(t[0]);
+  if (!variant) return {};  // not an OFF keyword we know: the reader decides
+  if (t.size() > 1 && t[1] == "BINARY") return {};  // binary OFF: sized by the reader
+  std::vector<std::string> counts(t.begin() + 1, t.end());
+  if (counts.empty() && !next_line_tokens(in, counts, line_no)) return malformed("no vertex and face counts");
+  unsigned long long nv = 0, nf = 0, ne = 0;
+  if (counts.size() < 2 || !parse_count(counts[0], nv) || !parse_count(counts[1], nf) ||
+      (counts.size() > 2 && !parse_count(counts[2], ne)))
+    return malformed("header does not give vertex and face counts");
+  // A vertex takes at least 6 bytes ("0 0 0\n"), a face at least 6 ("2 0 1\n").
+  if (6ull * nv + 6ull * nf > size)
+    return {MeshIssue{Status::FileTruncated, counts_text(nv, nf) + " but has only " + std::to_string(size) + " bytes"}, {}};
+  const std::size_t fixed = variant->fixed_numbers();
+  const std::size_t max_extra = variant->colour ? 4 : 0;
+  for (unsigned long long v = 0; v < nv; ++v) {
+    if (!next_line_tokens(in, t, line_no))
+      return {MeshIssue{Status::FileTruncated, counts_text(nv, nf) + " but ends after " + std::to_string(v) + " vertices"}, {}};
+    if (t.size() < fixed || t.size() > fixed + max_extra)
+      return malformed("vertex " + std::to_string(v) + " has " + std::to_string(t.size()) + " numbers, expected " +
+                       std::to_string(fixed) + (max_extra ? " plus a colour" : ""));
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (!is_number(t[i])) return malformed("vertex " + std::to_string(v) + ": '" + t[i].substr(0, 32) + "' is not a number");
+      if (i < 3 && !finite_number(t[i]))
+        return {MeshIssue{Status::NonFiniteCoordinate, "vertex " + std::to_string(v) + " ('" + t[i] + "')"}, {}};
+    }
+  }
+  for (unsigned long long f = 0; f < nf; ++f) {
+    if (!next_line_tokens(in, t, line_no))
+      return {MeshIssue{Status::FileTruncated, counts_text(nv, nf) + " but ends after " + std::to_string(f) + " faces"}, {}};
+    long long k = 0;
+    if (!is_index(t[0], k) || k < 1) return malformed("face " + std::to_string(f) + " does not start with its vertex count");
+    if (t.size() < 1 + static_cast<std::size_t>(k) || t.size() > 1 + static_cast<std::size_t>(k) + 4)
+      return malformed("face " + std::to_string(f) + " declares " + std::to_string(k) + " vertices but the line has " +
+                       std::to_string(t.size() - 1) + " values");
+    for (std::size_t i = 1; i < t.size(); ++i) {
+      long long index = 0;
+      if (i <= static_cast<std::size_t>(k)) {
+        if (!is_index(t[i], index)) return malformed("face " + std::to_string(f) + ": '" + t[i].substr(0, 32) + "' is not an index");
+        if (index < 0 || static_cast<unsigned long long>(index) >= nv) return {bad_index(f, index, nv), {}};
+      } else if (!is_number(t[i])) {
+        return malformed("face " + std::to_string(f) + ": colour value '" + t[i].substr(0, 32) + "' is not a number");
+      }
+    }
+  }
+  return {};
+}
+
+namespace {
+std::size_t ply_type_size(const std::string& t) {
+  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+  if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32")
+    return 4;
+  if (t == "double" || t == "float64") return 8;
+  return 0;
+}
+}  // namespace
+
+// PLY: the declared elements against the file size (binary) or the body's number count (ASCII).
+Prescan prescan_ply(const std::filesystem::path& file, std::uintmax_t size) {
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("ply", 0) != 0) return {};
+  bool ascii = false;
+  struct Element {
+    std::string name;
+    unsigned long long count = 0;
+    std::size_t min_record = 0;  // bytes (binary) or numbers (ASCII) per record, at least
+  };
+  std::vector<Element> elements;
+  bool ended = false;
+  // CGAL's PLY reader trusts the header (a property before any element crashes it), so the
+  // header is checked line by line here first.
+  auto malformed = [](std::size_t n, const std::string& why) {
+    return Prescan{MeshIssue{Status::FileMalformed, "PLY header line " + std::to_string(n) + ": " + why}, {}};
+  };
+  bool has_format = false;
+  for (std::size_t n = 2; std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream ls(line);
+    std::string kw, extra;
+    ls >> kw;
+    if (kw == "comment" || kw == "obj_info") continue;
+    if (kw == "format") {
+      std::string f, version;
+      ls >> f >> version;
+      if (f != "ascii" && f != "binary_little_endian" && f != "binary_big_endian")
+        return malformed(n, "unknown format '" + f + "'");
+      ascii = f == "ascii";
+      has_format = true;
+    } else if (kw == "element") {
+      Element e;
+      std::string count;
+      ls >> e.name >> count;
+      if (e.name.empty() || !parse_count(count, e.count))
+        return malformed(n, "element '" + e.name + "' has no valid count");
+      elements.push_back(e);
+    } else if (kw == "property") {
+      if (elements.empty()) return malformed(n, "property before any element");
+      std::string type, prop;
+      ls >> type;
+      if (type == "list") {
+        std::string count_type, item_type;
+        ls >> count_type >> item_type >> prop;
+        if (!ply_type_size(count_type) || !ply_type_size(item_type) || prop.empty())
+          return malformed(n, "bad list property");
+        // A face needs at least 3 indices; other lists may be empty.
+        const std::size_t items = elements.back().name == "face" ? 3 : 0;
+        elements.back().min_record +=
+            ascii ? 1 + items : ply_type_size(count_type) + items * ply_type_size(item_type);
+      } else {
+        ls >> prop;
+        if (!ply_type_size(type) || prop.empty()) return malformed(n, "bad property '" + type + "'");
+        elements.back().min_record += ascii ? 1 : ply_type_size(type);
+      }
+    } else if (kw == "end_header") {
+      ended = true;
+      break;
+    } else {
+      return malformed(n, "unknown keyword '" + kw.substr(0, 32) + "'");
+    }
+  }
+  if (ended && !has_format) return malformed(1, "no format line");
+  if (!ended) return {MeshIssue{Status::FileTruncated, "PLY header has no end_header line"}, {}};
+  unsigned long long nv = 0, nf = 0, need = 0;
+  for (const Element& e : elements) {
+    if (e.name == "vertex") nv = e.count;
+    if (e.name == "face") nf = e.count;
+    need += e.count * e.min_record;
+  }
+  if (!ascii) {
+    const auto header = static_cast<std::uintmax_t>(in.tellg());
+    if (header + need > size)
+      return {MeshIssue{Status::FileTruncated, counts_text(nv, nf) + " but has only " +
+                                                   std::to_string(size - header) + " bytes after the header"}, {}};
+    return {};
+  }
+  if (2 * need > size)
+    return {MeshIssue{Status::FileTruncated, counts_text(nv, nf) + " but has only " +
+                                                 std::to_string(size) + " bytes"}, {}};
+  Tokens tokens(in);
+  std::string tok;
+  unsigned long long body = 0;
+  while (tokens.next(tok)) ++body;
+  Prescan out;
+  if (body < need)
+    out.if_reader_fails = MeshIssue{Status::FileTruncated, counts_text(nv, nf) + " but holds only " +
+                                                               std::to_string(body) + " numbers after the header"};
+  return out;
+}
+
+}  // namespace topomap::mesh::internal

@@ -1,0 +1,136 @@
+#define BOOST_TEST_MODULE cli
+#include <boost/test/unit_test.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Run {
+  int code;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Runs the topomap binary with the given argument string (already shell-quoted).
+Run topomap(const std::string& args) {
+  const fs::path dir = fs::temp_directory_path();
+  const std::string tag = std::to_string(::getpid());
+  const fs::path out = dir / ("topomap_cli_out_" + tag), err = dir / ("topomap_cli_err_" + tag);
+  const std::string cmd = std::string("'") + TOPOMAP_BINARY + "' " + args + " >'" + out.string() + "' 2>'" +
+                          err.string() + "' </dev/null";
+  const int status = std::system(cmd.c_str());
+  Run r{WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(out), slurp(err)};
+  fs::remove(out);
+  fs::remove(err);
+  return r;
+}
+
+std::string data(const std::string& rel) { return "'" + (fs::path(TOPOMAP_DATA_DIR) / rel).string() + "'"; }
+
+std::size_t lines(const std::string& s) { return std::count(s.begin(), s.end(), '\n'); }
+
+}  // namespace
+
+BOOST_AUTO_TEST_SUITE(cli)
+
+BOOST_AUTO_TEST_CASE(help_and_version) {
+  const Run h = topomap("--help");
+  BOOST_TEST(h.code == 0);
+  BOOST_TEST(h.out.find("info") != std::string::npos);
+  BOOST_TEST(h.out.find("demo") != std::string::npos);
+  const Run v = topomap("--version");
+  BOOST_TEST(v.code == 0);
+  BOOST_TEST(v.out.rfind("topomap ", 0) == 0u);
+  const Run ih = topomap("info --help");
+  BOOST_TEST(ih.code == 0);
+  BOOST_TEST(ih.out.find("--json") != std::string::npos);
+  BOOST_TEST(ih.out.find("--triangulate") != std::string::npos);
+}
+
+BOOST_AUTO_TEST_CASE(usage_errors_exit_2) {
+  for (const char* args : {"", "frobnicate", "info", "info a.off b.off", "info --no-such-flag x.off",
+                           "demo --data"}) {
+    const Run r = topomap(args);
+    BOOST_TEST(r.code == 2, "args '" << args << "'");
+    BOOST_TEST(!r.err.empty());
+  }
+}
+
+BOOST_AUTO_TEST_CASE(info_json_on_a_valid_mesh) {
+  const Run r = topomap("info --json " + data("double_torus.off"));
+  BOOST_TEST_REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"vertices", "edges", "faces", "components", "boundaries", "euler_characteristic",
+                          "genus", "valid", "errors"})
+    BOOST_TEST(j.contains(key), key);
+  BOOST_TEST(j["valid"].get<bool>());
+  BOOST_TEST(j["genus"].get<int>() == 2);
+  BOOST_TEST(j["euler_characteristic"].get<int>() == -2);
+  BOOST_TEST(j["boundaries"].get<int>() == 0);
+  BOOST_TEST(j["errors"].empty());
+  BOOST_TEST(j["vertices"].get<int>() - j["edges"].get<int>() + j["faces"].get<int>() == -2);
+}
+
+BOOST_AUTO_TEST_CASE(every_bad_file_exits_1_with_one_line_naming_file_and_reason) {
+  std::size_t checked = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(TOPOMAP_DATA_DIR) / "bad")) {
+    const std::string file = entry.path().string();
+    if (entry.path().filename() == "isolated_vertex.off") continue;  // valid, with a warning
+    BOOST_TEST_CONTEXT(file) {
+      const Run text = topomap("info '" + file + "'");
+      BOOST_TEST(text.code == 1);
+      BOOST_TEST(lines(text.err) == 1u);
+      BOOST_TEST(text.err.rfind("topomap: error: " + file + ": ", 0) == 0u);
+      const Run json = topomap("info --json '" + file + "'");
+      BOOST_TEST(json.code == 1);
+      const auto j = nlohmann::json::parse(json.out);
+      BOOST_TEST(!j["valid"].get<bool>());
+      BOOST_TEST(!j["errors"].empty());
+      BOOST_TEST(j["genus"].is_null());
+    }
+    ++checked;
+  }
+  BOOST_TEST(checked >= 25u);
+}
+
+BOOST_AUTO_TEST_CASE(warnings_go_to_stderr_and_do_not_fail) {
+  const Run r = topomap("info " + data("bad/isolated_vertex.off"));
+  BOOST_TEST(r.code == 0);
+  BOOST_TEST(r.err.find("warning") != std::string::npos);
+  BOOST_TEST(r.out.find("genus:                 0") != std::string::npos);
+}
+
+BOOST_AUTO_TEST_CASE(info_leaves_its_input_untouched) {
+  const fs::path src = fs::path(TOPOMAP_DATA_DIR) / "torus.off";
+  const std::string before = slurp(src);
+  const auto mtime = fs::last_write_time(src);
+  BOOST_TEST(topomap("info --json '" + src.string() + "'").code == 0);
+  BOOST_TEST((slurp(src) == before));
+  BOOST_TEST((fs::last_write_time(src) == mtime));
+}
+
+BOOST_AUTO_TEST_CASE(demo_summarizes_the_bundled_meshes) {
+  const Run r = topomap("demo");
+  BOOST_TEST_REQUIRE(r.code == 0, r.err);
+  for (const char* m : {"torus.off", "double_torus.off", "triple_torus.off"})
+    BOOST_TEST(r.out.find(m) != std::string::npos, m);
+  const Run missing = topomap("demo --data /nonexistent");
+  BOOST_TEST(missing.code == 1);
+}
+
+BOOST_AUTO_TEST_SUITE_END()

@@ -1,0 +1,154 @@
+#define BOOST_TEST_MODULE load_mesh
+#include <boost/test/data/monomorphic.hpp>
+#include <boost/test/data/test_case.hpp>
+#include <boost/test/unit_test.hpp>
+
+#include "mesh/load_mesh.h"
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <sstream>
+#include <unistd.h>
+
+using namespace topomap::mesh;
+namespace fs = std::filesystem;
+namespace bdata = boost::unit_test::data;
+
+namespace {
+
+const fs::path kData = TOPOMAP_DATA_DIR;
+
+struct BadFile {
+  const char* file;
+  Status status;
+  const char* detail;  // must appear in the message: names the first offending element
+};
+std::ostream& operator<<(std::ostream& o, const BadFile& b) { return o << b.file; }
+
+// One hand-made file per refusal status, in every format where the status can arise.
+const BadFile kBadFiles[] = {
+    {"empty.off", Status::FileEmpty, "file is empty"},
+    {"unsupported.stl", Status::UnsupportedFormat, "'.stl'"},
+    {"truncated.off", Status::FileTruncated, "declares 4 vertices and 4 faces"},
+    {"truncated_binary.ply", Status::FileTruncated, "bytes after the header"},
+    {"huge_header.off", Status::FileTruncated, "4000000000 vertices"},
+    {"garbage.off", Status::FileMalformed, "'zero' is not a number"},
+    {"not_a_mesh.off", Status::FileMalformed, "off reader"},
+    {"points_only.off", Status::NoFaces, "4 vertices, 0 faces"},
+    {"bad_index.off", Status::InvalidVertexIndex, "face 3 uses vertex 7"},
+    {"bad_index.obj", Status::InvalidVertexIndex, "face 3 uses vertex 8"},
+    {"bad_index.ply", Status::InvalidVertexIndex, "face 3 uses vertex 9"},
+    {"nan_vertex.off", Status::NonFiniteCoordinate, "vertex 2"},
+    {"infinite_vertex.obj", Status::NonFiniteCoordinate, "vertex 3"},
+    {"nan_vertex_binary.ply", Status::NonFiniteCoordinate, "vertex 3"},
+    {"two_vertex_face.off", Status::DegeneratePolygon, "face 3"},
+    {"quad_cube.off", Status::NonTriangleFaces, "6 of 6 faces"},
+    {"repeated_vertex.off", Status::RepeatedVertexInFace, "face 2"},
+    {"zero_area.off", Status::ZeroAreaFace, "face 1"},
+    {"zero_area_exact.off", Status::ZeroAreaFace, "face 2"},
+    {"duplicate_face.off", Status::DuplicateFace, "faces 3 and 4"},
+    {"nonmanifold_edge.off", Status::NonManifoldEdge, "edge (0, 1)"},
+    {"nonmanifold_vertex.off", Status::NonManifoldVertex, "vertex 0"},
+    {"flipped_face.off", Status::InconsistentOrientation, "face 2"},
+    {"moebius.off", Status::NonOrientable, ""},
+    {"two_components.off", Status::MultipleComponents, "2 components"},
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void spit(const fs::path& p, const std::string& bytes) {
+  std::ofstream out(p, std::ios::binary);
+  out << bytes;
+}
+
+fs::path scratch_dir() {
+  const fs::path d = fs::temp_directory_path() / ("topomap_test_load_mesh_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+// load_mesh must answer every input with a mesh or a status: never throw, crash or hang.
+void expect_graceful(const fs::path& p) {
+  LoadedMesh m;
+  BOOST_REQUIRE_NO_THROW(m = load_mesh(p));
+  if (m.ok()) BOOST_TEST(m.mesh.is_valid(false));
+  else BOOST_TEST(!m.errors.front().describe().empty());
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_SUITE(load_mesh_files)
+
+BOOST_DATA_TEST_CASE(each_bad_file_gets_its_status, bdata::make(kBadFiles), bad) {
+  const LoadedMesh m = load_mesh(kData / "bad" / bad.file);
+  BOOST_TEST_REQUIRE(!m.ok());
+  BOOST_TEST(std::string(name(m.errors.front().status)) == std::string(name(bad.status)));
+  BOOST_TEST(m.errors.front().describe().find(bad.detail) != std::string::npos,
+             "message: " << m.errors.front().describe());
+  BOOST_TEST(m.mesh.is_empty());
+}
+
+BOOST_AUTO_TEST_CASE(missing_file_and_directory_are_unreadable) {
+  BOOST_TEST((load_mesh(kData / "no_such_mesh.off").errors.front().status == Status::FileUnreadable));
+  BOOST_TEST((load_mesh(kData).errors.front().status == Status::FileUnreadable));
+}
+
+BOOST_AUTO_TEST_CASE(isolated_vertex_is_dropped_and_mapped_back) {
+  const LoadedMesh m = load_mesh(kData / "bad" / "isolated_vertex.off");
+  BOOST_TEST_REQUIRE(m.ok());
+  BOOST_TEST(m.warnings.size() == 1u);
+  BOOST_TEST(m.mesh.number_of_vertices() == 4u);
+  const std::vector<std::size_t> expected{0, 1, 3, 4};
+  BOOST_TEST(m.input_vertex == expected, boost::test_tools::per_element());
+}
+
+BOOST_AUTO_TEST_CASE(sliver_one_ulp_from_degenerate_is_accepted) {
+  const LoadedMesh m = load_mesh(kData / "edge_cases" / "near_zero_area.off");
+  BOOST_TEST(m.ok());
+  BOOST_TEST(m.mesh.number_of_faces() == 6u);
+}
+
+BOOST_AUTO_TEST_CASE(triangulate_option_accepts_polygons) {
+  const LoadedMesh m = load_mesh(kData / "bad" / "quad_cube.off", {.triangulate = true});
+  BOOST_TEST_REQUIRE(m.ok());
+  BOOST_TEST(m.mesh.number_of_faces() == 12u);
+}
+
+// Every prefix of small files in each format, and seeded random byte corruptions.
+BOOST_AUTO_TEST_CASE(truncated_and_corrupted_files_never_crash) {
+  const fs::path dir = scratch_dir();
+  const char* sources[] = {"bad/isolated_vertex.off", "bad/nan_vertex_binary.ply", "bad/bad_index.ply",
+                           "bad/infinite_vertex.obj", "edge_cases/near_zero_area.off"};
+  for (const char* src : sources) {
+    const std::string bytes = slurp(kData / src);
+    const fs::path p = dir / ("prefix" + fs::path(src).extension().string());
+    for (std::size_t n = 0; n < bytes.size(); ++n) {
+      spit(p, bytes.substr(0, n));
+      expect_graceful(p);
+    }
+  }
+  const std::uint32_t seed = std::random_device{}();
+  std::cout << "corruption seed " << seed << '\n';
+  std::mt19937 rng(seed);
+  for (const char* src : sources) {
+    const std::string bytes = slurp(kData / src);
+    const fs::path p = dir / ("corrupt" + fs::path(src).extension().string());
+    for (int trial = 0; trial < 200; ++trial) {
+      std::string b = bytes;
+      const int flips = 1 + static_cast<int>(rng() % 4);
+      for (int k = 0; k < flips; ++k) b[rng() % b.size()] = static_cast<char>(rng() % 256);
+      spit(p, b);
+      BOOST_TEST_CONTEXT("seed " << seed << " source " << src << " trial " << trial) { expect_graceful(p); }
+    }
+  }
+  fs::remove_all(dir);
+}
+
+BOOST_AUTO_TEST_SUITE_END()
