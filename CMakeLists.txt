@@ -39,6 +39,7 @@ endif()
 
 add_subdirectory(exact)
 add_subdirectory(src)
+add_subdirectory(tests/support)
 
 if(TOPOMAP_BUILD_TESTS)
   enable_testing()

@@ -2,3 +2,6 @@
 add_executable(mesh_bench mesh_bench.cpp)
 target_link_libraries(mesh_bench PRIVATE topomap::mesh topomap_warnings)
 target_compile_definitions(mesh_bench PRIVATE TOPOMAP_EXTERNAL_DATA_DIR="${TOPOMAP_EXTERNAL_DATA_DIR}")
+
+add_executable(overlay_bench overlay_bench.cpp)
+target_link_libraries(overlay_bench PRIVATE topomap::exact_reference topomap_planar_fixtures topomap_warnings)

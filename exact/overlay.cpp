@@ -188,9 +188,17 @@ class Walker {
 // All edges of `src` walked through `dst`, breadth-first from a vertex whose location is known.
 struct EdgeTraces {
   std::vector<Location> vertex_location;  // src vertex -> where it lies in dst
-  std::vector<std::uint32_t> station_begin, piece_begin;  // per src edge, into the arrays below
+  std::vector<std::uint32_t> trace_of;    // src edge -> its trace (traces are in walk order)
+  std::vector<std::uint32_t> station_begin, piece_begin;  // per trace, into the arrays below (+1 end)
   std::vector<Station> stations;  // along edge_vertices [0] -> [1]
   std::vector<Piece> pieces;
+
+  std::uint32_t stations_of(std::uint32_t e, std::uint32_t& end) const {
+    end = station_begin[trace_of[e] + 1];
+    return station_begin[trace_of[e]];
+  }
+  std::uint32_t first_piece(std::uint32_t e) const { return piece_begin[trace_of[e]]; }
+  std::uint32_t piece_count(std::uint32_t e) const { return piece_begin[trace_of[e] + 1] - piece_begin[trace_of[e]]; }
 };
 
 void reverse_range(std::vector<Station>& s, std::size_t b, std::size_t e) { std::reverse(s.begin() + b, s.begin() + e); }
@@ -205,22 +213,22 @@ EdgeTraces trace_edges(const Topo& src, const Topo& dst, std::uint32_t seed, Loc
   const Walker walker(dst);
   out.vertex_location.assign(src.vertices(), Location{});
   out.vertex_location[seed] = seed_location;
-  std::vector<std::uint32_t> order(src.edges(), kNone);  // edge -> position of its trace
-  std::vector<std::uint32_t> sb, pb;
+  out.trace_of.assign(src.edges(), kNone);
+  out.station_begin.reserve(src.edges() + 1);
+  out.piece_begin.reserve(src.edges() + 1);
+  out.stations.reserve(4 * std::size_t(src.edges()));
+  out.pieces.reserve(5 * std::size_t(src.edges()));
   std::vector<std::uint32_t> queue{seed};
-  sb.reserve(src.edges() + 1);
-  pb.reserve(src.edges() + 1);
-  std::vector<std::uint32_t> traced_edges;
-  traced_edges.reserve(src.edges());
+  queue.reserve(src.vertices());
+  std::uint32_t traced = 0;
   for (std::size_t qi = 0; qi < queue.size(); ++qi) {
     const std::uint32_t u = queue[qi];
     auto visit = [&](std::uint32_t e, std::uint32_t w) {
-      if (order[e] != kNone) return;
-      order[e] = static_cast<std::uint32_t>(traced_edges.size());
-      traced_edges.push_back(e);
+      if (out.trace_of[e] != kNone) return;
+      out.trace_of[e] = traced++;
       const std::size_t s0 = out.stations.size(), p0 = out.pieces.size();
-      sb.push_back(static_cast<std::uint32_t>(s0));
-      pb.push_back(static_cast<std::uint32_t>(p0));
+      out.station_begin.push_back(static_cast<std::uint32_t>(s0));
+      out.piece_begin.push_back(static_cast<std::uint32_t>(p0));
       const Location end = walker.walk(src.point(u), src.point(w), out.vertex_location[u], out.stations, out.pieces);
       if (src.edge_vertices(e)[0] != u) {  // store every trace along edge_vertices [0] -> [1]
         reverse_range(out.stations, s0, out.stations.size());
@@ -242,26 +250,10 @@ EdgeTraces trace_edges(const Topo& src, const Topo& dst, std::uint32_t seed, Loc
       if (h == src.first_out(u)) break;
     }
   }
-  if (traced_edges.size() != src.edges()) throw std::logic_error("overlay: triangulation is not connected");
-  // Re-index by edge id.
-  EdgeTraces sorted;
-  sorted.vertex_location = std::move(out.vertex_location);
-  sorted.station_begin.resize(src.edges() + 1);
-  sorted.piece_begin.resize(src.edges() + 1);
-  sorted.stations.reserve(out.stations.size());
-  sorted.pieces.reserve(out.pieces.size());
-  sb.push_back(static_cast<std::uint32_t>(out.stations.size()));
-  pb.push_back(static_cast<std::uint32_t>(out.pieces.size()));
-  for (std::uint32_t e = 0; e < src.edges(); ++e) {
-    const std::uint32_t k = order[e];
-    sorted.station_begin[e] = static_cast<std::uint32_t>(sorted.stations.size());
-    sorted.piece_begin[e] = static_cast<std::uint32_t>(sorted.pieces.size());
-    sorted.stations.insert(sorted.stations.end(), out.stations.begin() + sb[k], out.stations.begin() + sb[k + 1]);
-    sorted.pieces.insert(sorted.pieces.end(), out.pieces.begin() + pb[k], out.pieces.begin() + pb[k + 1]);
-  }
-  sorted.station_begin[src.edges()] = static_cast<std::uint32_t>(sorted.stations.size());
-  sorted.piece_begin[src.edges()] = static_cast<std::uint32_t>(sorted.pieces.size());
-  return sorted;
+  if (traced != src.edges()) throw std::logic_error("overlay: triangulation is not connected");
+  out.station_begin.push_back(static_cast<std::uint32_t>(out.stations.size()));
+  out.piece_begin.push_back(static_cast<std::uint32_t>(out.pieces.size()));
+  return out;
 }
 
 std::uint32_t lexicographic_min(const Topo& t) {
@@ -318,29 +310,51 @@ Overlay overlay(const PlanarTriangulation& a_in, const PlanarTriangulation& b_in
     o.vertices.push_back({l.kind == Location::Edge ? MetaVertexKind::BVertexOnAEdge : MetaVertexKind::BVertexInAFace,
                           l.id, j});
   }
-  std::unordered_map<std::uint64_t, std::uint32_t> crossing;  // (A edge, B edge) -> meta-vertex
-  crossing.reserve(tb.stations.size());
-  for (std::uint32_t eb = 0; eb < B.edges(); ++eb)
-    for (std::uint32_t s = tb.station_begin[eb]; s < tb.station_begin[eb + 1]; ++s)
-      if (tb.stations[s].kind == Station::Crossing) {
-        crossing.emplace(pair_key(tb.stations[s].id, eb), static_cast<std::uint32_t>(o.vertices.size()));
-        o.vertices.push_back({MetaVertexKind::Crossing, tb.stations[s].id, eb});
-      }
+  // Crossings get their numbers from the B walks; the A walks find them again through a table
+  // bucketed by A edge (each bucket holds the few B edges crossing that A edge).
+  std::vector<std::uint32_t> bucket(A.edges() + 1, 0);
+  for (std::uint32_t eb = 0; eb < B.edges(); ++eb) {
+    std::uint32_t se;
+    for (std::uint32_t s = tb.stations_of(eb, se); s < se; ++s)
+      if (tb.stations[s].kind == Station::Crossing) ++bucket[tb.stations[s].id + 1];
+  }
+  std::partial_sum(bucket.begin(), bucket.end(), bucket.begin());
+  const std::uint32_t crossings = bucket.back();
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> crossing_of(crossings);  // (B edge, meta-vertex)
+  {
+    std::vector<std::uint32_t> fill(bucket.begin(), bucket.end() - 1);
+    for (std::uint32_t eb = 0; eb < B.edges(); ++eb) {
+      std::uint32_t se;
+      for (std::uint32_t s = tb.stations_of(eb, se); s < se; ++s)
+        if (tb.stations[s].kind == Station::Crossing) {
+          crossing_of[fill[tb.stations[s].id]++] = {eb, static_cast<std::uint32_t>(o.vertices.size())};
+          o.vertices.push_back({MetaVertexKind::Crossing, tb.stations[s].id, eb});
+        }
+    }
+  }
+  auto find_crossing = [&](std::uint32_t ea, std::uint32_t eb) {
+    for (std::uint32_t i = bucket[ea]; i < bucket[ea + 1]; ++i)
+      if (crossing_of[i].first == eb) return crossing_of[i].second;
+    throw std::logic_error("overlay: a crossing was found by one walk only");
+  };
 
-  // Meta-edges: pieces of every walk, the same piece from both walks merged where edges overlap.
+  // Meta-edges: the pieces of every walk. A piece running along both an A edge and a B edge
+  // (collinear overlap) is found by both walks: kept once, the two checked against each other.
   struct Orientation {
     std::uint8_t a_forward = 0, b_forward = 0;  // v0->v1 runs along edge_vertices [0]->[1]
   };
   std::vector<Orientation> orient;
-  std::unordered_map<std::uint64_t, std::uint32_t> edge_of;
-  edge_of.reserve(2 * (ta.pieces.size() + tb.pieces.size()));
+  o.edges.reserve(ta.pieces.size() + tb.pieces.size());
+  orient.reserve(ta.pieces.size() + tb.pieces.size());
+  std::unordered_map<std::uint64_t, std::uint32_t> overlap_edge;
   std::size_t crossings_from_a = 0;
   auto add_walk_edges = [&](bool walking_a, std::uint32_t e, const EdgeTraces& tr, const Topo& src) {
     const auto [s, t] = src.edge_vertices(e);
     const auto& meta_src = walking_a ? meta_of_a : meta_of_b;
     std::uint32_t prev = meta_src[s];
-    const std::uint32_t sb = tr.station_begin[e], se = tr.station_begin[e + 1], pb = tr.piece_begin[e];
-    if (tr.piece_begin[e + 1] - pb != se - sb + 1) throw std::logic_error("overlay: walk pieces and stations disagree");
+    std::uint32_t se;
+    const std::uint32_t sb = tr.stations_of(e, se), pb = tr.first_piece(e);
+    if (tr.piece_count(e) != se - sb + 1) throw std::logic_error("overlay: walk pieces and stations disagree");
     for (std::uint32_t k = 0; k <= se - sb; ++k) {
       std::uint32_t next;
       if (sb + k == se) {
@@ -353,39 +367,45 @@ Overlay overlay(const PlanarTriangulation& a_in, const PlanarTriangulation& b_in
           const MetaVertexKind want = walking_a ? MetaVertexKind::BVertexOnAEdge : MetaVertexKind::AVertexOnBEdge;
           if (mv.kind != want || (walking_a ? mv.a : mv.b) != e)
             throw std::logic_error("overlay: a walk met a vertex the other walk did not place on its edge");
+        } else if (walking_a) {
+          next = find_crossing(e, st.id);
+          ++crossings_from_a;
         } else {
-          auto it = crossing.find(walking_a ? pair_key(e, st.id) : pair_key(st.id, e));
-          if (it == crossing.end()) throw std::logic_error("overlay: a crossing was found by one walk only");
-          next = it->second;
-          crossings_from_a += walking_a;
+          next = find_crossing(st.id, e);
         }
       }
       const Piece& pc = tr.pieces[pb + k];
       const Support own{Support::Edge, e};
       const Support other{pc.kind == Piece::Face ? Support::Face : Support::Edge, pc.id};
-      MetaEdge me{prev, next, walking_a ? own : other, walking_a ? other : own};
+      const MetaEdge me{prev, next, walking_a ? own : other, walking_a ? other : own};
       Orientation ori;
       (walking_a ? ori.a_forward : ori.b_forward) = 1;
       (walking_a ? ori.b_forward : ori.a_forward) = pc.kind == Piece::EdgeForward;
-      const std::uint64_t key = pair_key(std::min(prev, next), std::max(prev, next));
-      auto [it, inserted] = edge_of.emplace(key, static_cast<std::uint32_t>(o.edges.size()));
-      if (inserted) {
+      if (pc.kind == Piece::Face) {
         o.edges.push_back(me);
         orient.push_back(ori);
       } else {
-        // The same piece from the other walk: both run along an A edge and a B edge.
-        MetaEdge& old = o.edges[it->second];
-        const bool flipped = old.v0 != me.v0;
-        const std::uint8_t fa = flipped ? !ori.a_forward : ori.a_forward, fb = flipped ? !ori.b_forward : ori.b_forward;
-        if (!(old.a == me.a) || !(old.b == me.b) || orient[it->second].a_forward != fa || orient[it->second].b_forward != fb)
-          throw std::logic_error("overlay: the two walks disagree on an overlapping edge");
+        const std::uint64_t key = pair_key(std::min(prev, next), std::max(prev, next));
+        auto [it, inserted] = overlap_edge.emplace(key, static_cast<std::uint32_t>(o.edges.size()));
+        if (inserted != walking_a) throw std::logic_error("overlay: an overlapping edge was found by one walk only");
+        if (inserted) {
+          o.edges.push_back(me);
+          orient.push_back(ori);
+        } else {
+          const MetaEdge& old = o.edges[it->second];
+          const bool flipped = old.v0 != me.v0;
+          const std::uint8_t fa = flipped ? !ori.a_forward : ori.a_forward, fb = flipped ? !ori.b_forward : ori.b_forward;
+          if (!(old.a == me.a) || !(old.b == me.b) || orient[it->second].a_forward != fa ||
+              orient[it->second].b_forward != fb)
+            throw std::logic_error("overlay: the two walks disagree on an overlapping edge");
+        }
       }
       prev = next;
     }
   };
   for (std::uint32_t e = 0; e < A.edges(); ++e) add_walk_edges(true, e, ta, A);
   for (std::uint32_t e = 0; e < B.edges(); ++e) add_walk_edges(false, e, tb, B);
-  if (crossings_from_a != crossing.size()) throw std::logic_error("overlay: the walks found different crossings");
+  if (crossings_from_a != crossings) throw std::logic_error("overlay: the walks found different crossings");
 
   // Rotation at every meta-vertex. Halfedge 2k runs v0 -> v1 of edge k, 2k+1 back.
   const std::uint32_t nv = static_cast<std::uint32_t>(o.vertices.size());
@@ -460,22 +480,26 @@ Overlay overlay(const PlanarTriangulation& a_in, const PlanarTriangulation& b_in
     return he == kNone ? kNone : he / 3;
   };
   std::vector<std::uint8_t> done(nh, 0);
+  o.face_vertices.reserve(nh);
+  o.faces.reserve(o.edges.size() - o.vertices.size() + 2);
   std::size_t outer = 0;
   for (std::uint32_t h0 = 0; h0 < nh; ++h0) {
     if (done[h0]) continue;
-    MetaFace f{left_face(h0, true), left_face(h0, false), {}};
+    MetaFace f{left_face(h0, true), left_face(h0, false), static_cast<std::uint32_t>(o.face_vertices.size()), 0};
     std::uint32_t h = h0;
     do {
       done[h] = 1;
-      f.vertices.push_back(h % 2 ? o.edges[h / 2].v1 : o.edges[h / 2].v0);
+      o.face_vertices.push_back(h % 2 ? o.edges[h / 2].v1 : o.edges[h / 2].v0);
+      ++f.size;
       h = next_of(h);
-    } while (h != h0 && f.vertices.size() <= nh);
+    } while (h != h0 && f.size <= nh);
     if (f.a_face == kNone || f.b_face == kNone) {
       if (f.a_face != f.b_face) throw std::logic_error("overlay: the polygon boundaries of A and B differ");
+      o.face_vertices.resize(f.first);  // the outer face is not stored
       ++outer;
       continue;
     }
-    o.faces.push_back(std::move(f));
+    o.faces.push_back(f);
   }
   if (outer != 1) contract_violation("the union of the triangles is not one polygon (" + std::to_string(outer) + " outer faces)");
   return o;

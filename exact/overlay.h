@@ -15,6 +15,7 @@
 #include "exact/planar_triangulation.h"
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -53,14 +54,20 @@ struct MetaEdge {
 };
 
 struct MetaFace {
-  std::uint32_t a_face, b_face;        // the A and B triangles whose intersection it is
-  std::vector<std::uint32_t> vertices;  // counter-clockwise boundary cycle of meta-vertices
+  std::uint32_t a_face, b_face;  // the A and B triangles whose intersection it is
+  std::uint32_t first, size;     // its boundary cycle in Overlay::face_vertices
 };
 
 struct Overlay {
   std::vector<MetaVertex> vertices;
   std::vector<MetaEdge> edges;
-  std::vector<MetaFace> faces;  // bounded faces only
+  std::vector<MetaFace> faces;               // bounded faces only
+  std::vector<std::uint32_t> face_vertices;  // counter-clockwise boundary cycles, face after face
+
+  std::span<const std::uint32_t> cycle(std::size_t f) const {
+    return {face_vertices.data() + faces[f].first, faces[f].size};
+  }
+  std::span<std::uint32_t> cycle(std::size_t f) { return {face_vertices.data() + faces[f].first, faces[f].size}; }
 };
 
 // The fast implementation: walks every edge of each input through the other with exact

@@ -34,9 +34,10 @@ Canonical canonical(const Overlay& o) {
     if (b < a) std::swap(a, b);
     c.edges[{a, b}] = {e.a, e.b};
   }
-  for (const MetaFace& f : o.faces) {
+  for (std::size_t fi = 0; fi < o.faces.size(); ++fi) {
+    const MetaFace& f = o.faces[fi];
     std::vector<MetaVertex> cyc;
-    for (std::uint32_t v : f.vertices) cyc.push_back(o.vertices[v]);
+    for (std::uint32_t v : o.cycle(fi)) cyc.push_back(o.vertices[v]);
     std::rotate(cyc.begin(), std::min_element(cyc.begin(), cyc.end()), cyc.end());
     c.faces[{f.a_face, f.b_face}] = std::move(cyc);
   }
@@ -120,14 +121,15 @@ OverlayCertificate certify_overlay(const Overlay& o, const PlanarTriangulation& 
   std::set<std::pair<std::uint32_t, std::uint32_t>> pairs;
   for (std::size_t f = 0; f < o.faces.size() && c.faces_in_one_a_and_one_b_face; ++f) {
     const MetaFace& mf = o.faces[f];
-    if (mf.a_face >= ta.triangles() || mf.b_face >= tb.triangles() || mf.vertices.size() < 3 ||
+    const auto cyc = o.cycle(f);
+    if (mf.a_face >= ta.triangles() || mf.b_face >= tb.triangles() || cyc.size() < 3 ||
         !pairs.insert({mf.a_face, mf.b_face}).second) {
       c.faces_in_one_a_and_one_b_face = false;
       fail("face " + std::to_string(f) + " has an invalid or repeated (A, B) pair");
       break;
     }
-    for (std::size_t i = 0; i < mf.vertices.size(); ++i) {
-      const std::uint32_t u = mf.vertices[i], v = mf.vertices[(i + 1) % mf.vertices.size()];
+    for (std::size_t i = 0; i < cyc.size(); ++i) {
+      const std::uint32_t u = cyc[i], v = cyc[(i + 1) % cyc.size()];
       auto it = edge_of.find(std::uint64_t(std::min(u, v)) << 32 | std::max(u, v));
       if (it == edge_of.end() || !carried(ta, o.edges[it->second].a, mf.a_face) ||
           !carried(tb, o.edges[it->second].b, mf.b_face)) {
@@ -147,9 +149,10 @@ OverlayCertificate certify_overlay(const Overlay& o, const PlanarTriangulation& 
   for (std::size_t f = 0; f < o.faces.size(); ++f) {
     const MetaFace& mf = o.faces[f];
     Rational area2 = 0;
-    const std::size_t n = mf.vertices.size();
+    const auto cyc = o.cycle(f);
+    const std::size_t n = cyc.size();
     for (std::size_t i = 0; i < n; ++i) {
-      const RationalPoint2 &p = pos[mf.vertices[i]], &q = pos[mf.vertices[(i + 1) % n]], &r = pos[mf.vertices[(i + 2) % n]];
+      const RationalPoint2 &p = pos[cyc[i]], &q = pos[cyc[(i + 1) % n]], &r = pos[cyc[(i + 2) % n]];
       area2 += p.x * q.y - q.x * p.y;
       if (orient2d(p, q, r) == Sign::Negative) c.faces_convex = false;
     }

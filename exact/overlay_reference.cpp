@@ -121,12 +121,13 @@ Overlay overlay_reference(const PlanarTriangulation& a, const PlanarTriangulatio
     o.edges.push_back({index.at(&*e->source()), index.at(&*e->target()), e->data().a, e->data().b});
   for (auto f = result.faces_begin(); f != result.faces_end(); ++f) {
     if (f->is_unbounded() || f->data().a == kNone || f->data().b == kNone) continue;
-    MetaFace mf{f->data().a, f->data().b, {}};
+    MetaFace mf{f->data().a, f->data().b, static_cast<std::uint32_t>(o.face_vertices.size()), 0};
     auto h = f->outer_ccb(), start = h;
     do {
-      mf.vertices.push_back(index.at(&*h->source()));
+      o.face_vertices.push_back(index.at(&*h->source()));
+      ++mf.size;
     } while (++h != start);
-    o.faces.push_back(std::move(mf));
+    o.faces.push_back(mf);
   }
   return o;
 }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <numeric>
 #include <stdexcept>
-#include <unordered_map>
 
 namespace topomap::exact {
 
@@ -17,38 +16,47 @@ TriangulationTopology::TriangulationTopology(const PlanarTriangulation& t) : t_(
     if (orient2d(t.points[tri[0]], t.points[tri[1]], t.points[tri[2]]) != Sign::Positive)
       fail("triangle " + std::to_string(f) + " is not strictly counter-clockwise");
   }
-  // Directed edge -> halfedge; opposites; edge numbering by sorted vertex pairs.
-  std::unordered_map<std::uint64_t, std::uint32_t> directed;
-  directed.reserve(nh);
-  auto key = [](std::uint64_t a, std::uint64_t b) { return a << 32 | b; };
-  for (std::uint32_t h = 0; h < nh; ++h)
-    if (!directed.emplace(key(source(h), target(h)), h).second)
-      fail("edge (" + std::to_string(source(h)) + ", " + std::to_string(target(h)) + ") is used twice in one direction");
+  // Outgoing halfedges per vertex (counting sort), then opposites by scanning the target's list.
+  std::vector<std::uint32_t> out_begin(nv + 1, 0), out(nh);
+  for (std::uint32_t h = 0; h < nh; ++h) ++out_begin[source(h) + 1];
+  std::partial_sum(out_begin.begin(), out_begin.end(), out_begin.begin());
+  {
+    std::vector<std::uint32_t> fill(out_begin.begin(), out_begin.end() - 1);
+    for (std::uint32_t h = 0; h < nh; ++h) out[fill[source(h)]++] = h;
+  }
   opposite_.assign(nh, kNone);
-  std::vector<std::uint32_t> canonical;  // one halfedge per undirected edge
-  canonical.reserve(nh / 2 + nv);
   for (std::uint32_t h = 0; h < nh; ++h) {
-    auto it = directed.find(key(target(h), source(h)));
-    if (it != directed.end()) opposite_[h] = it->second;
-    if (it == directed.end() || source(h) < target(h)) canonical.push_back(h);
+    const std::uint32_t u = source(h), v = target(h);
+    for (std::uint32_t k = out_begin[u]; k < out_begin[u + 1]; ++k)
+      if (out[k] != h && target(out[k]) == v)
+        fail("edge (" + std::to_string(u) + ", " + std::to_string(v) + ") is used twice in one direction");
+    for (std::uint32_t k = out_begin[v]; k < out_begin[v + 1]; ++k)
+      if (target(out[k]) == u) opposite_[h] = out[k];
   }
-  std::vector<std::array<std::uint32_t, 2>> pairs(canonical.size());
-  for (std::size_t i = 0; i < canonical.size(); ++i) {
-    const std::uint32_t a = source(canonical[i]), b = target(canonical[i]);
-    pairs[i] = {std::min(a, b), std::max(a, b)};
-  }
-  std::vector<std::uint32_t> order(canonical.size());
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) { return pairs[x] < pairs[y]; });
-  edge_vertices_.resize(order.size());
-  edge_halfedge_.resize(order.size());
+  // Edges in the order of their sorted (smaller, larger) vertex pairs: per smaller vertex u, the
+  // larger neighbours in increasing order. One canonical halfedge per edge: the one from the
+  // smaller vertex if it exists, else the boundary halfedge from the larger.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> row;  // (larger vertex, canonical halfedge)
   edge_of_.assign(nh, kNone);
-  for (std::uint32_t e = 0; e < order.size(); ++e) {
-    const std::uint32_t h = canonical[order[e]];
-    edge_vertices_[e] = pairs[order[e]];
-    edge_halfedge_[e] = source(h) == pairs[order[e]][0] || opposite_[h] == kNone ? h : opposite_[h];
-    edge_of_[h] = e;
-    if (opposite_[h] != kNone) edge_of_[opposite_[h]] = e;
+  for (std::uint32_t u = 0; u < nv; ++u) {
+    row.clear();
+    for (std::uint32_t k = out_begin[u]; k < out_begin[u + 1]; ++k) {
+      const std::uint32_t h = out[k];
+      if (target(h) > u) row.push_back({target(h), h});
+    }
+    // Boundary edges whose only halfedge runs from the larger vertex to u.
+    for (std::uint32_t k = out_begin[u]; k < out_begin[u + 1]; ++k) {
+      const std::uint32_t in = prev(out[k]);  // runs into u
+      if (source(in) > u && opposite_[in] == kNone) row.push_back({source(in), in});
+    }
+    std::sort(row.begin(), row.end());
+    for (const auto& [w, h] : row) {
+      const auto e = static_cast<std::uint32_t>(edge_vertices_.size());
+      edge_vertices_.push_back({u, w});
+      edge_halfedge_.push_back(h);
+      edge_of_[h] = e;
+      if (opposite_[h] != kNone) edge_of_[opposite_[h]] = e;
+    }
   }
   // Fans: every vertex used, one fan each (rotating counter-clockwise from the most clockwise
   // outgoing halfedge must visit all of its outgoing halfedges).

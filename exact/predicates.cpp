@@ -14,7 +14,7 @@ Sign to_sign(CGAL::Orientation o) {
 }
 }  // namespace
 
-Sign orient2d(const Point2& a, const Point2& b, const Point2& c) {
+Sign orient2d_exact(const Point2& a, const Point2& b, const Point2& c) {
   return to_sign(CGAL::orientation(K::Point_2(a.x, a.y), K::Point_2(b.x, b.y), K::Point_2(c.x, c.y)));
 }
 

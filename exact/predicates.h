@@ -22,8 +22,24 @@ struct RationalPoint2 {
   Rational x, y;
 };
 
-// Sign of the signed area of triangle (a, b, c): Positive when counter-clockwise.
-Sign orient2d(const Point2& a, const Point2& b, const Point2& c);
+// Sign of the signed area of triangle (a, b, c): Positive when counter-clockwise. Inline:
+// a floating-point filter with Shewchuk's error bound decides almost every call; overflow,
+// underflow and near-degenerate inputs go to the exact evaluation.
+Sign orient2d_exact(const Point2& a, const Point2& b, const Point2& c);
+inline Sign orient2d(const Point2& a, const Point2& b, const Point2& c) {
+  const double left = (a.x - c.x) * (b.y - c.y), right = (a.y - c.y) * (b.x - c.x);
+  const double det = left - right;
+  const double sum = (left < 0 ? -left : left) + (right < 0 ? -right : right);
+  constexpr double kEps = 1.1102230246251565e-16;            // 2^-53
+  constexpr double kBound = (3.0 + 16.0 * kEps) * kEps;      // Shewchuk's ccwerrboundA
+  constexpr double kSafeMin = 1.0e-280;                      // below it products may have underflowed
+  if (sum >= kSafeMin && sum <= 1.0e300) {
+    const double err = kBound * sum;
+    if (det > err) return Sign::Positive;
+    if (-det > err) return Sign::Negative;
+  }
+  return orient2d_exact(a, b, c);
+}
 Sign orient2d(const RationalPoint2& a, const RationalPoint2& b, const RationalPoint2& c);
 
 // True when the three points lie on one line (the triangle they span has zero area), decided

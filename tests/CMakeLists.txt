@@ -27,9 +27,5 @@ topomap_add_test(test_write_mesh SOURCES mesh/test_write_mesh.cpp LIBS topomap::
 topomap_add_test(test_cli SOURCES cli/test_cli.cpp LIBS nlohmann_json::nlohmann_json LABELS cli)
 add_dependencies(test_cli topomap)
 
-# Planar triangulation generators shared by the overlay tests and benchmark.
-add_library(topomap_planar_fixtures STATIC support/planar_fixtures.cpp)
-target_include_directories(topomap_planar_fixtures PUBLIC ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(topomap_planar_fixtures PUBLIC topomap::exact PRIVATE CGAL::CGAL topomap_warnings)
 topomap_add_test(test_overlay SOURCES exact/test_overlay.cpp
                  LIBS topomap::exact_reference topomap_planar_fixtures LABELS exact)

@@ -191,13 +191,13 @@ BOOST_AUTO_TEST_CASE(certificate_detects_a_broken_overlay) {
   Overlay o = overlay(a, b);
   BOOST_TEST_REQUIRE(certify_overlay(o, a, b).valid());
   Overlay missing_face = o;
-  missing_face.faces.pop_back();
+  missing_face.faces.pop_back();  // its cycle stays in face_vertices, unreferenced
   BOOST_TEST(!certify_overlay(missing_face, a, b).valid());
   Overlay wrong_pair = o;
   wrong_pair.faces[0].b_face = (wrong_pair.faces[0].b_face + 1) % static_cast<std::uint32_t>(b.triangles.size());
   BOOST_TEST(!certify_overlay(wrong_pair, a, b).valid());
   Overlay reversed = o;
-  std::reverse(reversed.faces[3].vertices.begin(), reversed.faces[3].vertices.end());
+  std::reverse(reversed.cycle(3).begin(), reversed.cycle(3).end());
   BOOST_TEST(!certify_overlay(reversed, a, b).valid());
   BOOST_TEST(compare_overlays(o, reversed) != "");
 }
