@@ -1,7 +1,8 @@
 // Benchmark of the exact overlay: the fast walk-based implementation and the CGAL Arrangement_2
 // reference side by side on the same inputs (Delaunay triangulations of random points in the
-// unit square, n vertices per side). Each implementation runs in its own forked child so that
-// its peak memory is its own; the parent checks that both meta-meshes agree.
+// unit square, n vertices per side). Each implementation, and the check that both meta-meshes
+// agree, runs in its own forked child, so each peak memory is that run's own (a child starts
+// from the parent's resident set, the inputs: reported as "input MB").
 //
 // Usage: overlay_bench [--sizes n1,n2,...] [--seed S] [--csv FILE] [--reference-max N]
 // With no arguments it runs n = 25000 and ends with the one-line summary
@@ -12,6 +13,7 @@
 #include "exact/overlay_reference.h"
 #include "support/planar_fixtures.h"
 
+#include <malloc.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -35,11 +37,12 @@ struct Measure {
   double seconds = -1, peak_mb = -1;
   std::size_t vertices = 0, edges = 0, faces = 0;
   bool ok = false;
+  bool agree = false;  // for the comparison child
 };
 
 // Runs f in a child process; returns its time, its peak resident memory and the overlay counts.
 template <class F>
-Measure in_child(F f) {
+Measure in_child(F f, bool compare_child = false) {
   int fd[2];
   if (pipe(fd) != 0) return {};
   const pid_t pid = fork();
@@ -48,11 +51,15 @@ Measure in_child(F f) {
     Measure m;
     try {
       const auto t = Clock::now();
-      const exact::Overlay o = f();
+      if (compare_child) {
+        m.agree = f().faces.size() == 1;  // the comparison returns a marker overlay
+      } else {
+        const exact::Overlay o = f();
+        m.vertices = o.vertices.size();
+        m.edges = o.edges.size();
+        m.faces = o.faces.size();
+      }
       m.seconds = std::chrono::duration<double>(Clock::now() - t).count();
-      m.vertices = o.vertices.size();
-      m.edges = o.edges.size();
-      m.faces = o.faces.size();
       m.ok = true;
     } catch (const std::exception& e) {
       std::cerr << "overlay_bench: " << e.what() << '\n';
@@ -117,6 +124,7 @@ int main(int argc, char** argv) {
     const int interior = static_cast<int>(n) - boundary - 4;
     const auto a = fixtures::delaunay(fixtures::random_square_points(seed, interior, boundary, 0));
     const auto b = fixtures::delaunay(fixtures::random_square_points(seed + 1000, interior, boundary, 0));
+    malloc_trim(0);  // children start from the parent's resident set: keep it to the inputs
     const Measure base = in_child([&] {  // the inputs alone, as each child sees them
       volatile double s = 0;
       for (const auto& p : a.points) s = s + p.x;
@@ -127,10 +135,17 @@ int main(int argc, char** argv) {
     const bool run_ref = n <= reference_max;
     const Measure ref = run_ref ? in_child([&] { return exact::overlay_reference(a, b); }) : Measure{};
     std::string agree = "n/a";
-    if (run_ref && fast.ok && ref.ok) {
-      const std::string diff = exact::compare_overlays(exact::overlay(a, b), exact::overlay_reference(a, b));
-      agree = diff.empty() ? "yes" : "no";
-      if (!diff.empty()) std::cerr << "overlay_bench: n=" << n << ": " << diff << '\n';
+    if (run_ref && fast.ok && ref.ok) {  // compared in a child too, so the parent stays small
+      const Measure cmp = in_child(
+          [&] {
+            const std::string diff = exact::compare_overlays(exact::overlay(a, b), exact::overlay_reference(a, b));
+            if (!diff.empty()) std::cerr << "overlay_bench: n=" << n << ": " << diff << '\n';
+            exact::Overlay marker;
+            if (diff.empty()) marker.faces.resize(1);
+            return marker;
+          },
+          true);
+      agree = cmp.ok && cmp.agree ? "yes" : "no";
     }
     all_agree = all_agree && agree != "no" && fast.ok;
     for (const auto& [label, m] : {std::pair{"fast", fast}, std::pair{"reference", ref}}) {

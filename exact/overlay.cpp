@@ -278,6 +278,22 @@ bool angle_less(const Point2& c, const Point2& x, const Point2& y) {
 
 }  // namespace
 
+const Point2& heading(const Overlay& o, std::uint32_t h, const TriangulationTopology& a, const TriangulationTopology& b) {
+  const MetaEdge& e = o.edges[h / 2];
+  const bool rev = h % 2;
+  if (e.a.kind == Support::Edge) return a.point(a.edge_vertices(e.a.id)[(e.a_forward != rev) ? 1 : 0]);
+  return b.point(b.edge_vertices(e.b.id)[(e.b_forward != rev) ? 1 : 0]);
+}
+
+const Point2& input_point(const MetaVertex& v, const TriangulationTopology& a, const TriangulationTopology& b) {
+  switch (v.kind) {
+    case MetaVertexKind::BVertexInAFace:
+    case MetaVertexKind::BVertexOnAEdge: return b.point(v.b);
+    case MetaVertexKind::Crossing: throw std::logic_error("input_point: a crossing is not an input point");
+    default: return a.point(v.a);
+  }
+}
+
 Overlay overlay(const PlanarTriangulation& a_in, const PlanarTriangulation& b_in) {
   const Topo A(a_in), B(b_in);
   const std::uint32_t ca = lexicographic_min(A), cb = lexicographic_min(B);
@@ -340,12 +356,7 @@ Overlay overlay(const PlanarTriangulation& a_in, const PlanarTriangulation& b_in
 
   // Meta-edges: the pieces of every walk. A piece running along both an A edge and a B edge
   // (collinear overlap) is found by both walks: kept once, the two checked against each other.
-  struct Orientation {
-    std::uint8_t a_forward = 0, b_forward = 0;  // v0->v1 runs along edge_vertices [0]->[1]
-  };
-  std::vector<Orientation> orient;
   o.edges.reserve(ta.pieces.size() + tb.pieces.size());
-  orient.reserve(ta.pieces.size() + tb.pieces.size());
   std::unordered_map<std::uint64_t, std::uint32_t> overlap_edge;
   std::size_t crossings_from_a = 0;
   auto add_walk_edges = [&](bool walking_a, std::uint32_t e, const EdgeTraces& tr, const Topo& src) {
@@ -377,26 +388,22 @@ Overlay overlay(const PlanarTriangulation& a_in, const PlanarTriangulation& b_in
       const Piece& pc = tr.pieces[pb + k];
       const Support own{Support::Edge, e};
       const Support other{pc.kind == Piece::Face ? Support::Face : Support::Edge, pc.id};
-      const MetaEdge me{prev, next, walking_a ? own : other, walking_a ? other : own};
-      Orientation ori;
-      (walking_a ? ori.a_forward : ori.b_forward) = 1;
-      (walking_a ? ori.b_forward : ori.a_forward) = pc.kind == Piece::EdgeForward;
+      MetaEdge me{prev, next, walking_a ? own : other, walking_a ? other : own};
+      (walking_a ? me.a_forward : me.b_forward) = 1;
+      (walking_a ? me.b_forward : me.a_forward) = pc.kind == Piece::EdgeForward;
       if (pc.kind == Piece::Face) {
         o.edges.push_back(me);
-        orient.push_back(ori);
       } else {
         const std::uint64_t key = pair_key(std::min(prev, next), std::max(prev, next));
         auto [it, inserted] = overlap_edge.emplace(key, static_cast<std::uint32_t>(o.edges.size()));
         if (inserted != walking_a) throw std::logic_error("overlay: an overlapping edge was found by one walk only");
         if (inserted) {
           o.edges.push_back(me);
-          orient.push_back(ori);
         } else {
           const MetaEdge& old = o.edges[it->second];
           const bool flipped = old.v0 != me.v0;
-          const std::uint8_t fa = flipped ? !ori.a_forward : ori.a_forward, fb = flipped ? !ori.b_forward : ori.b_forward;
-          if (!(old.a == me.a) || !(old.b == me.b) || orient[it->second].a_forward != fa ||
-              orient[it->second].b_forward != fb)
+          const std::uint8_t fa = flipped ? !me.a_forward : me.a_forward, fb = flipped ? !me.b_forward : me.b_forward;
+          if (!(old.a == me.a) || !(old.b == me.b) || old.a_forward != fa || old.b_forward != fb)
             throw std::logic_error("overlay: the two walks disagree on an overlapping edge");
         }
       }
@@ -424,21 +431,7 @@ Overlay overlay(const PlanarTriangulation& a_in, const PlanarTriangulation& b_in
     }
   }
   // The input point a halfedge heads towards, along the A or B edge that carries it.
-  auto heading = [&](std::uint32_t h) -> const Point2& {
-    const MetaEdge& e = o.edges[h / 2];
-    const bool rev = h % 2;
-    if (e.a.kind == Support::Edge) {
-      const bool fwd = orient[h / 2].a_forward != rev;
-      return A.point(A.edge_vertices(e.a.id)[fwd ? 1 : 0]);
-    }
-    const bool fwd = orient[h / 2].b_forward != rev;
-    return B.point(B.edge_vertices(e.b.id)[fwd ? 1 : 0]);
-  };
-  auto centre = [&](std::uint32_t v) -> const Point2& {
-    const MetaVertex& m = o.vertices[v];
-    return m.kind == MetaVertexKind::BVertexInAFace || m.kind == MetaVertexKind::BVertexOnAEdge ? B.point(m.b)
-                                                                                               : A.point(m.a);
-  };
+  auto head_point = [&](std::uint32_t h) -> const Point2& { return heading(o, h, A, B); };
   for (std::uint32_t v = 0; v < nv; ++v) {
     auto first = out_list.begin() + out_begin[v], last = out_list.begin() + out_begin[v + 1];
     if (o.vertices[v].kind == MetaVertexKind::Crossing) {
@@ -448,15 +441,15 @@ Overlay overlay(const PlanarTriangulation& a_in, const PlanarTriangulation& b_in
       const auto [b0, b1] = B.edge_vertices(o.vertices[v].b);
       const bool b1_left = orient2d(A.point(a0), A.point(a1), B.point(b1)) == Sign::Positive;
       auto rank = [&](std::uint32_t h) {
-        const Point2& p = heading(h);
+        const Point2& p = head_point(h);
         auto is = [&](const Point2& q) { return p.x == q.x && p.y == q.y; };
         if (o.edges[h / 2].a.kind == Support::Edge) return is(A.point(a1)) ? 0 : 2;
         return is(B.point(b1)) == b1_left ? 1 : 3;
       };
       std::sort(first, last, [&](std::uint32_t x, std::uint32_t y) { return rank(x) < rank(y); });
     } else {
-      const Point2& c = centre(v);
-      std::sort(first, last, [&](std::uint32_t x, std::uint32_t y) { return angle_less(c, heading(x), heading(y)); });
+      const Point2& c = input_point(o.vertices[v], A, B);
+      std::sort(first, last, [&](std::uint32_t x, std::uint32_t y) { return angle_less(c, head_point(x), head_point(y)); });
     }
     for (auto it = first; it != last; ++it) pos_in_list[*it] = static_cast<std::uint32_t>(it - out_list.begin());
   }
@@ -474,7 +467,7 @@ Overlay overlay(const PlanarTriangulation& a_in, const PlanarTriangulation& b_in
     const MetaEdge& e = o.edges[h / 2];
     const Support& s = of_a ? e.a : e.b;
     if (s.kind == Support::Face) return s.id;
-    const bool fwd = (of_a ? orient[h / 2].a_forward : orient[h / 2].b_forward) != (h % 2);
+    const bool fwd = (of_a ? e.a_forward : e.b_forward) != (h % 2);
     const Walker& w = of_a ? wa : wb;
     const std::uint32_t he = w.halfedge(s.id, fwd);
     return he == kNone ? kNone : he / 3;

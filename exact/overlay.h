@@ -51,6 +51,8 @@ struct Support {
 struct MetaEdge {
   std::uint32_t v0, v1;  // meta-vertex indices
   Support a, b;
+  // For an Edge support: whether v0 -> v1 runs from that edge's smaller to its larger vertex.
+  std::uint8_t a_forward = 0, b_forward = 0;
 };
 
 struct MetaFace {
@@ -78,6 +80,13 @@ Overlay overlay(const PlanarTriangulation& a, const PlanarTriangulation& b);
 // provenance, the same edges with the same supports, the same faces with the same boundary
 // cycles. Returns an empty string when they agree, else the first difference.
 std::string compare_overlays(const Overlay& x, const Overlay& y);
+
+// The input point that meta-halfedge h (2k: edge k from v0 to v1, 2k+1: back) heads towards:
+// the far end of the A or B edge that carries it. Directions at a meta-vertex compare by exact
+// orientation of such points, so no crossing point ever has to be constructed to order them.
+const Point2& heading(const Overlay& o, std::uint32_t h, const TriangulationTopology& a, const TriangulationTopology& b);
+// The input point a meta-vertex is, for every kind but Crossing.
+const Point2& input_point(const MetaVertex& v, const TriangulationTopology& a, const TriangulationTopology& b);
 
 // Exact coordinates of a meta-vertex (rational for crossings).
 RationalPoint2 exact_position(const Overlay& o, std::uint32_t v, const TriangulationTopology& a,

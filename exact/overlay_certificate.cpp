@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 #include <unordered_map>
 
 namespace topomap::exact {
@@ -22,7 +23,7 @@ std::string describe(const MetaVertex& v) {
 // Everything about an overlay that does not depend on how its elements are numbered.
 struct Canonical {
   std::set<MetaVertex> vertices;
-  std::map<std::pair<MetaVertex, MetaVertex>, std::pair<Support, Support>> edges;
+  std::map<std::pair<MetaVertex, MetaVertex>, std::tuple<Support, Support, int, int>> edges;
   std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<MetaVertex>> faces;  // cycle from its least vertex
 };
 
@@ -31,8 +32,12 @@ Canonical canonical(const Overlay& o) {
   for (const MetaVertex& v : o.vertices) c.vertices.insert(v);
   for (const MetaEdge& e : o.edges) {
     auto a = o.vertices[e.v0], b = o.vertices[e.v1];
-    if (b < a) std::swap(a, b);
-    c.edges[{a, b}] = {e.a, e.b};
+    const bool swap = b < a;
+    if (swap) std::swap(a, b);
+    // Directions along supporting edges, relative to the canonical vertex order (-1: face support).
+    const int fa = e.a.kind == Support::Edge ? (e.a_forward != swap) : -1;
+    const int fb = e.b.kind == Support::Edge ? (e.b_forward != swap) : -1;
+    c.edges[{a, b}] = {e.a, e.b, fa, fb};
   }
   for (std::size_t fi = 0; fi < o.faces.size(); ++fi) {
     const MetaFace& f = o.faces[fi];

@@ -117,8 +117,19 @@ Overlay overlay_reference(const PlanarTriangulation& a, const PlanarTriangulatio
     index[&*v] = static_cast<std::uint32_t>(o.vertices.size());
     o.vertices.push_back(v->data());
   }
-  for (auto e = result.edges_begin(); e != result.edges_end(); ++e)
-    o.edges.push_back({index.at(&*e->source()), index.at(&*e->target()), e->data().a, e->data().b});
+  const TriangulationTopology ta(a), tb(b);
+  // Whether the arrangement edge runs along its supporting input edge's canonical direction.
+  auto forward = [](const TriangulationTopology& t, const Support& s, const K::Point_2& from, const K::Point_2& to) {
+    if (s.kind != Support::Edge) return std::uint8_t{0};
+    const Point2 &p0 = t.point(t.edge_vertices(s.id)[0]), &p1 = t.point(t.edge_vertices(s.id)[1]);
+    return std::uint8_t{CGAL::compare_xy(from, to) == CGAL::compare_xy(K::Point_2(p0.x, p0.y), K::Point_2(p1.x, p1.y))};
+  };
+  for (auto e = result.edges_begin(); e != result.edges_end(); ++e) {
+    const auto& from = e->source()->point();
+    const auto& to = e->target()->point();
+    o.edges.push_back({index.at(&*e->source()), index.at(&*e->target()), e->data().a, e->data().b,
+                       forward(ta, e->data().a, from, to), forward(tb, e->data().b, from, to)});
+  }
   for (auto f = result.faces_begin(); f != result.faces_end(); ++f) {
     if (f->is_unbounded() || f->data().a == kNone || f->data().b == kNone) continue;
     MetaFace mf{f->data().a, f->data().b, static_cast<std::uint32_t>(o.face_vertices.size()), 0};
