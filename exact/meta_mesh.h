@@ -39,4 +39,14 @@ struct MetaTriangulation {
 };
 MetaTriangulation triangulate_faces(const Overlay& o, const TriangulationTopology& a, const TriangulationTopology& b);
 
+// The paper's optional simplification (section 4, "Merging meshes"): an edge of one input whose
+// two triangles meet at a dihedral angle of at most max_dihedral (radians) in that input's 3D
+// geometry does not need to be in the meta-mesh. Pieces of such edges that lie inside a triangle
+// of the other input are removed where the two faces they separate merge into a convex polygon
+// (greedily); vertices left straight between two edges are dropped; the merged faces are then
+// triangulated as above. a_xyz, b_xyz: 3 coordinates per input vertex (the surfaces).
+// face_of refers to the meta-face each triangle's region started from.
+MetaTriangulation simplify(const Overlay& o, const TriangulationTopology& a, const TriangulationTopology& b,
+                           std::span<const double> a_xyz, std::span<const double> b_xyz, double max_dihedral);
+
 }  // namespace topomap::exact

@@ -9,7 +9,9 @@
 #include <cmath>
 #include <functional>
 #include <iostream>
+#include <map>
 #include <random>
+#include <set>
 
 using namespace topomap::exact;
 namespace fx = topomap::fixtures;
@@ -139,6 +141,83 @@ BOOST_DATA_TEST_CASE(face_triangulation_is_valid_and_covers_exactly, bdata::make
   for (const auto& tri : a.triangles) polygon += twice_signed_area(rat(a.points[tri[0]]), rat(a.points[tri[1]]), rat(a.points[tri[2]]));
   BOOST_TEST(degenerate == 0u);
   BOOST_TEST((total == polygon));
+}
+
+namespace {
+
+// A valid triangulation of the polygon: no degenerate triangle, exact area, conforming (every
+// directed edge once, every interior edge shared by two triangles), Euler characteristic 1.
+void expect_valid_triangulation(const MetaTriangulation& t, const Overlay& o, const TriangulationTopology& ta,
+                                const TriangulationTopology& tb, const PlanarTriangulation& a) {
+  std::vector<RationalPoint2> pos(o.vertices.size());
+  for (std::uint32_t v = 0; v < o.vertices.size(); ++v) pos[v] = exact_position(o, v, ta, tb);
+  Rational total = 0, polygon = 0;
+  std::size_t degenerate = 0;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
+  std::set<std::uint32_t> used;
+  for (const auto& tri : t.triangles) {
+    const Rational area = twice_signed_area(pos[tri[0]], pos[tri[1]], pos[tri[2]]);
+    degenerate += sgn(area) <= 0;
+    total += area;
+    for (int i = 0; i < 3; ++i) {
+      ++directed[{tri[i], tri[(i + 1) % 3]}];
+      used.insert(tri[i]);
+    }
+  }
+  for (const auto& tri : a.triangles) polygon += twice_signed_area(rat(a.points[tri[0]]), rat(a.points[tri[1]]), rat(a.points[tri[2]]));
+  BOOST_TEST(degenerate == 0u);
+  BOOST_TEST((total == polygon));
+  std::size_t repeated = 0, undirected = 0, boundary = 0;
+  for (const auto& [e, n] : directed) {
+    repeated += n > 1;
+    const bool has_twin = directed.count({e.second, e.first}) > 0;
+    boundary += !has_twin;
+    undirected += has_twin ? (e.first < e.second) : 1;
+  }
+  BOOST_TEST(repeated == 0u);
+  const long euler = static_cast<long>(used.size()) - static_cast<long>(undirected) + static_cast<long>(t.triangles.size());
+  BOOST_TEST(euler == 1);
+  // The boundary is the polygon's: as many boundary edges as the unsimplified meta-mesh has,
+  // less the straight crossings dropped from it (none: crossings are interior).
+  std::size_t meta_boundary = 0;
+  for (const MetaEdge& e : o.edges)
+    meta_boundary += e.a.kind == Support::Edge && ta.opposite(ta.edge_halfedge(e.a.id)) == kNone;
+  BOOST_TEST(boundary == meta_boundary);
+}
+
+std::vector<double> lift(const PlanarTriangulation& t, std::function<double(double, double)> z) {
+  std::vector<double> xyz;
+  for (const Point2& p : t.points) xyz.insert(xyz.end(), {p.x, p.y, z(p.x, p.y)});
+  return xyz;
+}
+
+}  // namespace
+
+BOOST_DATA_TEST_CASE(simplification_keeps_a_valid_conforming_triangulation, bdata::make(kCases), c) {
+  const auto [a, b] = c.make();
+  const TriangulationTopology ta(a), tb(b);
+  const Overlay o = overlay(a, b);
+  const MetaTriangulation full = triangulate_faces(o, ta, tb);
+  expect_valid_triangulation(full, o, ta, tb, a);
+  auto flat = [](double, double) { return 0.0; };
+  // Not a quadric: on a quadric like x^2 + y^2 the two triangles of a grid cell are coplanar.
+  auto bowl = [](double x, double y) { return std::sin(3 * x) * std::cos(2 * y) + x * x * y; };
+  // Both flat: every interior edge is removable where convexity allows.
+  const MetaTriangulation s = simplify(o, ta, tb, lift(a, flat), lift(b, flat), 1e-9);
+  expect_valid_triangulation(s, o, ta, tb, a);
+  BOOST_TEST(s.triangles.size() < full.triangles.size());
+  BOOST_TEST_MESSAGE(c.name << ": " << full.triangles.size() << " triangles, " << s.triangles.size() << " when flat");
+  // A negative bound removes nothing, whatever the geometry.
+  const MetaTriangulation none = simplify(o, ta, tb, lift(a, bowl), lift(b, bowl), -1);
+  BOOST_TEST(none.triangles.size() == full.triangles.size());
+  // Curved inputs with a loose bound (0.2 rad) still simplify, and stay valid.
+  const MetaTriangulation loose = simplify(o, ta, tb, lift(a, bowl), lift(b, bowl), 0.2);
+  expect_valid_triangulation(loose, o, ta, tb, a);
+  // Only A flat: only A-edge pieces inside B triangles go.
+  const MetaTriangulation half = simplify(o, ta, tb, lift(a, flat), lift(b, bowl), 1e-9);
+  expect_valid_triangulation(half, o, ta, tb, a);
+  BOOST_TEST(half.triangles.size() <= full.triangles.size());
+  BOOST_CHECK_THROW(simplify(o, ta, tb, std::vector<double>(2), lift(b, flat), 0.1), std::invalid_argument);
 }
 
 BOOST_AUTO_TEST_SUITE_END()
