@@ -30,3 +30,4 @@ add_dependencies(test_cli topomap)
 topomap_add_test(test_overlay SOURCES exact/test_overlay.cpp
                  LIBS topomap::exact_reference topomap_planar_fixtures LABELS exact)
 topomap_add_test(test_meta_mesh SOURCES exact/test_meta_mesh.cpp LIBS topomap::exact topomap_planar_fixtures LABELS exact)
+topomap_add_test(test_homology SOURCES topology/test_homology.cpp LIBS topomap::topology GMP::GMP LABELS "topology;real-data")
