@@ -33,8 +33,10 @@ target_compile_options(topomap_warnings INTERFACE -Wall -Wextra -Wpedantic
   # GCC 12 reports a false -Wrestrict inside libstdc++'s string concatenation (GCC bug 105651).
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 if(TOPOMAP_SANITIZE)
-  target_compile_options(topomap_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
-  target_link_options(topomap_warnings INTERFACE -fsanitize=address,undefined)
+  # Any undefined behaviour stops the program, so a test cannot pass over it.
+  target_compile_options(topomap_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
+                                                    -fno-omit-frame-pointer)
+  target_link_options(topomap_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
 
 add_subdirectory(exact)

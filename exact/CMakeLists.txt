@@ -10,7 +10,10 @@ target_link_libraries(topomap_exact PUBLIC GMP::GMP MPFR::MPFR PRIVATE CGAL::CGA
 add_library(topomap_exact_reference STATIC overlay_reference.cpp)
 add_library(topomap::exact_reference ALIAS topomap_exact_reference)
 target_link_libraries(topomap_exact_reference PUBLIC topomap::exact PRIVATE CGAL::CGAL topomap_warnings)
-# With sanitizers GCC 12 sees possibly-uninitialized members inside CGAL's lazy kernel headers.
+# Under sanitizers: GCC 12 sees possibly-uninitialized members inside CGAL's lazy kernel headers,
+# and CGAL's Arrangement_2 handles are static downcasts from its DCEL records to classes never
+# constructed as such, which UBSan's vptr check reports on every access. Neither is ours; the
+# vptr check stays on everywhere else.
 if(TOPOMAP_SANITIZE)
-  target_compile_options(topomap_exact_reference PRIVATE -Wno-maybe-uninitialized)
+  target_compile_options(topomap_exact_reference PRIVATE -Wno-maybe-uninitialized -fno-sanitize=vptr)
 endif()

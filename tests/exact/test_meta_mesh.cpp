@@ -5,6 +5,7 @@
 
 #include "exact/meta_mesh.h"
 #include "support/planar_fixtures.h"
+#include "support/test_cases.h"
 
 #include <cmath>
 #include <functional>
@@ -19,21 +20,8 @@ namespace bdata = boost::unit_test::data;
 
 namespace {
 
-std::uint32_t run_seed() {
-  static const std::uint32_t seed = [] {
-    const char* env = std::getenv("TOPOMAP_SEED");
-    const std::uint32_t s = env ? static_cast<std::uint32_t>(std::stoul(env)) : std::random_device{}();
-    std::cout << "meta_mesh seed " << s << " (set TOPOMAP_SEED to repeat)\n";
-    return s;
-  }();
-  return seed;
-}
-
-struct Case {
-  const char* name;
-  std::function<std::pair<PlanarTriangulation, PlanarTriangulation>()> make;
-};
-std::ostream& operator<<(std::ostream& o, const Case& c) { return o << c.name; }
+using fx::run_seed;
+using Case = fx::PairCase;
 
 const Case kCases[] = {
     {"random against random", [] {

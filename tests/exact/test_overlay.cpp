@@ -6,6 +6,7 @@
 #include "exact/overlay.h"
 #include "exact/overlay_reference.h"
 #include "support/planar_fixtures.h"
+#include "support/test_cases.h"
 
 #include <functional>
 #include <iostream>
@@ -18,22 +19,8 @@ namespace bdata = boost::unit_test::data;
 
 namespace {
 
-std::uint32_t run_seed() {
-  static const std::uint32_t seed = [] {
-    const char* env = std::getenv("TOPOMAP_SEED");
-    const std::uint32_t s = env ? static_cast<std::uint32_t>(std::stoul(env)) : std::random_device{}();
-    std::cout << "overlay stress seed " << s << " (set TOPOMAP_SEED to repeat)\n";
-    return s;
-  }();
-  return seed;
-}
-
-struct Case {
-  const char* name;
-  std::function<std::pair<PlanarTriangulation, PlanarTriangulation>()> make;
-  int exponent = 0;  // both inputs scaled by 2^exponent for the fast overlay (exact: same combinatorics)
-};
-std::ostream& operator<<(std::ostream& o, const Case& c) { return o << c.name; }
+using fx::run_seed;
+using Case = fx::PairCase;
 
 const Case kCases[] = {
     {"grid with itself", [] { return std::pair{fx::grid(8, 8), fx::grid(8, 8)}; }},

@@ -84,6 +84,13 @@ struct Fixture {
   int genus;
 };
 std::ostream& operator<<(std::ostream& o, const Fixture& f) { return o << f.file; }
+mesh::LoadedMesh load(const Fixture& f) {
+  const fs::path p = (f.external ? fs::path(TOPOMAP_EXTERNAL_DATA_DIR) : fs::path(TOPOMAP_DATA_DIR)) / f.file;
+  mesh::LoadedMesh lm = mesh::load_mesh(p);
+  BOOST_TEST_REQUIRE(lm.ok(), p << (lm.ok() ? "" : ": " + lm.errors.front().describe()));
+  return lm;
+}
+
 const Fixture kMeshes[] = {{"torus.off", false, 1},   {"double_torus.off", false, 2}, {"triple_torus.off", false, 3},
                            {"elk.off", true, 1},      {"eight.off", true, 2},         {"helmet.off", true, 3},
                            {"knot1.off", true, 1}};
@@ -118,9 +125,7 @@ BOOST_AUTO_TEST_CASE(grid_torus_sign_convention) {
 }
 
 BOOST_DATA_TEST_CASE(generators_form_a_unimodular_basis, bdata::make(kMeshes), f) {
-  const fs::path p = (f.external ? fs::path(TOPOMAP_EXTERNAL_DATA_DIR) : fs::path(TOPOMAP_DATA_DIR)) / f.file;
-  const mesh::LoadedMesh lm = mesh::load_mesh(p);
-  BOOST_TEST_REQUIRE(lm.ok());
+  const mesh::LoadedMesh lm = load(f);
   const mesh::Mesh& m = lm.mesh;
   const TreeCotree tc = tree_cotree(m, mesh::Vertex(0));
   BOOST_TEST_REQUIRE(tc.generators.size() == 2u * f.genus);
@@ -168,9 +173,7 @@ BOOST_DATA_TEST_CASE(generators_form_a_unimodular_basis, bdata::make(kMeshes), f
 
 // CGAL's Surface_mesh_topology as an independent oracle for homotopy.
 BOOST_DATA_TEST_CASE(cgal_oracle_confirms_generators_are_essential_and_distinct, bdata::make(kMeshes), f) {
-  const fs::path p = (f.external ? fs::path(TOPOMAP_EXTERNAL_DATA_DIR) : fs::path(TOPOMAP_DATA_DIR)) / f.file;
-  const mesh::LoadedMesh lm = mesh::load_mesh(p);
-  BOOST_TEST_REQUIRE(lm.ok());
+  const mesh::LoadedMesh lm = load(f);
   const mesh::Mesh& m = lm.mesh;
   const TreeCotree tc = tree_cotree(m, mesh::Vertex(0));
   using Path = CGAL::Surface_mesh_topology::Path_on_surface<mesh::Mesh>;
