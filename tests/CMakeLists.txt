@@ -31,3 +31,5 @@ topomap_add_test(test_overlay SOURCES exact/test_overlay.cpp
                  LIBS topomap::exact_reference topomap_planar_fixtures LABELS exact)
 topomap_add_test(test_meta_mesh SOURCES exact/test_meta_mesh.cpp LIBS topomap::exact topomap_planar_fixtures LABELS exact)
 topomap_add_test(test_homology SOURCES topology/test_homology.cpp LIBS topomap::topology GMP::GMP LABELS "topology;real-data")
+topomap_add_test(test_homology_cover SOURCES topology/test_homology_cover.cpp LIBS topomap::topology GMP::GMP
+                 LABELS "topology;real-data")

@@ -22,6 +22,8 @@ class HomologyCoordinates {
   HomologyCoordinates(const Mesh& mesh, const TreeCotree& tc);
   std::size_t rank() const { return rank_; }  // 2g
   std::vector<long> of(const Loop& loop) const;
+  // The class a walk along h adds (rank() entries).
+  const int* weight(Halfedge h) const { return weight_.data() + h.idx() * rank_; }
 
  private:
   std::size_t rank_;
