@@ -14,6 +14,7 @@ target_link_libraries(topomap_exact_reference PUBLIC topomap::exact PRIVATE CGAL
 # and CGAL's Arrangement_2 handles are static downcasts from its DCEL records to classes never
 # constructed as such, which UBSan's vptr check reports on every access. Neither is ours; the
 # vptr check stays on everywhere else.
+# (Source-file options come last on the command line, after the sanitizer flags they refine.)
 if(TOPOMAP_SANITIZE)
-  target_compile_options(topomap_exact_reference PRIVATE -Wno-maybe-uninitialized -fno-sanitize=vptr)
+  set_source_files_properties(overlay_reference.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized;-fno-sanitize=vptr")
 endif()

@@ -33,3 +33,5 @@ topomap_add_test(test_meta_mesh SOURCES exact/test_meta_mesh.cpp LIBS topomap::e
 topomap_add_test(test_homology SOURCES topology/test_homology.cpp LIBS topomap::topology GMP::GMP LABELS "topology;real-data")
 topomap_add_test(test_homology_cover SOURCES topology/test_homology_cover.cpp LIBS topomap::topology GMP::GMP
                  LABELS "topology;real-data")
+topomap_add_test(test_polygon_schema SOURCES topology/test_polygon_schema.cpp LIBS topomap::topology
+                 LABELS "topology;real-data")
