@@ -35,3 +35,5 @@ topomap_add_test(test_homology_cover SOURCES topology/test_homology_cover.cpp LI
                  LABELS "topology;real-data")
 topomap_add_test(test_polygon_schema SOURCES topology/test_polygon_schema.cpp LIBS topomap::topology
                  LABELS "topology;real-data")
+topomap_add_test(test_canonical_basis SOURCES topology/test_canonical_basis.cpp LIBS topomap::topology GMP::GMP
+                 LABELS "topology;real-data")

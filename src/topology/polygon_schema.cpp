@@ -74,6 +74,47 @@ Word cut_paste(const Word& w, const CutPasteMove& m) {
   return out;
 }
 
+bool same_cyclic_word(const Word& a, const Word& b) {
+  if (a.size() != b.size()) return false;
+  if (a.empty()) return true;
+  const std::size_t n = a.size();
+  for (std::size_t r = 0; r < n; ++r) {  // a == b rotated left by r
+    bool same = true;
+    for (std::size_t i = 0; i < n && same; ++i) same = a[i] == b[(i + r) % n];
+    if (same) return true;
+  }
+  return false;
+}
+
+bool first_handle_move(const Word& w, int created, CutPasteMove& move, int& x) {
+  if (is_canonical(w)) return false;
+  const std::size_t m = w.size();
+  auto in_block = [&](std::size_t i) {
+    for (std::size_t s = 0; s < 4; ++s)
+      if (block_at(w, (i + m - s) % m)) return true;
+    return false;
+  };
+  std::size_t ix = m;
+  for (std::size_t i = 0; i < m && ix == m; ++i)
+    if (!in_block(i)) ix = i;
+  if (ix == m) throw std::logic_error("normalize: no letter to normalize in " + to_string(w));
+  x = w[ix];
+  const std::size_t jx = position(w, -x);
+  auto between = [&](std::size_t a, std::size_t b, std::size_t k) {  // k strictly inside a..b, cyclic
+    return a < b ? (k > a && k < b) : (k > a || k < b);
+  };
+  int y = 0;
+  for (std::size_t k = (ix + 1) % m; k != jx && y == 0; k = (k + 1) % m)
+    if (!between(ix, jx, position(w, -w[k]))) y = w[k];
+  if (y == 0) throw std::logic_error("normalize: letter " + std::to_string(x) + " is linked with none in " + to_string(w));
+  move = {ix, (jx + 1) % m, y, created};
+  return true;
+}
+
+CutPasteMove second_handle_move(const Word& w, int x, int d, int created) {
+  return {(position(w, d) + 1) % w.size(), position(w, x), -x, created};
+}
+
 Normalization normalize(const Word& input) {
   if (!is_one_vertex_orientable(input)) throw std::invalid_argument("normalize: not a one-vertex orientable schema");
   const int n = static_cast<int>(input.size() / 2);
@@ -83,63 +124,27 @@ Normalization normalize(const Word& input) {
   out.word = input;
   out.classes.assign(n + 1, std::vector<long>(n, 0));
   for (int k = 1; k <= n; ++k) out.classes[k][k - 1] = 1;
-  auto class_of = [&](int letter) {
-    std::vector<long> c = out.classes[std::abs(letter)];
-    if (letter < 0)
-      for (long& x : c) x = -x;
-    return c;
-  };
   int next_letter = n + 1;
-  auto in_block = [&](const Word& w, std::size_t i) {  // is position i inside a handle block?
-    const std::size_t m = w.size();
-    for (std::size_t s = 0; s < 4; ++s)
-      if (block_at(w, (i + m - s) % m)) return true;
-    return false;
+  // A diagonal's class: the sum of the sides it cuts off.
+  auto apply = [&](const CutPasteMove& mv) {
+    const Word& w = out.word;
+    std::vector<long> c(n, 0);
+    for (std::size_t k = mv.from; k != mv.to; k = (k + 1) % w.size()) {
+      const auto& cl = out.classes[std::abs(w[k])];
+      for (int t = 0; t < n; ++t) c[t] += w[k] > 0 ? cl[t] : -cl[t];
+    }
+    out.classes.resize(std::max<std::size_t>(out.classes.size(), mv.created + 1));
+    out.classes[mv.created] = c;
+    out.word = cut_paste(out.word, mv);
+    out.moves.push_back(mv);
   };
-  for (std::size_t guard = 0; guard <= input.size() && !is_canonical(out.word); ++guard) {
-    Word& w = out.word;
-    const std::size_t m = w.size();
-    // x: a letter outside every block, and y: a letter linked with it (x .. y .. x^-1 .. y^-1).
-    std::size_t ix = m;
-    for (std::size_t i = 0; i < m && ix == m; ++i)
-      if (!in_block(w, i)) ix = i;
-    if (ix == m) throw std::logic_error("normalize: no letter to normalize in " + to_string(w));
-    const int x = w[ix];
-    const std::size_t jx = position(w, -x);
-    auto between = [&](std::size_t a, std::size_t b, std::size_t k) {  // k strictly inside a..b cyclic
-      return a < b ? (k > a && k < b) : (k > a || k < b);
-    };
-    int y = 0;
-    for (std::size_t k = (ix + 1) % m; k != jx && y == 0; k = (k + 1) % m)
-      if (!between(ix, jx, position(w, -w[k]))) y = w[k];
-    if (y == 0) throw std::logic_error("normalize: letter " + std::to_string(x) + " is linked with none in " + to_string(w));
-    // Rotate so the word reads x A y B x^-1 C y^-1 D.
-    std::rotate(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(ix), w.end());
-    // Move 1: the diagonal from before x to before C (just after x^-1), pasted along y.
-    const int d = next_letter++, e = next_letter++;
-    out.classes.resize(next_letter);
-    const std::size_t after_xinv = (position(w, -x) + 1) % m;
-    CutPasteMove m1{0, after_xinv, y, d};
-    std::vector<long> cd(n, 0);
-    for (std::size_t k = m1.from; k != m1.to; k = (k + 1) % m) {
-      const auto c = class_of(w[k]);
-      for (int t = 0; t < n; ++t) cd[t] += c[t];
-    }
-    out.classes[d] = cd;
-    w = cut_paste(w, m1);
-    out.moves.push_back(m1);
-    // Now w = x A D d C B x^-1 d^-1. Move 2: the diagonal from before C (just after d) to
-    // before x, pasted along x^-1.
-    const std::size_t before_c = (position(w, d) + 1) % w.size(), before_x = position(w, x);
-    CutPasteMove m2{before_c, before_x, -x, e};
-    std::vector<long> ce(n, 0);
-    for (std::size_t k = m2.from; k != m2.to; k = (k + 1) % w.size()) {
-      const auto c = class_of(w[k]);
-      for (int t = 0; t < n; ++t) ce[t] += c[t];
-    }
-    out.classes[e] = ce;
-    w = cut_paste(w, m2);
-    out.moves.push_back(m2);
+  CutPasteMove m1;
+  int x = 0;
+  for (std::size_t guard = 0; guard <= input.size(); ++guard) {
+    if (!first_handle_move(out.word, next_letter, m1, x)) break;
+    const int d = next_letter++;
+    apply(m1);
+    apply(second_handle_move(out.word, x, d, next_letter++));
   }
   if (!is_canonical(out.word)) throw std::logic_error("normalize: did not reach a canonical word: " + to_string(out.word));
   // Read off the handles.

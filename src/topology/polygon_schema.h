@@ -43,4 +43,15 @@ struct Normalization {
 // \pre is_one_vertex_orientable(w) with letters 1..n. Uses 2 moves per handle not yet canonical.
 Normalization normalize(const Word& w);
 
+// The two moves that make one handle canonical, for callers that carry them out themselves
+// (each on the word as it is then, corners relative to that word, no rotation):
+// first_handle_move picks x outside every block and y linked with it in
+// w = x A y B x^-1 C y^-1 D and cuts from before x to after x^-1, pasting along y; after it the
+// word reads x A D d C B x^-1 d^-1 and second_handle_move cuts from after d to before x,
+// pasting along x^-1. Returns false when w is canonical already.
+bool first_handle_move(const Word& w, int created, CutPasteMove& move, int& x);
+CutPasteMove second_handle_move(const Word& w, int x, int d, int created);
+// Two cyclic words equal up to rotation.
+bool same_cyclic_word(const Word& a, const Word& b);
+
 }  // namespace topomap::topology

@@ -1,0 +1,703 @@
+#include "topology/canonical_basis.h"
+
+#include "topology/polygon_schema.h"
+
+#include <CGAL/boost/graph/Euler_operations.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <numeric>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace topomap::topology {
+namespace {
+
+// A mesh being subdivided, with loops kept up to date through every split.
+class Surgery {
+ public:
+  explicit Surgery(const Mesh& input) : m_(input) {
+    for (Vertex v : m_.vertices()) location_.push_back({{v, 1.0}});
+  }
+  Mesh& mesh() { return m_; }
+  const Mesh& mesh() const { return m_; }
+  std::vector<InputLocation>& locations() { return location_; }
+
+  std::size_t track(Loop l) {
+    loops_.push_back(std::move(l));
+    return loops_.size() - 1;
+  }
+  Loop& loop(std::size_t id) { return loops_[id]; }
+
+  // Splits the edge of g at its midpoint: g then runs from the new vertex. Tracked loops that
+  // walked g or its opposite walk both halves.
+  Vertex split_edge(Halfedge g) {
+    const Vertex a = m_.source(g), b = m_.target(g);
+    const auto pa = m_.point(a), pb = m_.point(b);
+    const Halfedge hnew = CGAL::Euler::split_edge(g, m_);  // a -> w, then g: w -> b
+    const Vertex w = m_.target(hnew);
+    m_.point(w) = CGAL::midpoint(pa, pb);
+    InputLocation l;
+    for (const auto& [v, t] : location_[a.idx()]) add(l, v, t / 2);
+    for (const auto& [v, t] : location_[b.idx()]) add(l, v, t / 2);
+    if (location_.size() <= w.idx()) location_.resize(w.idx() + 1);
+    location_[w.idx()] = l;
+    const Halfedge og = m_.opposite(g), ohnew = m_.opposite(hnew);  // b -> w, w -> a
+    for (Loop& loop : loops_) {
+      Loop out;
+      out.reserve(loop.size() + 2);
+      for (Halfedge h : loop) {
+        if (h == g) {
+          out.push_back(hnew);
+          out.push_back(g);
+        } else if (h == og) {
+          out.push_back(og);
+          out.push_back(ohnew);
+        } else {
+          out.push_back(h);
+        }
+      }
+      loop = std::move(out);
+    }
+    return w;
+  }
+
+  // 1-to-4 subdivision of every face (edges split at midpoints, midpoints joined): gives
+  // routes room where the mesh is too coarse around the loops. Geometry unchanged.
+  void subdivide() {
+    std::vector<Edge> edges(m_.edges().begin(), m_.edges().end());
+    std::vector<char> is_mid;
+    for (Edge e : edges) {
+      const Vertex w = split_edge(m_.halfedge(e, 0));
+      if (is_mid.size() <= w.idx()) is_mid.resize(w.idx() + 1, 0);
+      is_mid[w.idx()] = 1;
+    }
+    auto mid = [&](Vertex v) { return v.idx() < is_mid.size() && is_mid[v.idx()]; };
+    std::vector<Face> faces(m_.faces().begin(), m_.faces().end());
+    for (Face f : faces) {
+      // The face is now a hexagon corner, mid, corner, mid, ...: cut off its three corners. The
+      // face keeps its index on the side of the halfedge passed first, the larger part.
+      for (int k = 0; k < 3; ++k) {
+        Halfedge h = m_.halfedge(f);
+        for (int guard = 0; guard < 6 && !(mid(m_.target(h)) && !mid(m_.target(m_.next(h))) &&
+                                           mid(m_.target(m_.next(m_.next(h)))));
+             ++guard)
+          h = m_.next(h);
+        CGAL::Euler::split_face(h, m_.next(m_.next(h)), m_);
+      }
+    }
+  }
+
+  // Joins vertices a and b of face f by a new edge inside it; returns the halfedge a -> b.
+  Halfedge connect(Face f, Vertex a, Vertex b) {
+    Halfedge ha, hb;
+    for (Halfedge h : m_.halfedges_around_face(m_.halfedge(f))) {
+      if (m_.target(h) == a) ha = h;
+      if (m_.target(h) == b) hb = h;
+    }
+    if (ha == Halfedge() || hb == Halfedge() || m_.next(ha) == hb || m_.next(hb) == ha)
+      throw std::logic_error("canonical_basis: cannot connect two vertices of a face");
+    return CGAL::Euler::split_face(ha, hb, m_);
+  }
+
+  // Splits the given faces, while they have more than three vertices, by diagonals that are not
+  // edges yet. They are convex pieces of input triangles with no three collinear corners.
+  void triangulate(std::vector<Face> faces) {
+    while (!faces.empty()) {
+      const Face f = faces.back();
+      faces.pop_back();
+      std::vector<Halfedge> hs;
+      for (Halfedge h : m_.halfedges_around_face(m_.halfedge(f))) hs.push_back(h);
+      if (hs.size() <= 3) continue;
+      bool split = false;
+      for (std::size_t i = 0; i < hs.size() && !split; ++i) {
+        const std::size_t j = (i + 2) % hs.size();
+        if (CGAL::halfedge(m_.target(hs[i]), m_.target(hs[j]), m_).second) continue;
+        const Halfedge h3 = CGAL::Euler::split_face(hs[i], hs[j], m_);
+        faces.push_back(m_.face(h3));
+        faces.push_back(m_.face(m_.opposite(h3)));
+        split = true;
+      }
+      if (!split) throw std::logic_error("canonical_basis: a face cannot be triangulated");
+    }
+  }
+
+ private:
+  static void add(InputLocation& l, Vertex v, double t) {
+    for (auto& [u, s] : l)
+      if (u == v) {
+        s += t;
+        return;
+      }
+    l.push_back({v, t});
+  }
+  Mesh m_;
+  std::vector<InputLocation> location_;
+  std::vector<Loop> loops_;
+};
+
+Halfedge ccw_next_out(const Mesh& m, Halfedge h) { return m.opposite(m.prev(h)); }
+
+std::vector<Halfedge> outgoing_ccw(const Mesh& m, Vertex v) {
+  std::vector<Halfedge> out;
+  const Halfedge start = m.opposite(m.halfedge(v));
+  for (Halfedge h = start;;) {
+    out.push_back(h);
+    h = ccw_next_out(m, h);
+    if (h == start) break;
+  }
+  return out;
+}
+
+// The system of loops through the base and how its ends sit in the rotation there.
+struct Rotation {
+  std::vector<Halfedge> out;            // outgoing halfedges of the base, counter-clockwise
+  std::vector<std::pair<int, bool>> at;  // per position: (letter, is out-end) or (0, _)
+  std::vector<std::size_t> ends;        // positions of loop ends, increasing
+};
+
+Rotation rotation(const Mesh& m, Vertex base, const std::map<int, Loop>& system) {
+  Rotation r;
+  r.out = outgoing_ccw(m, base);
+  r.at.assign(r.out.size(), {0, false});
+  std::unordered_map<std::size_t, std::size_t> pos;
+  for (std::size_t i = 0; i < r.out.size(); ++i) pos[r.out[i].idx()] = i;
+  for (const auto& [letter, loop] : system) {
+    const std::size_t po = pos.at(loop.front().idx()), pi = pos.at(m.opposite(loop.back()).idx());
+    if (r.at[po].first != 0 || r.at[pi].first != 0) throw std::logic_error("canonical_basis: loops share an edge at the base");
+    r.at[po] = {letter, true};
+    r.at[pi] = {letter, false};
+  }
+  for (std::size_t i = 0; i < r.at.size(); ++i)
+    if (r.at[i].first != 0) r.ends.push_back(i);
+  return r;
+}
+
+// The cut disk's boundary word (interior on the left) and, per corner, the sector it passes:
+// the slots (outgoing halfedges whose face lies in it) of the base's rotation.
+struct BoundaryWord {
+  Word word;
+  std::vector<std::vector<Halfedge>> corner_slots;
+};
+
+BoundaryWord boundary_word(const Mesh& m, const Rotation& r) {
+  // Sector k lies counter-clockwise after end k; the boundary passing it leaves along end k.
+  const std::size_t e = r.ends.size();
+  std::map<std::pair<int, bool>, std::size_t> end_index;
+  for (std::size_t k = 0; k < e; ++k) end_index[r.at[r.ends[k]]] = k;
+  BoundaryWord b;
+  std::size_t k = 0;
+  for (std::size_t step = 0; step < e; ++step) {
+    std::vector<Halfedge> slots;
+    for (std::size_t p = r.ends[k]; p != r.ends[(k + 1) % e]; p = (p + 1) % r.out.size()) slots.push_back(r.out[p]);
+    b.corner_slots.push_back(slots);
+    const auto [letter, is_out] = r.at[r.ends[k]];
+    b.word.push_back(is_out ? letter : -letter);
+    const std::size_t arrive = end_index.at({letter, !is_out});
+    k = (arrive + e - 1) % e;  // the sector clockwise of the end we arrive along
+  }
+  (void)m;
+  if (k != 0) throw std::logic_error("canonical_basis: the cut along the loops is not one disk");
+  return b;
+}
+
+// Where each greedy loop's ends sit relative to a slot: 1 if the slot lies counter-clockwise
+// from the loop's out-end to its in-end, else 0 (interleaving with a new loop's two ends gives
+// its intersection at the base: side(end slot) - side(start slot)).
+std::vector<int> sides(const Rotation& r, const std::vector<std::pair<std::size_t, std::size_t>>& ends, std::size_t slot) {
+  std::vector<int> s;
+  const std::size_t n = r.out.size();
+  for (const auto& [po, pi] : ends) {
+    // slot sits just after position `slot`; on the arc po -> pi (ccw) iff (slot - po) mod n < (pi - po) mod n
+    s.push_back(((slot + n - po) % n) < ((pi + n - po) % n) ? 1 : 0);
+  }
+  return s;
+}
+
+struct Route {
+  Halfedge start_slot, end_slot;
+  std::vector<Halfedge> crossed;  // in order; crossed[i] belongs to the face before it
+};
+
+// Breadth-first search for a path through faces from a start slot at the base to an end slot,
+// crossing no blocked edge and never leaving a start or end face through an edge at the base.
+// With a target, the crossings of the reference loops must add up to it.
+using Accept = std::function<bool(const std::vector<long>&)>;
+
+bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_slots, const std::vector<Halfedge>& end_slots,
+                const std::vector<char>& blocked, const std::vector<const Loop*>& reference, const Accept& accept,
+                const Rotation& rot, Route& route) {
+  const bool target = static_cast<bool>(accept);
+  const std::size_t r = target ? reference.size() : 0;
+  // Per halfedge: how often each reference loop walks it.
+  std::unordered_map<std::size_t, std::vector<int>> walks;
+  for (std::size_t j = 0; j < reference.size() && target; ++j)
+    for (Halfedge h : *reference[j]) {
+      auto& w = walks[h.idx()];
+      w.resize(r, 0);
+      ++w[j];
+    }
+  std::vector<std::pair<std::size_t, std::size_t>> ref_ends;
+  if (target) {
+    std::unordered_map<std::size_t, std::size_t> pos;
+    for (std::size_t i = 0; i < rot.out.size(); ++i) pos[rot.out[i].idx()] = i;
+    for (const Loop* l : reference) ref_ends.push_back({pos.at(l->front().idx()), pos.at(m.opposite(l->back()).idx())});
+  }
+  std::unordered_map<std::size_t, std::size_t> slot_pos;
+  for (std::size_t i = 0; i < rot.out.size(); ++i) slot_pos[rot.out[i].idx()] = i;
+  std::set<std::size_t> end_ok;
+  for (Halfedge h : end_slots) end_ok.insert(h.idx());
+
+  struct State {
+    Face face;
+    std::vector<long> c;
+    std::size_t parent;
+    Halfedge via;        // crossed into this face
+    Halfedge start;      // the start slot of this branch
+  };
+  std::vector<State> states;
+  constexpr long kBound = 3;  // partial intersection counts stay within [-3, 3] (3 bits each)
+  auto key = [&](Face f, const std::vector<long>& c) {
+    std::uint64_t k = f.idx();
+    for (long x : c) k = k << 3 | static_cast<std::uint64_t>(x + kBound);
+    return k;
+  };
+  std::unordered_map<std::uint64_t, std::size_t> seen;
+  std::vector<std::size_t> queue;
+  for (Halfedge s : start_slots) {
+    std::vector<long> c(r, 0);
+    if (target) {
+      const auto sd = sides(rot, ref_ends, slot_pos.at(s.idx()));
+      for (std::size_t j = 0; j < r; ++j) c[j] = -sd[j];
+    }
+    const Face f = m.face(s);
+    if (seen.emplace(key(f, c), states.size()).second) {
+      states.push_back({f, c, SIZE_MAX, Halfedge(), s});
+      queue.push_back(states.size() - 1);
+    }
+  }
+  for (std::size_t qi = 0; qi < queue.size() && qi < 4000000; ++qi) {
+    const State st = states[queue[qi]];
+    const bool at_start = st.parent == SIZE_MAX;
+    for (Halfedge h : m.halfedges_around_face(m.halfedge(st.face))) {
+      if (h == st.via) continue;  // (via belongs to the previous face; skip its opposite below)
+      if (st.via != Halfedge() && h == m.opposite(st.via)) continue;
+      if (at_start && (m.source(h) == base || m.target(h) == base)) continue;
+      if (blocked[m.edge(h).idx()]) continue;
+      const Halfedge g = m.opposite(h);  // now in the next face
+      const Face nf = m.face(g);
+      std::vector<long> c = st.c;
+      bool inside = true;
+      if (target) {
+        auto it = walks.find(h.idx()), jt = walks.find(g.idx());
+        for (std::size_t j = 0; j < r; ++j) {
+          c[j] += (it != walks.end() ? it->second[j] : 0) - (jt != walks.end() ? jt->second[j] : 0);
+          inside = inside && std::abs(c[j]) <= kBound;
+        }
+      }
+      if (!inside) continue;
+      // Arrived in nf through g: the base opposite g closes the loop there.
+      const Halfedge slot = m.next(m.next(g));
+      if (m.target(m.next(g)) == base && end_ok.count(slot.idx()) && nf != m.face(st.start)) {
+        bool hit = true;
+        if (target) {
+          const auto sd = sides(rot, ref_ends, slot_pos.at(slot.idx()));
+          std::vector<long> total = c;
+          for (std::size_t j = 0; j < r; ++j) total[j] += sd[j];
+          hit = accept(total);
+        }
+        if (hit) {
+          // Reconstruct; accept only paths through distinct faces.
+          std::vector<Halfedge> crossed{h};
+          std::set<std::size_t> faces{nf.idx()};
+          std::size_t s = queue[qi];
+          bool simple = true;
+          for (; states[s].parent != SIZE_MAX; s = states[s].parent) {
+            crossed.push_back(m.opposite(states[s].via));
+            simple = simple && faces.insert(states[s].face.idx()).second;
+          }
+          simple = simple && faces.insert(states[s].face.idx()).second;
+          if (simple) {
+            std::reverse(crossed.begin(), crossed.end());
+            route = {st.start, slot, crossed};
+            return true;
+          }
+        }
+      }
+      if (m.target(m.next(g)) == base && !target && end_ok.count(slot.idx())) continue;
+      if (seen.emplace(key(nf, c), states.size()).second) {
+        states.push_back({nf, c, queue[qi], g, st.start});
+        queue.push_back(states.size() - 1);
+      }
+    }
+  }
+  return false;
+}
+
+// Builds the loop of a route: the crossed edges are split at their midpoints, the faces joined
+// straight through, and the pieces triangulated.
+Loop materialize(Surgery& s, Vertex base, const Route& route) {
+  Mesh& m = s.mesh();
+  std::vector<Face> faces{m.face(route.start_slot)};
+  for (Halfedge h : route.crossed) faces.push_back(m.face(m.opposite(h)));
+  std::vector<Vertex> mids;
+  for (Halfedge h : route.crossed) mids.push_back(s.split_edge(h));
+  Loop loop;
+  loop.push_back(s.connect(faces.front(), base, mids.front()));
+  for (std::size_t i = 0; i + 1 < mids.size(); ++i) loop.push_back(s.connect(faces[i + 1], mids[i], mids[i + 1]));
+  loop.push_back(s.connect(faces.back(), mids.back(), base));
+  const std::size_t id = s.track(loop);
+  std::vector<Face> touched;
+  for (Halfedge h : loop) {
+    touched.push_back(m.face(h));
+    touched.push_back(m.face(m.opposite(h)));
+  }
+  s.triangulate(touched);
+  return s.loop(id);
+}
+
+std::vector<char> edges_of(const Mesh& m, const std::map<int, Loop>& system) {
+  std::vector<char> blocked(m.number_of_edges(), 0);
+  for (const auto& [letter, loop] : system)
+    for (Halfedge h : loop) blocked[m.edge(h).idx()] = 1;
+  return blocked;
+}
+
+long determinant(std::vector<std::vector<long>> a);
+
+// (Q^T)^-1 for the unimodular intersection matrix Q of the generators, by adjugate.
+std::vector<std::vector<long>> inverse_transpose(const std::vector<std::vector<int>>& q) {
+  const std::size_t n = q.size();
+  std::vector<std::vector<long>> qt(n, std::vector<long>(n));
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) qt[i][j] = q[j][i];
+  const long det = determinant(qt);
+  if (std::abs(det) != 1) throw std::logic_error("canonical_basis: the generators' intersection form is not unimodular");
+  std::vector<std::vector<long>> inv(n, std::vector<long>(n));
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) {
+      std::vector<std::vector<long>> minor;
+      for (std::size_t r = 0; r < n; ++r) {
+        if (r == j) continue;
+        std::vector<long> row;
+        for (std::size_t c = 0; c < n; ++c)
+          if (c != i) row.push_back(qt[r][c]);
+        minor.push_back(row);
+      }
+      const long cof = ((i + j) % 2 ? -1 : 1) * (minor.empty() ? 1 : determinant(minor));
+      inv[i][j] = cof * det;  // det = +-1, so 1/det = det
+    }
+  return inv;
+}
+
+std::vector<long> times(const std::vector<std::vector<long>>& a, const std::vector<long>& v) {
+  std::vector<long> out(a.size(), 0);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t j = 0; j < v.size(); ++j) out[i] += a[i][j] * v[j];
+  return out;
+}
+
+// Whether integer rows extend to a basis of Z^n: the gcd of their maximal minors is 1.
+bool extends_to_basis(const std::vector<std::vector<long>>& rows) {
+  const std::size_t k = rows.size(), n = rows.empty() ? 0 : rows[0].size();
+  if (k == 0 || k > n) return false;
+  long g = 0;
+  std::vector<std::size_t> cols(k);
+  std::function<void(std::size_t, std::size_t)> choose = [&](std::size_t from, std::size_t depth) {
+    if (g == 1) return;
+    if (depth == k) {
+      std::vector<std::vector<long>> sq(k, std::vector<long>(k));
+      for (std::size_t i = 0; i < k; ++i)
+        for (std::size_t j = 0; j < k; ++j) sq[i][j] = rows[i][cols[j]];
+      g = std::gcd(g, std::abs(determinant(sq)));
+      return;
+    }
+    for (std::size_t c = from; c < n; ++c) {
+      cols[depth] = c;
+      choose(c + 1, depth + 1);
+    }
+  };
+  choose(0, 0);
+  return g == 1;
+}
+
+// One canonical basis, preferring an initial system with the given classes. Works on the shared
+// surgery; the loops it returns are tracked there (ids in `kept`), so later bases keep them up to
+// date. ref_ids: the input's generator loops, tracked.
+HomologyBasis build(Surgery& s, Vertex base, const std::vector<std::vector<long>>& targets,
+                    const std::vector<std::size_t>& ref_ids, const std::vector<std::vector<int>>& q,
+                    std::vector<std::size_t>& kept) {
+  const std::size_t n = targets.size();
+  std::map<int, std::size_t> system_ids;  // letter -> tracked loop
+  auto system = [&] {
+    std::map<int, Loop> sys;
+    for (const auto& [letter, id] : system_ids) sys[letter] = s.loop(id);
+    return sys;
+  };
+  auto references = [&] {
+    std::vector<const Loop*> refs;
+    for (std::size_t id : ref_ids) refs.push_back(&s.loop(id));
+    return refs;
+  };
+  std::size_t routed = 0;
+  // 1. The initial system, loop by loop: first in the class asked for (targets[k]: meeting
+  //    generator j algebraically targets[k]^T Q e_j times), else in any class that keeps the
+  //    classes so far part of a Z-basis (then the loops cut the surface to one disk). Loops
+  //    routed in the surface cut along earlier ones can only meet them at the base, so not
+  //    every class is available.
+  const auto q_inverse_t = inverse_transpose(q);
+  std::vector<std::vector<long>> chosen;  // classes of the loops so far
+  std::map<int, std::vector<long>> cls;   // letter -> class over the input generators
+  for (std::size_t k = 0; k < n; ++k) {
+    std::vector<long> want(n, 0);
+    for (std::size_t j = 0; j < n; ++j)
+      for (std::size_t i = 0; i < n; ++i) want[j] += targets[k][i] * q[i][j];
+    const Accept exact = [&](const std::vector<long>& v) { return v == want; };
+    const Accept primitive = [&](const std::vector<long>& v) {
+      std::vector<std::vector<long>> rows = chosen;
+      rows.push_back(times(q_inverse_t, v));
+      return extends_to_basis(rows);
+    };
+    Route route;
+    bool found = false;
+    for (int attempt = 0; attempt < 4 && !found; ++attempt) {  // exact, primitive, then subdivide
+      if (attempt == 2) s.subdivide();
+      const auto sys = system();
+      const Rotation rot = rotation(s.mesh(), base, sys);
+      found = find_route(s.mesh(), base, rot.out, rot.out, edges_of(s.mesh(), sys), references(),
+                         attempt % 2 == 0 ? exact : primitive, rot, route);
+    }
+    if (!found) throw std::runtime_error("canonical_basis: no route for initial loop " + std::to_string(k + 1));
+    const Loop l = materialize(s, base, route);
+    std::vector<long> v(n, 0);
+    for (std::size_t j = 0; j < n; ++j) v[j] = algebraic_intersection(s.mesh(), l, s.loop(ref_ids[j]));
+    const std::vector<long> c = times(q_inverse_t, v);
+    chosen.push_back(c);
+    cls[static_cast<int>(k + 1)] = c;
+    system_ids[static_cast<int>(k + 1)] = s.track(l);
+    ++routed;
+  }
+  // 2. Normalize the boundary word, routing every move inside the current disk.
+  int next_letter = static_cast<int>(n) + 1;
+  auto realize = [&](BoundaryWord bw, CutPasteMove mv) {
+    Route route;
+    bool found = false;
+    for (int refine = 0; !found && refine < 3; ++refine) {
+      if (refine > 0) {  // too coarse here: subdivide and read the corners again
+        s.subdivide();
+        BoundaryWord again = boundary_word(s.mesh(), rotation(s.mesh(), base, system()));
+        // The same word, possibly read from another corner: shift the move's corners to match.
+        const std::size_t len = bw.word.size();
+        std::size_t shift = len;
+        for (std::size_t r = 0; r < len && shift == len; ++r) {
+          bool same = true;
+          for (std::size_t i = 0; i < len && same; ++i) same = again.word[i] == bw.word[(i + r) % len];
+          if (same) shift = r;
+        }
+        if (shift == len) throw std::logic_error("canonical_basis: subdivision changed the boundary word");
+        mv.from = (mv.from + len - shift) % len;
+        mv.to = (mv.to + len - shift) % len;
+        bw = again;
+      }
+      const auto sys = system();
+      const Rotation rot = rotation(s.mesh(), base, sys);
+      found = find_route(s.mesh(), base, bw.corner_slots[mv.from], bw.corner_slots[mv.to], edges_of(s.mesh(), sys), {},
+                         Accept(), rot, route);
+    }
+    if (!found) throw std::runtime_error("canonical_basis: no route for a normalization move");
+    std::vector<long> c(n, 0);
+    for (std::size_t k = mv.from; k != mv.to; k = (k + 1) % bw.word.size()) {
+      const auto& cl = cls.at(std::abs(bw.word[k]));
+      for (std::size_t t = 0; t < n; ++t) c[t] += bw.word[k] > 0 ? cl[t] : -cl[t];
+    }
+    const Loop l = materialize(s, base, route);
+    system_ids.erase(std::abs(mv.paste));
+    system_ids[mv.created] = s.track(l);
+    cls[mv.created] = c;
+    ++routed;
+    const BoundaryWord after = boundary_word(s.mesh(), rotation(s.mesh(), base, system()));
+    if (!same_cyclic_word(after.word, cut_paste(bw.word, mv)))
+      throw std::logic_error("canonical_basis: the routed move gave " + to_string(after.word) + ", expected " +
+                             to_string(cut_paste(bw.word, mv)));
+    return after;
+  };
+  BoundaryWord bw = boundary_word(s.mesh(), rotation(s.mesh(), base, system()));
+  for (std::size_t guard = 0; guard <= 2 * n; ++guard) {
+    CutPasteMove m1;
+    int x = 0;
+    if (!first_handle_move(bw.word, next_letter, m1, x)) break;
+    const int d = next_letter++;
+    bw = realize(bw, m1);
+    bw = realize(bw, second_handle_move(bw.word, x, d, next_letter++));
+  }
+  if (!is_canonical(bw.word)) throw std::logic_error("canonical_basis: the word is not canonical: " + to_string(bw.word));
+
+  // 3. Read off the handles. The counter-clockwise word has blocks x y x^-1 y^-1; read clockwise
+  //    they are y x y^-1 x^-1. Take the reading in which iota(a, b) = +1 (the same for every
+  //    handle: it only depends on the orientation).
+  const std::size_t len = bw.word.size();
+  std::size_t start = 0;
+  auto blocks_from = [&](std::size_t r0) {
+    for (std::size_t i = r0; i < r0 + len; i += 4) {
+      const int p = bw.word[i % len], qq = bw.word[(i + 1) % len];
+      if (std::abs(p) == std::abs(qq) || bw.word[(i + 2) % len] != -p || bw.word[(i + 3) % len] != -qq) return false;
+    }
+    return true;
+  };
+  while (!blocks_from(start)) ++start;
+  auto oriented = [&](int letter) {
+    Loop l = s.loop(system_ids.at(std::abs(letter)));
+    std::vector<long> c = cls.at(std::abs(letter));
+    if (letter < 0) {
+      std::reverse(l.begin(), l.end());
+      for (Halfedge& e : l) e = s.mesh().opposite(e);
+      for (long& t : c) t = -t;
+    }
+    return std::pair{l, c};
+  };
+  auto iota = [&](const std::vector<long>& a, const std::vector<long>& b) {
+    long v = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j) v += a[i] * q[i][j] * b[j];
+    return v;
+  };
+  HomologyBasis out;
+  out.routed_loops = routed;
+  int reading = 0;  // +1: counter-clockwise (a, b) = (x, y); -1: clockwise (a, b) = (y, x)
+  for (std::size_t i = start; i < start + len; i += 4) {
+    const int x = bw.word[i % len], y = bw.word[(i + 1) % len];
+    const auto [lx, cx] = oriented(x);
+    const auto [ly, cy] = oriented(y);
+    const long sxy = iota(cx, cy);
+    const int here = sxy == 1 ? 1 : sxy == -1 ? -1 : 0;
+    if (here == 0 || (reading != 0 && here != reading))
+      throw std::logic_error("canonical_basis: handle with intersection " + std::to_string(sxy));
+    reading = here;
+    out.loops.push_back(reading == 1 ? lx : ly);
+    out.loops.push_back(reading == 1 ? ly : lx);
+    out.classes.push_back(reading == 1 ? cx : cy);
+    out.classes.push_back(reading == 1 ? cy : cx);
+  }
+  out.counter_clockwise = reading == 1;
+  kept.clear();
+  for (const Loop& l : out.loops) {
+    out.lengths.push_back(length(s.mesh(), l));
+    kept.push_back(s.track(l));
+  }
+  return out;
+}
+
+// Rank over Q of the chosen rows (exact: the entries are small integers, eliminated in doubles
+// only as a filter would be wrong, so fractions are kept as exact long ratios via Bareiss).
+std::size_t rank_of(const std::vector<std::vector<long>>& pool, const std::vector<std::size_t>& rows) {
+  std::vector<std::vector<long>> a;
+  for (std::size_t i : rows) a.push_back(pool[i]);
+  const std::size_t cols = a.empty() ? 0 : a[0].size();
+  std::size_t rank = 0;
+  long prev = 1;
+  for (std::size_t c = 0; c < cols && rank < a.size(); ++c) {
+    std::size_t p = rank;
+    while (p < a.size() && a[p][c] == 0) ++p;
+    if (p == a.size()) continue;
+    std::swap(a[p], a[rank]);
+    for (std::size_t i = rank + 1; i < a.size(); ++i) {
+      for (std::size_t j = c + 1; j < cols; ++j) a[i][j] = (a[i][j] * a[rank][c] - a[i][c] * a[rank][j]) / prev;
+      a[i][c] = 0;
+    }
+    prev = a[rank][c];
+    ++rank;
+  }
+  return rank;
+}
+
+long determinant(std::vector<std::vector<long>> a) {
+  // Fraction-free elimination on small integer matrices (entries stay small here).
+  const std::size_t n = a.size();
+  if (n == 0) return 1;
+  long sign = 1, prev = 1;
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    if (a[k][k] == 0) {
+      std::size_t r = k + 1;
+      while (r < n && a[r][k] == 0) ++r;
+      if (r == n) return 0;
+      std::swap(a[k], a[r]);
+      sign = -sign;
+    }
+    for (std::size_t i = k + 1; i < n; ++i)
+      for (std::size_t j = k + 1; j < n; ++j) a[i][j] = (a[i][j] * a[k][k] - a[i][k] * a[k][j]) / prev;
+    prev = a[k][k];
+  }
+  return sign * a[n - 1][n - 1];
+}
+
+}  // namespace
+
+BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& options) {
+  const TreeCotree tc = tree_cotree(mesh, base);
+  const std::size_t n = tc.generators.size();
+  if (n == 0) throw std::invalid_argument("canonical_bases: genus-0 meshes have no homology basis");
+  std::vector<Loop> generators;
+  for (Edge e : tc.generators) generators.push_back(generator_loop(mesh, tc, e));
+  const auto q = intersection_matrix(mesh, generators);
+  const HomologyCoordinates h(mesh, tc);
+  const CoverSearch cover = shortest_loops_by_class(mesh, tc, h, options.cover);
+  // Initial classes: Z-bases among the candidates (2g of them with determinant +-1), in
+  // lexicographic order of candidate ranks, so shorter loops come first.
+  BasisSet result;
+  result.base = base;
+  result.ucs_layers = cover.layers_used;
+  Surgery s(mesh);
+  std::vector<std::size_t> ref_ids;
+  for (const Loop& l : generators) ref_ids.push_back(s.track(l));
+  std::vector<std::vector<std::size_t>> kept_ids;
+  std::vector<HomologyBasis>& out = result.bases;
+  std::set<std::set<std::vector<long>>> seen;
+  std::vector<std::vector<long>> pool;
+  for (const auto& c : cover.candidates) pool.push_back(c.homology);
+  std::vector<std::size_t> pick;
+  std::size_t nodes = 0;
+  std::function<void(std::size_t)> search = [&](std::size_t from) {
+    if (out.size() >= options.count || ++nodes > 200000) return;
+    if (pick.size() == n) {
+      std::vector<std::vector<long>> sq;
+      for (std::size_t i : pick) sq.push_back(pool[i]);
+      if (std::abs(determinant(sq)) != 1) return;
+      std::vector<std::size_t> kept;
+      HomologyBasis b = build(s, base, sq, ref_ids, q, kept);
+      std::set<std::vector<long>> key;
+      for (const auto& c : b.classes) {
+        std::vector<long> neg = c;
+        for (long& t : neg) t = -t;
+        key.insert(std::min(c, neg));
+      }
+      if (seen.insert(key).second) {
+        out.push_back(std::move(b));
+        kept_ids.push_back(kept);
+      }
+      return;
+    }
+    for (std::size_t i = from; i < pool.size() && out.size() < options.count; ++i) {
+      pick.push_back(i);
+      if (rank_of(pool, pick) == pick.size()) search(i + 1);
+      pick.pop_back();
+    }
+  };
+  search(0);
+  if (out.size() < options.count)
+    throw std::runtime_error("canonical_bases: found " + std::to_string(out.size()) + " of " +
+                             std::to_string(options.count) + " bases within the candidate search");
+  // Later bases subdivided the mesh under earlier ones: take every basis's loops as they are now.
+  for (std::size_t k = 0; k < out.size(); ++k)
+    for (std::size_t i = 0; i < out[k].loops.size(); ++i) {
+      out[k].loops[i] = s.loop(kept_ids[k][i]);
+      out[k].lengths[i] = length(s.mesh(), out[k].loops[i]);
+    }
+  result.mesh = s.mesh();
+  result.input_location = s.locations();
+  return result;
+}
+
+}  // namespace topomap::topology

@@ -1,0 +1,53 @@
+#pragma once
+// A canonical homology basis {a1, b1, ..., ag, bg} through one base vertex (the paper's section
+// 3.2, with the cut-and-paste normalization of ../shared/notes/canonical-basis.md):
+//
+// 1. 2g simple loops through the base, pairwise disjoint there only, are routed one at a time
+//    through the faces of the surface cut along the loops so far, each in a prescribed homology
+//    class (a Z-basis of H1 chosen from the shortest loop per class, so the cut is one disk);
+// 2. the cut disk's boundary word is normalized by cut-and-paste, each move routed as a new loop
+//    inside the current disk between two copies of the base, replacing one loop.
+// Routing subdivides the mesh locally: a loop crosses an edge at its midpoint (the edge is
+// split) and runs straight through each face (the face is split), so the geometry is unchanged.
+// The result lives on the subdivided mesh, with every vertex's position in the input.
+//
+// The cut disk's boundary, read in the direction `counter_clockwise` says (interior on the left
+// when true), is a1 b1 a1^-1 b1^-1 ... ag bg ag^-1 bg^-1, and iota(ai, bi) = +1 (the paper's
+// convention); the loops leave the base in the cyclic order this requires.
+#include "topology/homology_cover.h"
+
+#include <utility>
+#include <vector>
+
+namespace topomap::topology {
+
+// Where a vertex of the subdivided mesh lies on the input: weights of input vertices (sum 1).
+using InputLocation = std::vector<std::pair<Vertex, double>>;
+
+struct HomologyBasis {
+  std::vector<Loop> loops;                 // a1, b1, ..., ag, bg, each from base to base
+  std::vector<double> lengths;
+  std::vector<std::vector<long>> classes;  // in the basis of the input's tree-cotree generators
+  std::size_t routed_loops = 0;            // loops routed (initial system plus moves)
+  bool counter_clockwise = true;           // the boundary reading that gives the canonical word
+};
+
+// Bases computed one after another on one mesh, subdivided as they need.
+struct BasisSet {
+  Mesh mesh;                                  // the (possibly subdivided) mesh all loops live on
+  std::vector<InputLocation> input_location;  // per vertex of `mesh`
+  Vertex base;
+  int ucs_layers = 0;                         // sheet layers of the cover the candidates came from
+  std::vector<HomologyBasis> bases;
+};
+
+struct BasisOptions {
+  CoverOptions cover;       // the candidate search that supplies the initial classes
+  std::size_t count = 1;    // how many bases to return (distinct sets of classes)
+};
+
+// \pre mesh closed, connected, oriented, genus >= 1. Throws std::invalid_argument otherwise,
+// std::runtime_error if fewer than `count` bases were found within the candidate search.
+BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& options = {});
+
+}  // namespace topomap::topology
