@@ -22,6 +22,7 @@ const std::vector<Command>& commands();
 
 int run_info(const Arguments& args);
 int run_demo(const Arguments& args);
+int run_basis(const Arguments& args);
 
 // Prints "topomap: error: FILE: REASON" on stderr.
 void report_input_error(const std::string& file, const std::string& reason);

@@ -657,6 +657,13 @@ BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& opti
   std::set<std::set<std::vector<long>>> seen;
   std::vector<std::vector<long>> pool;
   for (const auto& c : cover.candidates) pool.push_back(c.homology);
+  // The greedy generators' classes always form a Z-basis: the last resort when the shortest
+  // candidates do not span H1 (e.g. all around the same few tubes).
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<long> e(n, 0);
+    e[i] = 1;
+    if (std::find(pool.begin(), pool.end(), e) == pool.end()) pool.push_back(e);
+  }
   std::vector<std::size_t> pick;
   std::size_t nodes = 0;
   std::function<void(std::size_t)> search = [&](std::size_t from) {

@@ -134,3 +134,54 @@ BOOST_AUTO_TEST_CASE(demo_summarizes_the_bundled_meshes) {
 }
 
 BOOST_AUTO_TEST_SUITE_END()
+
+BOOST_AUTO_TEST_SUITE(cli_basis)
+
+BOOST_AUTO_TEST_CASE(basis_writes_mesh_loops_and_json) {
+  const fs::path dir = fs::temp_directory_path() / ("topomap_basis_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const Run r = topomap("basis " + data("torus.off") + " --count 2 -o '" + dir.string() + "'");
+  BOOST_TEST_REQUIRE(r.code == 0, r.err);
+  for (const char* f : {"mesh.off", "basis.json", "basis_0.obj", "basis_1.obj"}) BOOST_TEST(fs::exists(dir / f), f);
+  const auto j = nlohmann::json::parse(slurp(dir / "basis.json"));
+  for (const char* key : {"input_sha256", "genus", "base_vertex", "ucs_layers", "bases"}) BOOST_TEST(j.contains(key), key);
+  BOOST_TEST(j["genus"].get<int>() == 1);
+  BOOST_TEST(j["input_sha256"].get<std::string>().size() == 64u);
+  BOOST_TEST_REQUIRE(j["bases"].size() == 2u);
+  const long base = j["base_vertex"].get<long>();
+  for (const auto& b : j["bases"]) {
+    BOOST_TEST(b["loops"].size() == 2u);
+    for (const auto& loop : b["loops"]) {
+      BOOST_TEST(loop.front().get<long>() == base);
+      BOOST_TEST(loop.back().get<long>() == base);
+    }
+    BOOST_TEST((b["intersection_matrix"] == nlohmann::json::parse("[[0,1],[-1,0]]")));
+  }
+  BOOST_TEST((j["bases"][0]["relative_classes"] == nlohmann::json::parse("[[1,0],[0,1]]")));
+  // The mesh it wrote is a valid closed torus that the loops' indices refer to.
+  const Run info = topomap("info --json '" + (dir / "mesh.off").string() + "'");
+  BOOST_TEST_REQUIRE(info.code == 0);
+  const auto ij = nlohmann::json::parse(info.out);
+  BOOST_TEST(ij["genus"].get<int>() == 1);
+  for (const auto& loop : j["bases"][0]["loops"])
+    for (const auto& v : loop) BOOST_TEST(v.get<long>() < ij["vertices"].get<long>());
+  fs::remove_all(dir);
+}
+
+BOOST_AUTO_TEST_CASE(basis_refuses_what_it_cannot_map) {
+  const std::string out = "-o '" + (fs::temp_directory_path() / "topomap_basis_refused").string() + "'";
+  const Run sphere = topomap("basis " + data("bad/isolated_vertex.off") + " " + out);  // a tetrahedron
+  BOOST_TEST(sphere.code == 1);
+  BOOST_TEST(sphere.err.find("genus-0 meshes need feature curves") != std::string::npos);
+  const Run open = topomap("basis " + data("edge_cases/open_square.off") + " " + out);
+  BOOST_TEST(open.code == 1);
+  BOOST_TEST(open.err.find("surfaces with boundary are mapped through their features") != std::string::npos);
+  const Run invalid = topomap("basis " + data("bad/moebius.off") + " " + out);
+  BOOST_TEST(invalid.code == 1);
+  BOOST_TEST(lines(invalid.err) == 1u);
+  BOOST_TEST(topomap("basis " + data("torus.off")).code == 2);                      // no -o
+  BOOST_TEST(topomap("basis " + data("torus.off") + " --count 0 " + out).code == 2);
+  BOOST_TEST(topomap("basis " + data("torus.off") + " --base-vertex 100000 " + out).code == 1);
+}
+
+BOOST_AUTO_TEST_SUITE_END()

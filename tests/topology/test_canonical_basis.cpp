@@ -261,7 +261,9 @@ mesh::Mesh grid_torus(int n, int m, double tube) {
 BOOST_AUTO_TEST_CASE(thin_handle_needs_subdivision) {
   for (const auto& [n, m] : {std::pair{3, 3}, std::pair{24, 3}, std::pair{3, 24}}) {
     const mesh::Mesh t = grid_torus(n, m, 0.05);
-    const BasisSet set = canonical_bases(t, Vertex(0), {.cover = {}, .count = 2});
+    BasisOptions options;
+    options.count = 2;
+    const BasisSet set = canonical_bases(t, Vertex(0), options);
     BOOST_TEST(set.mesh.number_of_vertices() > t.number_of_vertices());
     for (std::size_t k = 0; k < set.bases.size(); ++k)
       check_basis(set, set.bases[k], 1, std::to_string(n) + "x" + std::to_string(m) + " basis " + std::to_string(k));
