@@ -6,6 +6,6 @@ target_compile_definitions(mesh_bench PRIVATE TOPOMAP_EXTERNAL_DATA_DIR="${TOPOM
 add_executable(overlay_bench overlay_bench.cpp)
 target_link_libraries(overlay_bench PRIVATE topomap::exact_reference topomap_planar_fixtures topomap_warnings)
 
-add_executable(topology_bench topology_bench.cpp)
-target_link_libraries(topology_bench PRIVATE topomap::topology topomap_warnings)
-target_compile_definitions(topology_bench PRIVATE TOPOMAP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+add_executable(basis_bench basis_bench.cpp)
+target_link_libraries(basis_bench PRIVATE topomap::topology topomap_warnings)
+target_compile_definitions(basis_bench PRIVATE TOPOMAP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -13,9 +13,9 @@
 #include <limits>
 
 namespace topomap::cli {
-namespace {
-
 namespace fs = std::filesystem;
+
+namespace {
 
 // The default base vertex: one of highest valence (most room for loops to leave it apart),
 // the smallest index among those.
@@ -43,78 +43,21 @@ bool same_file(const fs::path& a, const fs::path& b) {
 
 }  // namespace
 
-int run_basis(const Arguments& args) {
-  const std::string file = args.positional(0);
-  const auto out_dir = args.value("-o");
-  if (!out_dir) throw UsageError("'topomap basis' needs -o DIR");
-  std::size_t count = 1;
-  if (auto c = args.value("--count"); c && (!parse_size(*c, count) || count == 0))
-    throw UsageError("--count expects a positive integer, got '" + *c + "'");
-
-  const mesh::LoadedMesh loaded = mesh::load_mesh(file);
-  for (const std::string& w : loaded.warnings) std::cerr << "topomap: warning: " << file << ": " << w << '\n';
-  if (!loaded.ok()) {
-    report_input_error(file, loaded.errors.front().describe());
-    return kExitInvalidInput;
-  }
-  const mesh::TopologyReport report = mesh::compute_topology_report(loaded.mesh);
-  if (!report.boundary_loops.empty()) {
-    report_input_error(file, "surfaces with boundary are mapped through their features");
-    return kExitInvalidInput;
-  }
-  if (report.genus == 0) {
-    report_input_error(file, "genus-0 meshes need feature curves");
-    return kExitInvalidInput;
-  }
-  mesh::Vertex base = default_base(loaded.mesh);
-  if (auto b = args.value("--base-vertex")) {
-    std::size_t v = 0;
-    if (!parse_size(*b, v)) throw UsageError("--base-vertex expects a vertex index, got '" + *b + "'");
-    // The user numbers vertices as in the file; the mesh may have dropped isolated ones.
-    const auto it = std::find(loaded.input_vertex.begin(), loaded.input_vertex.end(), v);
-    if (it == loaded.input_vertex.end()) {
-      report_input_error(file, "--base-vertex " + *b + " is not a vertex of the mesh");
-      return kExitInvalidInput;
-    }
-    base = mesh::Vertex(static_cast<mesh::Mesh::size_type>(it - loaded.input_vertex.begin()));
-  }
-
-  const fs::path dir = *out_dir;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) {
-    report_input_error(dir.string(), "cannot create the output directory");
-    return kExitInvalidInput;
-  }
-  for (const char* name : {"mesh.off", "basis.json"})
-    if (same_file(dir / name, file)) {
-      report_input_error(file, std::string("writing ") + (dir / name).string() + " would overwrite the input");
-      return kExitInvalidInput;
-    }
-
-  topology::BasisSet set;
-  try {
-    topology::BasisOptions options;
-    options.count = count;
-    set = topology::canonical_bases(loaded.mesh, base, options);
-  } catch (const std::runtime_error& e) {
-    report_input_error(file, e.what());
-    return kExitInvalidInput;
-  }
-
+bool write_basis_outputs(const std::filesystem::path& dir, const std::string& file, const mesh::Mesh& input,
+                         long genus, const topology::BasisSet& set) {
   if (!mesh::write_mesh(dir / "mesh.off", set.mesh)) {
     report_input_error((dir / "mesh.off").string(), "cannot write");
-    return kExitInvalidInput;
+    return false;
   }
   using nlohmann::json;
   json j;
   j["input"] = file;
   j["input_sha256"] = sha256_file(file);
-  j["genus"] = report.genus;
+  j["genus"] = genus;
   j["base_vertex"] = set.base.idx();
   j["ucs_layers"] = set.ucs_layers;
   j["vertices"] = set.mesh.number_of_vertices();
-  j["input_vertices"] = loaded.mesh.number_of_vertices();
+  j["input_vertices"] = input.number_of_vertices();
   j["boundary_reading"] = set.bases.empty() || set.bases[0].counter_clockwise ? "counter-clockwise" : "clockwise";
   // Classes of basis k relative to basis 0: rows of C_k C_0^-1 (integer, symplectic).
   const auto& c0 = set.bases.front().classes;
@@ -190,6 +133,69 @@ int run_basis(const Arguments& args) {
   }
   j["bases"] = bases;
   std::ofstream(dir / "basis.json") << j.dump(1) << '\n';
+  return true;
+}
+
+int run_basis(const Arguments& args) {
+  const std::string file = args.positional(0);
+  const auto out_dir = args.value("-o");
+  if (!out_dir) throw UsageError("'topomap basis' needs -o DIR");
+  std::size_t count = 1;
+  if (auto c = args.value("--count"); c && (!parse_size(*c, count) || count == 0))
+    throw UsageError("--count expects a positive integer, got '" + *c + "'");
+
+  const mesh::LoadedMesh loaded = mesh::load_mesh(file);
+  for (const std::string& w : loaded.warnings) std::cerr << "topomap: warning: " << file << ": " << w << '\n';
+  if (!loaded.ok()) {
+    report_input_error(file, loaded.errors.front().describe());
+    return kExitInvalidInput;
+  }
+  const mesh::TopologyReport report = mesh::compute_topology_report(loaded.mesh);
+  if (!report.boundary_loops.empty()) {
+    report_input_error(file, "surfaces with boundary are mapped through their features");
+    return kExitInvalidInput;
+  }
+  if (report.genus == 0) {
+    report_input_error(file, "genus-0 meshes need feature curves");
+    return kExitInvalidInput;
+  }
+  mesh::Vertex base = default_base(loaded.mesh);
+  if (auto b = args.value("--base-vertex")) {
+    std::size_t v = 0;
+    if (!parse_size(*b, v)) throw UsageError("--base-vertex expects a vertex index, got '" + *b + "'");
+    // The user numbers vertices as in the file; the mesh may have dropped isolated ones.
+    const auto it = std::find(loaded.input_vertex.begin(), loaded.input_vertex.end(), v);
+    if (it == loaded.input_vertex.end()) {
+      report_input_error(file, "--base-vertex " + *b + " is not a vertex of the mesh");
+      return kExitInvalidInput;
+    }
+    base = mesh::Vertex(static_cast<mesh::Mesh::size_type>(it - loaded.input_vertex.begin()));
+  }
+
+  const fs::path dir = *out_dir;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    report_input_error(dir.string(), "cannot create the output directory");
+    return kExitInvalidInput;
+  }
+  for (const char* name : {"mesh.off", "basis.json"})
+    if (same_file(dir / name, file)) {
+      report_input_error(file, std::string("writing ") + (dir / name).string() + " would overwrite the input");
+      return kExitInvalidInput;
+    }
+
+  topology::BasisSet set;
+  try {
+    topology::BasisOptions options;
+    options.count = count;
+    set = topology::canonical_bases(loaded.mesh, base, options);
+  } catch (const std::runtime_error& e) {
+    report_input_error(file, e.what());
+    return kExitInvalidInput;
+  }
+
+  if (!write_basis_outputs(dir, file, loaded.mesh, report.genus, set)) return kExitInvalidInput;
   std::cout << "topomap basis: " << set.bases.size() << " canonical basis(es) of genus " << report.genus
             << " through vertex " << set.base.idx() << " on a mesh of " << set.mesh.number_of_vertices()
             << " vertices (input " << loaded.mesh.number_of_vertices() << "), written to " << dir.string() << '\n';

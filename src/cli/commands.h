@@ -2,6 +2,9 @@
 // The subcommands of the topomap executable. Each returns the process exit code:
 // 0 success, 1 invalid input (one line on stderr naming the file and the reason), 2 usage error.
 #include "cli/arguments.h"
+#include "topology/canonical_basis.h"
+
+#include <filesystem>
 
 #include <string>
 #include <vector>
@@ -23,6 +26,11 @@ const std::vector<Command>& commands();
 int run_info(const Arguments& args);
 int run_demo(const Arguments& args);
 int run_basis(const Arguments& args);
+
+// Writes DIR/mesh.off, DIR/basis_K.obj and DIR/basis.json for a set of bases of `file`; false
+// (after reporting) if a file cannot be written.
+bool write_basis_outputs(const std::filesystem::path& dir, const std::string& file, const mesh::Mesh& input,
+                         long genus, const topology::BasisSet& set);
 
 // Prints "topomap: error: FILE: REASON" on stderr.
 void report_input_error(const std::string& file, const std::string& reason);

@@ -1,5 +1,6 @@
 #include "cli/commands.h"
 #include "cli/info_report.h"
+#include "topology/canonical_basis.h"
 
 #include <filesystem>
 #include <iomanip>
@@ -11,15 +12,17 @@
 
 namespace topomap::cli {
 
-// Until the map stage lands, the demo validates and summarizes the bundled meshes; it grows
-// with the pipeline.
+// Until the map stage lands, the demo validates the bundled meshes and computes a canonical
+// homology basis of each (written like `topomap basis` does); it grows with the pipeline.
 int run_demo(const Arguments& args) {
   const std::filesystem::path data = args.value("--data").value_or(TOPOMAP_DATA_DIR);
+  const std::filesystem::path out = args.value("--out").value_or("out/demo");
   const char* names[] = {"torus.off", "double_torus.off", "triple_torus.off"};
   std::cout << "topomap demo: validating the bundled meshes in " << data.string() << "\n\n"
             << std::left << std::setw(20) << "mesh" << std::right << std::setw(8) << "V" << std::setw(8)
             << "E" << std::setw(8) << "F" << std::setw(6) << "chi" << std::setw(7) << "genus"
-            << std::setw(11) << "boundaries" << '\n';
+            << std::setw(11) << "boundaries" << std::setw(14) << "basis loops" << std::setw(12) << "subdiv. V"
+            << '\n';
   int status = kExitOk;
   for (const char* name : names) {
     const std::string file = (data / name).string();
@@ -30,15 +33,20 @@ int run_demo(const Arguments& args) {
       continue;
     }
     const auto& t = *info.topology;
+    const topology::BasisSet set = topology::canonical_bases(info.loaded.mesh, mesh::Vertex(0));
+    const std::filesystem::path dir = out / std::filesystem::path(name).stem();
+    std::filesystem::create_directories(dir);
+    if (!write_basis_outputs(dir, file, info.loaded.mesh, t.genus, set)) status = kExitInvalidInput;
     std::cout << std::left << std::setw(20) << name << std::right << std::setw(8) << t.vertices
               << std::setw(8) << t.edges << std::setw(8) << t.faces << std::setw(6)
               << t.euler_characteristic << std::setw(7) << t.genus << std::setw(11)
-              << t.boundary_loops.size() << '\n';
+              << t.boundary_loops.size() << std::setw(14) << set.bases[0].loops.size() << std::setw(12)
+              << set.mesh.number_of_vertices() << '\n';
   }
   if (status == kExitOk)
-    std::cout << "\nAll bundled meshes are valid closed surfaces. The mapping pipeline "
-                 "(basis, fundamental domain, overlay, map) is not built yet; `topomap info MESH` "
-                 "summarizes any mesh.\n";
+    std::cout << "\nEach mesh got a canonical homology basis a1 b1 ... ag bg (intersection matrix J,\n"
+                 "cutting it to one disk); outputs in " << out.string() << "/<mesh>/ (mesh.off, basis_0.obj,\n"
+                 "basis.json). The fundamental domain and map stages are not built yet.\n";
   return status;
 }
 

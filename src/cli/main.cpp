@@ -33,7 +33,8 @@ const std::vector<Command>& commands() {
          {"--base-vertex", "V", "base vertex, as numbered in the file (default: one of highest valence)"}}},
        run_basis},
       {{"demo", "Run the pipeline on the bundled example meshes and say what it produced.", {},
-        {{"--data", "DIR", "folder holding the bundled meshes (default: the source tree's data/)"}}},
+        {{"--data", "DIR", "folder holding the bundled meshes (default: the source tree's data/)"},
+         {"--out", "DIR", "where to write the outputs (default: out/demo)"}}},
        run_demo},
   };
   return all;
