@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
                 << m.number_of_vertices() << std::fixed << std::setprecision(3) << std::setw(10) << t_tc << std::setw(10)
                 << t_h << std::setw(10) << t_i << std::setw(10) << t_c << std::setw(7) << s.candidates.size()
                 << std::setw(10) << s.states_explored << std::setprecision(3) << std::setw(10) << t_b << std::setw(9)
-                << basis.mesh.number_of_vertices() << std::setprecision(1) << std::setw(9) << peak_mb() << '\n'
+                << basis.mesh.number_of_vertices() << std::setprecision(1) << std::setw(9) << peak_mb() << std::endl
                 << std::defaultfloat;
       out << name << ',' << g << ',' << m.number_of_vertices() << ',' << t_tc << ',' << t_h << ',' << t_i << ','
           << t_c << ',' << s.candidates.size() << ',' << s.states_explored << ',' << t_b << ','

@@ -643,7 +643,8 @@ BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& opti
   for (Edge e : tc.generators) generators.push_back(generator_loop(mesh, tc, e));
   const auto q = intersection_matrix(mesh, generators);
   const HomologyCoordinates h(mesh, tc);
-  const CoverSearch cover = shortest_loops_by_class(mesh, tc, h, options.cover);
+  CoverOptions cover_options = options.cover;
+  CoverSearch cover = shortest_loops_by_class(mesh, tc, h, cover_options);
   // Initial classes: Z-bases among the candidates (2g of them with determinant +-1), in
   // lexicographic order of candidate ranks, so shorter loops come first.
   BasisSet result;
@@ -693,6 +694,36 @@ BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& opti
     }
   };
   search(0);
+  // Not enough distinct bases among the shortest classes: widen the search (more sheet layers,
+  // longer loops, more candidates), as the paper adds layers of the cover on demand.
+  for (int widen = 0; widen < 3 && out.size() < options.count; ++widen) {
+    cover_options.layers = std::min(cover_options.layers + 1, 15);
+    cover_options.length_factor *= 1.5;
+    cover_options.max_candidates *= 2;
+    cover = shortest_loops_by_class(mesh, tc, h, cover_options);
+    result.ucs_layers = cover.layers_used;
+    std::vector<std::vector<long>> wider;
+    for (const auto& c : cover.candidates)
+      if (std::find(pool.begin(), pool.end(), c.homology) == pool.end()) wider.push_back(c.homology);
+    const std::size_t old = pool.size();
+    pool.insert(pool.end(), wider.begin(), wider.end());
+    nodes = 0;
+    // Only combinations that use at least one new candidate are new.
+    std::function<void(std::size_t)> search_new = [&](std::size_t from) {
+      if (out.size() >= options.count || ++nodes > 200000) return;
+      if (pick.size() == n) {
+        if (std::none_of(pick.begin(), pick.end(), [&](std::size_t i) { return i >= old; })) return;
+        search(pool.size());  // evaluates the full pick (from past the end: no further picks)
+        return;
+      }
+      for (std::size_t i = from; i < pool.size() && out.size() < options.count; ++i) {
+        pick.push_back(i);
+        if (rank_of(pool, pick) == pick.size()) search_new(i + 1);
+        pick.pop_back();
+      }
+    };
+    search_new(0);
+  }
   if (out.size() < options.count)
     throw std::runtime_error("canonical_bases: found " + std::to_string(out.size()) + " of " +
                              std::to_string(options.count) + " bases within the candidate search");
