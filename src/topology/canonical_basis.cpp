@@ -227,9 +227,11 @@ struct Route {
 // With a target, the crossings of the reference loops must add up to it.
 using Accept = std::function<bool(const std::vector<long>&)>;
 
+// by_face: one state per face (the class is carried along the first path that reaches a face
+// but does not tell states apart): cheap, for predicates that many classes satisfy.
 bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_slots, const std::vector<Halfedge>& end_slots,
                 const std::vector<char>& blocked, const std::vector<const Loop*>& reference, const Accept& accept,
-                const Rotation& rot, Route& route) {
+                const Rotation& rot, Route& route, bool by_face = false) {
   const bool target = static_cast<bool>(accept);
   const std::size_t r = target ? reference.size() : 0;
   // Per halfedge: how often each reference loop walks it.
@@ -262,6 +264,7 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
   constexpr long kBound = 3;  // partial intersection counts stay within [-3, 3] (3 bits each)
   auto key = [&](Face f, const std::vector<long>& c) {
     std::uint64_t k = f.idx();
+    if (by_face) return k;
     for (long x : c) k = k << 3 | static_cast<std::uint64_t>(x + kBound);
     return k;
   };
@@ -463,12 +466,14 @@ HomologyBasis build(Surgery& s, Vertex base, const std::vector<std::vector<long>
     };
     Route route;
     bool found = false;
-    for (int attempt = 0; attempt < 4 && !found; ++attempt) {  // exact, primitive, then subdivide
-      if (attempt == 2) s.subdivide();
+    // Attempts: the class asked for; any good class along one path per face (cheap); any good
+    // class over all paths; then the same on a subdivided mesh.
+    for (int attempt = 0; attempt < 6 && !found; ++attempt) {
+      if (attempt == 3) s.subdivide();
       const auto sys = system();
       const Rotation rot = rotation(s.mesh(), base, sys);
       found = find_route(s.mesh(), base, rot.out, rot.out, edges_of(s.mesh(), sys), references(),
-                         attempt % 2 == 0 ? exact : primitive, rot, route);
+                         attempt % 3 == 0 ? exact : primitive, rot, route, attempt % 3 == 1);
     }
     if (!found) throw std::runtime_error("canonical_basis: no route for initial loop " + std::to_string(k + 1));
     const Loop l = materialize(s, base, route);

@@ -75,8 +75,24 @@ CoverSearch shortest_loops_by_class(const Mesh& mesh, const TreeCotree& tc, cons
   for (Edge e : tc.generators) longest = std::max(longest, length(mesh, generator_loop(mesh, tc, e)));
   const double cutoff = options.length_factor * longest;
 
+  // Per halfedge: its length, and its cocycle weights packed as one addition on packed classes
+  // (safe when every |weight| keeps fields within range: |w| <= kOffset - layers).
+  std::vector<double> step_length(mesh.number_of_halfedges());
+  std::vector<Packed> delta(mesh.number_of_halfedges(), 0);
+  std::vector<char> safe(mesh.number_of_halfedges(), 1);
+  for (Halfedge x : mesh.halfedges()) {
+    step_length[x.idx()] = edge_length(mesh, x);
+    const int* w = h.weight(x);
+    std::int64_t d = 0;
+    for (std::size_t i = 0; i < r; ++i) {
+      if (std::abs(w[i]) > kOffset - options.layers) safe[x.idx()] = 0;
+      d += static_cast<std::int64_t>(w[i]) * (std::int64_t{1} << (kBits * i));
+    }
+    delta[x.idx()] = static_cast<Packed>(d);
+  }
   std::vector<State> states;
   std::unordered_map<StateKey, std::uint32_t, StateHash> index;
+  index.reserve(1u << 16);
   using Item = std::pair<double, std::uint32_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
   const std::vector<long> zero(r, 0);
@@ -106,20 +122,34 @@ CoverSearch shortest_loops_by_class(const Mesh& mesh, const TreeCotree& tc, cons
       }
       continue;
     }
-    const std::vector<long> here = unpack(states[si].cls, r);
-    std::vector<long> c(r);
     for (Halfedge in : mesh.halfedges_around_target(mesh.halfedge(v))) {
       const Halfedge step = mesh.opposite(in);  // v -> w
-      const int* w = h.weight(step);
-      bool inside = true;
-      for (std::size_t i = 0; i < r; ++i) {
-        c[i] = here[i] + w[i];
-        inside = inside && std::abs(c[i]) <= options.layers;
+      // Advance the packed class by the step's precomputed packed weights; fields stay in
+      // [0, 30], so no field borrows from or carries into its neighbour.
+      const Packed here = states[si].cls;
+      Packed next_cls;
+      if (safe[step.idx()]) {
+        next_cls = here + delta[step.idx()];
+        bool inside = true;
+        for (std::size_t i = 0; i < r && inside; ++i) {
+          const long field = static_cast<long>((next_cls >> (kBits * i)) & 31u) - kOffset;
+          inside = field >= -options.layers && field <= options.layers;
+        }
+        if (!inside) continue;
+      } else {
+        std::vector<long> c = unpack(here, r);
+        const int* w = h.weight(step);
+        bool inside = true;
+        for (std::size_t i = 0; i < r; ++i) {
+          c[i] += w[i];
+          inside = inside && std::abs(c[i]) <= options.layers;
+        }
+        if (!inside) continue;
+        next_cls = pack(c);
       }
-      if (!inside) continue;
-      const double nd = d + edge_length(mesh, step);
+      const double nd = d + step_length[step.idx()];
       if (nd > cutoff) continue;
-      const StateKey key{static_cast<std::uint32_t>(mesh.target(step).idx()), pack(c)};
+      const StateKey key{static_cast<std::uint32_t>(mesh.target(step).idx()), next_cls};
       auto [it, inserted] = index.emplace(key, static_cast<std::uint32_t>(states.size()));
       if (inserted) {
         states.push_back({nd, si, step, key.cls});
