@@ -69,8 +69,14 @@ int main(int argc, char** argv) {
           topology::shortest_loops_by_class(m, tc, h, {.layers = 2, .length_factor = 1.5, .max_candidates = 40});
       const double t_c = since(t);
       t = Clock::now();
-      const topology::BasisSet basis = topology::canonical_bases(m, mesh::Vertex(0));
-      const double t_b = since(t);
+      topology::BasisSet basis;
+      double t_b = -1;  // -1: no basis found (the error is printed)
+      try {
+        basis = topology::canonical_bases(m, mesh::Vertex(0));
+        t_b = since(t);
+      } catch (const std::exception& e) {
+        std::cerr << "basis_bench: " << name << " at " << m.number_of_vertices() << " vertices: " << e.what() << '\n';
+      }
       const long g = static_cast<long>(tc.generators.size() / 2);
       std::cout << std::left << std::setw(24) << name << std::right << std::setw(4) << g << std::setw(9)
                 << m.number_of_vertices() << std::fixed << std::setprecision(3) << std::setw(10) << t_tc << std::setw(10)

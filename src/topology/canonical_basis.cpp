@@ -183,6 +183,29 @@ struct BoundaryWord {
   std::vector<std::vector<Halfedge>> corner_slots;
 };
 
+// The boundary components of the surface cut along the system, as lists of the slots of the
+// sectors (copies of the base) on each: cycles of the walk sector -> leave along its end ->
+// arrive along the loop's other end -> the sector clockwise of that end.
+std::vector<std::vector<Halfedge>> boundary_components(const Rotation& r) {
+  const std::size_t e = r.ends.size();
+  std::map<std::pair<int, bool>, std::size_t> end_index;
+  for (std::size_t k = 0; k < e; ++k) end_index[r.at[r.ends[k]]] = k;
+  std::vector<char> seen(e, 0);
+  std::vector<std::vector<Halfedge>> out;
+  for (std::size_t k0 = 0; k0 < e; ++k0) {
+    if (seen[k0]) continue;
+    std::vector<Halfedge> slots;
+    for (std::size_t k = k0; !seen[k];) {
+      seen[k] = 1;
+      for (std::size_t p = r.ends[k]; p != r.ends[(k + 1) % e]; p = (p + 1) % r.out.size()) slots.push_back(r.out[p]);
+      const auto [letter, is_out] = r.at[r.ends[k]];
+      k = (end_index.at({letter, !is_out}) + e - 1) % e;
+    }
+    out.push_back(slots);
+  }
+  return out;
+}
+
 BoundaryWord boundary_word(const Mesh& m, const Rotation& r) {
   // Sector k lies counter-clockwise after end k; the boundary passing it leaves along end k.
   const std::size_t e = r.ends.size();
@@ -231,7 +254,7 @@ using Accept = std::function<bool(const std::vector<long>&)>;
 // but does not tell states apart): cheap, for predicates that many classes satisfy.
 bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_slots, const std::vector<Halfedge>& end_slots,
                 const std::vector<char>& blocked, const std::vector<const Loop*>& reference, const Accept& accept,
-                const Rotation& rot, Route& route, bool by_face = false) {
+                const Rotation& rot, Route& route, bool by_face = false, std::size_t max_states = 4000000) {
   const bool target = static_cast<bool>(accept);
   const std::size_t r = target ? reference.size() : 0;
   // Per halfedge: how often each reference loop walks it.
@@ -282,7 +305,7 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
       queue.push_back(states.size() - 1);
     }
   }
-  for (std::size_t qi = 0; qi < queue.size() && qi < 4000000; ++qi) {
+  for (std::size_t qi = 0; qi < queue.size() && qi < max_states; ++qi) {
     const State st = states[queue[qi]];
     const bool at_start = st.parent == SIZE_MAX;
     for (Halfedge h : m.halfedges_around_face(m.halfedge(st.face))) {
@@ -298,7 +321,7 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
         auto it = walks.find(h.idx()), jt = walks.find(g.idx());
         for (std::size_t j = 0; j < r; ++j) {
           c[j] += (it != walks.end() ? it->second[j] : 0) - (jt != walks.end() ? jt->second[j] : 0);
-          inside = inside && std::abs(c[j]) <= kBound;
+          inside = inside && (by_face || std::abs(c[j]) <= kBound);
         }
       }
       if (!inside) continue;
@@ -466,14 +489,34 @@ HomologyBasis build(Surgery& s, Vertex base, const std::vector<std::vector<long>
     };
     Route route;
     bool found = false;
-    // Attempts: the class asked for; any good class along one path per face (cheap); any good
-    // class over all paths; then the same on a subdivided mesh.
-    for (int attempt = 0; attempt < 6 && !found; ++attempt) {
-      if (attempt == 3) s.subdivide();
+    // Attempts: the class asked for; an arc between two different boundary components of the
+    // cut surface (never separating, so its class always extends the set); any good class
+    // along one path per face; any good class over all paths; then again, subdivided.
+    for (int attempt = 0; attempt < 8 && !found; ++attempt) {
+      if (attempt == 4) s.subdivide();
       const auto sys = system();
       const Rotation rot = rotation(s.mesh(), base, sys);
-      found = find_route(s.mesh(), base, rot.out, rot.out, edges_of(s.mesh(), sys), references(),
-                         attempt % 3 == 0 ? exact : primitive, rot, route, attempt % 3 == 1);
+      const auto blocked = edges_of(s.mesh(), sys);
+      switch (attempt % 4) {
+        case 0:
+          // Bounded: where the class is not available the search would otherwise exhaust itself.
+          found = find_route(s.mesh(), base, rot.out, rot.out, blocked, references(), exact, rot, route, false,
+                             std::max<std::size_t>(200000, 4 * s.mesh().number_of_faces()));
+          break;
+        case 1: {
+          const auto components = rot.ends.empty() ? std::vector<std::vector<Halfedge>>{} : boundary_components(rot);
+          for (std::size_t a = 0; a < components.size() && !found; ++a)
+            for (std::size_t b = a + 1; b < components.size() && !found; ++b)
+              found = find_route(s.mesh(), base, components[a], components[b], blocked, references(), primitive, rot,
+                                 route, true);
+          break;
+        }
+        case 2:
+          found = find_route(s.mesh(), base, rot.out, rot.out, blocked, references(), primitive, rot, route, true);
+          break;
+        default:
+          found = find_route(s.mesh(), base, rot.out, rot.out, blocked, references(), primitive, rot, route);
+      }
     }
     if (!found) throw std::runtime_error("canonical_basis: no route for initial loop " + std::to_string(k + 1));
     const Loop l = materialize(s, base, route);
