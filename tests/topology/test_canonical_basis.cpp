@@ -5,6 +5,7 @@
 
 #include "mesh/load_mesh.h"
 #include "mesh/topology_report.h"
+#include "support/mesh_fixtures.h"
 #include "topology/canonical_basis.h"
 #include "topology/cut_mesh.h"
 #include "topology/polygon_schema.h"
@@ -26,22 +27,11 @@ namespace bdata = boost::unit_test::data;
 
 namespace {
 
-struct Fixture {
-  const char* file;
-  bool external;
-  int genus;
-};
-std::ostream& operator<<(std::ostream& o, const Fixture& f) { return o << f.file; }
+using Fixture = fixtures::MeshFixture;
 const Fixture kMeshes[] = {{"torus.off", false, 1},  {"elk.off", true, 1},    {"knot1.off", true, 1},
                            {"double_torus.off", false, 2}, {"eight.off", true, 2}, {"joint.off", true, 2},
                            {"helmet.off", true, 3},  {"triple_torus.off", false, 3}};
 
-mesh::Mesh load(const Fixture& f) {
-  const fs::path p = (f.external ? fs::path(TOPOMAP_EXTERNAL_DATA_DIR) : fs::path(TOPOMAP_DATA_DIR)) / f.file;
-  mesh::LoadedMesh lm = mesh::load_mesh(p);
-  BOOST_TEST_REQUIRE(lm.ok(), p << (lm.ok() ? "" : ": " + lm.errors.front().describe()));
-  return lm.mesh;
-}
 
 const BasisOptions kOptions{.cover = {.layers = 2, .length_factor = 1.5, .max_candidates = 40}, .count = 5};
 
@@ -169,7 +159,7 @@ void check_basis(const BasisSet& set, const HomologyBasis& b, int genus, const s
 BOOST_AUTO_TEST_SUITE(canonical_basis)
 
 BOOST_DATA_TEST_CASE(first_five_bases_are_canonical_and_distinct, bdata::make(kMeshes), f) {
-  const mesh::Mesh input = load(f);
+  const mesh::Mesh input = fixtures::load_fixture(f);
   const BasisSet set = canonical_bases(input, Vertex(0), kOptions);
   BOOST_TEST_REQUIRE(set.bases.size() == 5u);
   BOOST_TEST_MESSAGE(f.file << ": " << input.number_of_vertices() << " -> " << set.mesh.number_of_vertices()

@@ -4,6 +4,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include "mesh/load_mesh.h"
+#include "support/mesh_fixtures.h"
 #include "topology/homology.h"
 
 #include <CGAL/Curves_on_surface_topology.h>
@@ -78,18 +79,7 @@ long pairing(const std::vector<long>& x, const std::vector<std::vector<int>>& q,
   return s;
 }
 
-struct Fixture {
-  const char* file;
-  bool external;
-  int genus;
-};
-std::ostream& operator<<(std::ostream& o, const Fixture& f) { return o << f.file; }
-mesh::LoadedMesh load(const Fixture& f) {
-  const fs::path p = (f.external ? fs::path(TOPOMAP_EXTERNAL_DATA_DIR) : fs::path(TOPOMAP_DATA_DIR)) / f.file;
-  mesh::LoadedMesh lm = mesh::load_mesh(p);
-  BOOST_TEST_REQUIRE(lm.ok(), p << (lm.ok() ? "" : ": " + lm.errors.front().describe()));
-  return lm;
-}
+using Fixture = fixtures::MeshFixture;
 
 const Fixture kMeshes[] = {{"torus.off", false, 1},   {"double_torus.off", false, 2}, {"triple_torus.off", false, 3},
                            {"elk.off", true, 1},      {"eight.off", true, 2},         {"helmet.off", true, 3},
@@ -125,8 +115,7 @@ BOOST_AUTO_TEST_CASE(grid_torus_sign_convention) {
 }
 
 BOOST_DATA_TEST_CASE(generators_form_a_unimodular_basis, bdata::make(kMeshes), f) {
-  const mesh::LoadedMesh lm = load(f);
-  const mesh::Mesh& m = lm.mesh;
+  const mesh::Mesh m = fixtures::load_fixture(f);
   const TreeCotree tc = tree_cotree(m, mesh::Vertex(0));
   BOOST_TEST_REQUIRE(tc.generators.size() == 2u * f.genus);
   std::vector<Loop> loops;
@@ -173,8 +162,7 @@ BOOST_DATA_TEST_CASE(generators_form_a_unimodular_basis, bdata::make(kMeshes), f
 
 // CGAL's Surface_mesh_topology as an independent oracle for homotopy.
 BOOST_DATA_TEST_CASE(cgal_oracle_confirms_generators_are_essential_and_distinct, bdata::make(kMeshes), f) {
-  const mesh::LoadedMesh lm = load(f);
-  const mesh::Mesh& m = lm.mesh;
+  const mesh::Mesh m = fixtures::load_fixture(f);
   const TreeCotree tc = tree_cotree(m, mesh::Vertex(0));
   using Path = CGAL::Surface_mesh_topology::Path_on_surface<mesh::Mesh>;
   CGAL::Surface_mesh_topology::Curves_on_surface_topology<mesh::Mesh> cst(m);

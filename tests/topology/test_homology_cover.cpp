@@ -4,6 +4,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include "mesh/load_mesh.h"
+#include "support/mesh_fixtures.h"
 #include "topology/homology_cover.h"
 
 #include <CGAL/Curves_on_surface_topology.h>
@@ -21,21 +22,10 @@ namespace bdata = boost::unit_test::data;
 
 namespace {
 
-struct Fixture {
-  const char* file;
-  bool external;
-  int genus;
-};
-std::ostream& operator<<(std::ostream& o, const Fixture& f) { return o << f.file; }
+using Fixture = fixtures::MeshFixture;
 const Fixture kMeshes[] = {{"torus.off", false, 1}, {"double_torus.off", false, 2}, {"triple_torus.off", false, 3},
                            {"elk.off", true, 1},    {"eight.off", true, 2},         {"helmet.off", true, 3}};
 
-mesh::LoadedMesh load(const Fixture& f) {
-  const fs::path p = (f.external ? fs::path(TOPOMAP_EXTERNAL_DATA_DIR) : fs::path(TOPOMAP_DATA_DIR)) / f.file;
-  mesh::LoadedMesh lm = mesh::load_mesh(p);
-  BOOST_TEST_REQUIRE(lm.ok(), p << (lm.ok() ? "" : ": " + lm.errors.front().describe()));
-  return lm;
-}
 
 // Rank over Q of integer row vectors.
 std::size_t rank_of(std::vector<std::vector<long>> rows) {
@@ -63,8 +53,7 @@ std::size_t rank_of(std::vector<std::vector<long>> rows) {
 BOOST_AUTO_TEST_SUITE(homology_cover)
 
 BOOST_DATA_TEST_CASE(shortest_loop_per_class, bdata::make(kMeshes), f) {
-  const mesh::LoadedMesh lm = load(f);
-  const mesh::Mesh& m = lm.mesh;
+  const mesh::Mesh m = fixtures::load_fixture(f);
   const TreeCotree tc = tree_cotree(m, mesh::Vertex(0));
   const HomologyCoordinates h(m, tc);
   const CoverSearch s = shortest_loops_by_class(m, tc, h, {.layers = 2, .length_factor = 2.0, .max_candidates = 60});
@@ -115,8 +104,7 @@ BOOST_DATA_TEST_CASE(shortest_loop_per_class, bdata::make(kMeshes), f) {
 }
 
 BOOST_DATA_TEST_CASE(cgal_oracle_candidates_are_essential, bdata::make(kMeshes), f) {
-  const mesh::LoadedMesh lm = load(f);
-  const mesh::Mesh& m = lm.mesh;
+  const mesh::Mesh m = fixtures::load_fixture(f);
   const TreeCotree tc = tree_cotree(m, mesh::Vertex(0));
   const HomologyCoordinates h(m, tc);
   const CoverSearch s = shortest_loops_by_class(m, tc, h, {.layers = 2, .length_factor = 2.0, .max_candidates = 12});
@@ -129,11 +117,11 @@ BOOST_DATA_TEST_CASE(cgal_oracle_candidates_are_essential, bdata::make(kMeshes),
 }
 
 BOOST_AUTO_TEST_CASE(bad_options_are_refused) {
-  const mesh::LoadedMesh lm = load({"torus.off", false, 1});
-  const TreeCotree tc = tree_cotree(lm.mesh, mesh::Vertex(0));
-  const HomologyCoordinates h(lm.mesh, tc);
-  BOOST_CHECK_THROW(shortest_loops_by_class(lm.mesh, tc, h, {.layers = 0}), std::invalid_argument);
-  BOOST_CHECK_THROW(shortest_loops_by_class(lm.mesh, tc, h, {.layers = 16}), std::invalid_argument);
+  const mesh::Mesh m = fixtures::load_fixture({"torus.off", false, 1});
+  const TreeCotree tc = tree_cotree(m, mesh::Vertex(0));
+  const HomologyCoordinates h(m, tc);
+  BOOST_CHECK_THROW(shortest_loops_by_class(m, tc, h, {.layers = 0}), std::invalid_argument);
+  BOOST_CHECK_THROW(shortest_loops_by_class(m, tc, h, {.layers = 16}), std::invalid_argument);
 }
 
 BOOST_AUTO_TEST_SUITE_END()

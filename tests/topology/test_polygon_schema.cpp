@@ -5,6 +5,7 @@
 
 #include "mesh/load_mesh.h"
 #include "mesh/topology_report.h"
+#include "support/mesh_fixtures.h"
 #include "support/test_cases.h"
 #include "topology/cut_mesh.h"
 #include "topology/homology.h"
@@ -114,22 +115,14 @@ BOOST_AUTO_TEST_CASE(normalizes_scrambled_words_to_symplectic_bases) {
   }
 }
 
-struct Fixture {
-  const char* file;
-  bool external;
-  int genus;
-};
-std::ostream& operator<<(std::ostream& o, const Fixture& f) { return o << f.file; }
+using Fixture = fixtures::MeshFixture;
 const Fixture kMeshes[] = {{"torus.off", false, 1}, {"double_torus.off", false, 2}, {"triple_torus.off", false, 3},
                            {"eight.off", true, 2},  {"helmet.off", true, 3}};
 
 // The greedy cut graph opens each mesh to a disk; its boundary word is a one-vertex schema whose
 // normalization is a symplectic basis for the mesh's own intersection form.
 BOOST_DATA_TEST_CASE(greedy_cut_to_canonical_homology_basis, bdata::make(kMeshes), f) {
-  const fs::path p = (f.external ? fs::path(TOPOMAP_EXTERNAL_DATA_DIR) : fs::path(TOPOMAP_DATA_DIR)) / f.file;
-  const mesh::LoadedMesh lm = mesh::load_mesh(p);
-  BOOST_TEST_REQUIRE(lm.ok());
-  const mesh::Mesh& m = lm.mesh;
+  const mesh::Mesh m = fixtures::load_fixture(f);
   const TreeCotree tc = tree_cotree(m, mesh::Vertex(0));
   std::vector<char> cut(m.number_of_edges(), 0);
   std::vector<Loop> loops;
