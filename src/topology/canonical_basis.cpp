@@ -713,28 +713,32 @@ BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& opti
     e[i] = 1;
     if (std::find(pool.begin(), pool.end(), e) == pool.end()) pool.push_back(e);
   }
+  // Depth-first over sets of 2g independent pool classes in index order (shorter first); a set
+  // with determinant +-1 starts a basis. Only sets using a class at index >= fresh are tried
+  // (after widening, the older sets were tried already).
   std::vector<std::size_t> pick;
-  std::size_t nodes = 0;
+  std::size_t nodes = 0, fresh = 0;
+  auto try_pick = [&] {
+    if (std::none_of(pick.begin(), pick.end(), [&](std::size_t i) { return i >= fresh; })) return;
+    std::vector<std::vector<long>> sq;
+    for (std::size_t i : pick) sq.push_back(pool[i]);
+    if (std::abs(determinant(sq)) != 1) return;
+    std::vector<std::size_t> kept;
+    HomologyBasis b = build(s, base, sq, ref_ids, q, kept);
+    std::set<std::vector<long>> key;
+    for (const auto& c : b.classes) {
+      std::vector<long> neg = c;
+      for (long& t : neg) t = -t;
+      key.insert(std::min(c, neg));
+    }
+    if (seen.insert(key).second) {
+      out.push_back(std::move(b));
+      kept_ids.push_back(kept);
+    }
+  };
   std::function<void(std::size_t)> search = [&](std::size_t from) {
     if (out.size() >= options.count || ++nodes > 200000) return;
-    if (pick.size() == n) {
-      std::vector<std::vector<long>> sq;
-      for (std::size_t i : pick) sq.push_back(pool[i]);
-      if (std::abs(determinant(sq)) != 1) return;
-      std::vector<std::size_t> kept;
-      HomologyBasis b = build(s, base, sq, ref_ids, q, kept);
-      std::set<std::vector<long>> key;
-      for (const auto& c : b.classes) {
-        std::vector<long> neg = c;
-        for (long& t : neg) t = -t;
-        key.insert(std::min(c, neg));
-      }
-      if (seen.insert(key).second) {
-        out.push_back(std::move(b));
-        kept_ids.push_back(kept);
-      }
-      return;
-    }
+    if (pick.size() == n) return try_pick();
     for (std::size_t i = from; i < pool.size() && out.size() < options.count; ++i) {
       pick.push_back(i);
       if (rank_of(pool, pick) == pick.size()) search(i + 1);
@@ -750,27 +754,11 @@ BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& opti
     cover_options.max_candidates *= 2;
     cover = shortest_loops_by_class(mesh, tc, h, cover_options);
     result.ucs_layers = cover.layers_used;
-    std::vector<std::vector<long>> wider;
+    fresh = pool.size();
     for (const auto& c : cover.candidates)
-      if (std::find(pool.begin(), pool.end(), c.homology) == pool.end()) wider.push_back(c.homology);
-    const std::size_t old = pool.size();
-    pool.insert(pool.end(), wider.begin(), wider.end());
+      if (std::find(pool.begin(), pool.end(), c.homology) == pool.end()) pool.push_back(c.homology);
     nodes = 0;
-    // Only combinations that use at least one new candidate are new.
-    std::function<void(std::size_t)> search_new = [&](std::size_t from) {
-      if (out.size() >= options.count || ++nodes > 200000) return;
-      if (pick.size() == n) {
-        if (std::none_of(pick.begin(), pick.end(), [&](std::size_t i) { return i >= old; })) return;
-        search(pool.size());  // evaluates the full pick (from past the end: no further picks)
-        return;
-      }
-      for (std::size_t i = from; i < pool.size() && out.size() < options.count; ++i) {
-        pick.push_back(i);
-        if (rank_of(pool, pick) == pick.size()) search_new(i + 1);
-        pick.pop_back();
-      }
-    };
-    search_new(0);
+    search(0);
   }
   if (out.size() < options.count)
     throw std::runtime_error("canonical_bases: found " + std::to_string(out.size()) + " of " +
