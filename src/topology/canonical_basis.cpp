@@ -1,5 +1,6 @@
 #include "topology/canonical_basis.h"
 
+#include "topology/flat_map.h"
 #include "topology/polygon_schema.h"
 
 #include <CGAL/boost/graph/Euler_operations.h>
@@ -291,7 +292,7 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
     for (long x : c) k = k << 3 | static_cast<std::uint64_t>(x + kBound);
     return k;
   };
-  std::unordered_map<std::uint64_t, std::size_t> seen;
+  internal::FlatMap<std::uint64_t, internal::Mix64> seen;
   std::vector<std::size_t> queue;
   for (Halfedge s : start_slots) {
     std::vector<long> c(r, 0);
@@ -300,7 +301,7 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
       for (std::size_t j = 0; j < r; ++j) c[j] = -sd[j];
     }
     const Face f = m.face(s);
-    if (seen.emplace(key(f, c), states.size()).second) {
+    if (seen.emplace(key(f, c), static_cast<std::uint32_t>(states.size())).second) {
       states.push_back({f, c, SIZE_MAX, Halfedge(), s});
       queue.push_back(states.size() - 1);
     }
@@ -354,7 +355,7 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
         }
       }
       if (m.target(m.next(g)) == base && !target && end_ok.count(slot.idx())) continue;
-      if (seen.emplace(key(nf, c), states.size()).second) {
+      if (seen.emplace(key(nf, c), static_cast<std::uint32_t>(states.size())).second) {
         states.push_back({nf, c, queue[qi], g, st.start});
         queue.push_back(states.size() - 1);
       }

@@ -44,7 +44,7 @@ struct BasisSet {
 struct BasisOptions {
   // The candidate search that supplies the initial classes: it stops at max_candidates, so
   // only the shortest classes are explored.
-  CoverOptions cover{.layers = 2, .length_factor = 1.5, .max_candidates = 60};
+  CoverOptions cover{.layers = 2, .length_factor = 1.5, .max_candidates = 16};
   std::size_t count = 1;    // how many bases to return (distinct sets of classes)
 };
 

@@ -1,5 +1,7 @@
 #include "topology/homology_cover.h"
 
+#include "topology/flat_map.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -28,9 +30,11 @@ struct StateKey {
 };
 struct StateHash {
   std::size_t operator()(const StateKey& k) const noexcept {
-    return std::hash<std::uint64_t>()(k.cls * 0x9E3779B97F4A7C15ull ^ k.vertex);
+    return internal::Mix64()(k.cls ^ (static_cast<std::uint64_t>(k.vertex) * 0xC2B2AE3D27D4EB4Full));
   }
 };
+using StateTable = internal::FlatMap<StateKey, StateHash>;
+
 struct State {
   double distance;
   std::uint32_t previous;  // index of the previous state, or kNoState
@@ -91,13 +95,12 @@ CoverSearch shortest_loops_by_class(const Mesh& mesh, const TreeCotree& tc, cons
     delta[x.idx()] = static_cast<Packed>(d);
   }
   std::vector<State> states;
-  std::unordered_map<StateKey, std::uint32_t, StateHash> index;
-  index.reserve(1u << 16);
+  StateTable index;
   using Item = std::pair<double, std::uint32_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
   const std::vector<long> zero(r, 0);
   states.push_back({0, kNoState, Halfedge(), pack(zero)});
-  index[{static_cast<std::uint32_t>(tc.base.idx()), pack(zero)}] = 0;
+  index.emplace({static_cast<std::uint32_t>(tc.base.idx()), pack(zero)}, 0);
   queue.push({0, 0});
   CoverSearch out;
   while (!queue.empty() && out.candidates.size() < options.max_candidates) {
@@ -150,15 +153,15 @@ CoverSearch shortest_loops_by_class(const Mesh& mesh, const TreeCotree& tc, cons
       const double nd = d + step_length[step.idx()];
       if (nd > cutoff) continue;
       const StateKey key{static_cast<std::uint32_t>(mesh.target(step).idx()), next_cls};
-      auto [it, inserted] = index.emplace(key, static_cast<std::uint32_t>(states.size()));
+      const auto [id, inserted] = index.emplace(key, static_cast<std::uint32_t>(states.size()));
       if (inserted) {
         states.push_back({nd, si, step, key.cls});
-        queue.push({nd, it->second});
-      } else if (!states[it->second].done && nd < states[it->second].distance) {
-        states[it->second].distance = nd;
-        states[it->second].previous = si;
-        states[it->second].via = step;
-        queue.push({nd, it->second});
+        queue.push({nd, id});
+      } else if (!states[id].done && nd < states[id].distance) {
+        states[id].distance = nd;
+        states[id].previous = si;
+        states[id].via = step;
+        queue.push({nd, id});
       }
     }
   }
