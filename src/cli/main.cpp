@@ -18,15 +18,17 @@ void report_input_error(const std::string& file, const std::string& reason) {
 const std::vector<Command>& commands() {
   static const std::vector<Command> all = {
       {{"info",
-        "Read and validate a mesh (OFF, OBJ or PLY) and report its topology: counts, components,\n"
-        "boundary loops, Euler characteristic, genus, orientability, bounding-box diagonal.",
+        "Read, validate and summarize a mesh.\n"
+        "Reads OFF, OBJ or PLY and reports counts, components, boundary loops, Euler\n"
+        "characteristic, genus, orientability and the bounding-box diagonal.",
         {"MESH"},
         {{"--json", "", "print one JSON object instead of text"},
          {"--triangulate", "", "fan-triangulate polygons instead of refusing them"}}},
        run_info},
       {{"basis",
-        "Compute canonical homology bases a1 b1 ... ag bg through one vertex of a closed mesh (the\n"
-        "paper's section 3.2) and write the possibly subdivided mesh, the loops and basis.json.",
+        "Compute canonical homology bases of a closed mesh.\n"
+        "The loops a1 b1 ... ag bg through one vertex (the paper's section 3.2); writes the\n"
+        "possibly subdivided mesh, the loops as OBJ polylines and basis.json.",
         {"MESH"},
         {{"-o", "DIR", "output directory (created if needed)"},
          {"--count", "K", "number of distinct bases to compute (default 1)"},
