@@ -310,8 +310,7 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
     const State st = states[queue[qi]];
     const bool at_start = st.parent == SIZE_MAX;
     for (Halfedge h : m.halfedges_around_face(m.halfedge(st.face))) {
-      if (h == st.via) continue;  // (via belongs to the previous face; skip its opposite below)
-      if (st.via != Halfedge() && h == m.opposite(st.via)) continue;
+      if (h == st.via) continue;  // the edge we came in through
       if (at_start && (m.source(h) == base || m.target(h) == base)) continue;
       if (blocked[m.edge(h).idx()]) continue;
       const Halfedge g = m.opposite(h);  // now in the next face
