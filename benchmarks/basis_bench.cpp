@@ -8,7 +8,7 @@
 
 #include <CGAL/Subdivision_method_3/subdivision_methods_3.h>
 
-#include <sys/resource.h>
+#include "bench_util.h"
 
 #include <chrono>
 #include <fstream>
@@ -16,16 +16,9 @@
 #include <iostream>
 
 using namespace topomap;
-using Clock = std::chrono::steady_clock;
-
-namespace {
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-double peak_mb() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024.0;
-}
-}  // namespace
+using bench::Clock;
+constexpr auto since = bench::seconds_since;
+constexpr auto peak_mb = bench::peak_rss_mb;
 
 int main(int argc, char** argv) {
   std::string csv = "basis_bench.csv";

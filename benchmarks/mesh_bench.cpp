@@ -7,7 +7,7 @@
 #include "mesh/load_mesh.h"
 #include "mesh/topology_report.h"
 
-#include <sys/resource.h>
+#include "bench_util.h"
 
 #include <chrono>
 #include <filesystem>
@@ -18,17 +18,9 @@
 #include <vector>
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
-
-namespace {
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-double peak_rss_mb() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024.0;
-}
-}  // namespace
+using topomap::bench::Clock;
+using topomap::bench::peak_rss_mb;
+using topomap::bench::seconds_since;
 
 int main(int argc, char** argv) {
   std::string csv = "mesh_bench.csv";
