@@ -69,6 +69,7 @@ CutMesh cut_along_edges(const Mesh& mesh, const std::vector<char>& cut) {
     Halfedge orig = mesh.halfedge(f);
     while (mesh.source(orig) != from) orig = mesh.next(orig);
     out.boundary.push_back(orig);
+    out.boundary_vertices.push_back(out.mesh.source(inner));
   }
   return out;
 }

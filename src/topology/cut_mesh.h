@@ -16,6 +16,9 @@ struct CutMesh {
   // The boundary read counter-clockwise (interior on the left): the input halfedges whose copies
   // form it, in order. Each cut edge appears twice, once per direction.
   std::vector<Halfedge> boundary;
+  // The cut mesh's vertex at the start of each boundary halfedge: boundary_vertices[k] is the
+  // copy of source(boundary[k]) on the boundary, in the same counter-clockwise order.
+  std::vector<Vertex> boundary_vertices;
 };
 
 // \pre cut[e] for each edge of mesh; mesh closed and oriented.

@@ -1,0 +1,223 @@
+#include "param/slice_basis.h"
+
+#include "mesh/load_mesh.h"
+#include "mesh/topology_report.h"
+#include "mesh/validate_soup.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+#include <string>
+
+namespace topomap::param {
+namespace {
+
+using topology::InputLocation;
+using topology::Loop;
+
+InputLocation midpoint_location(const InputLocation& a, const InputLocation& b) {
+  std::map<std::size_t, double> w;
+  for (const auto& [v, x] : a) w[v.idx()] += 0.5 * x;
+  for (const auto& [v, x] : b) w[v.idx()] += 0.5 * x;
+  InputLocation out;
+  for (const auto& [v, x] : w) out.emplace_back(Vertex(static_cast<Mesh::size_type>(v)), x);
+  return out;
+}
+
+struct Subdivided {
+  Mesh mesh;
+  std::vector<InputLocation> input_location;
+  std::vector<Loop> loops;
+  std::size_t chords = 0;
+};
+
+// Splits every chord (an edge off the loops with both ends on loops) at its midpoint; faces that
+// lose an edge are re-triangulated by cutting off each corner between two midpoints, then
+// fanning from a midpoint. Vertices keep their numbers; loops are re-found by vertex pairs.
+Subdivided split_chords(const Mesh& m, const std::vector<InputLocation>& location, const std::vector<Loop>& loops) {
+  std::vector<char> on_loop(m.number_of_vertices(), 0), loop_edge(m.number_of_edges(), 0);
+  for (const Loop& l : loops)
+    for (Halfedge h : l) {
+      on_loop[m.source(h).idx()] = 1;
+      loop_edge[m.edge(h).idx()] = 1;
+    }
+  mesh::PolygonSoup soup;
+  for (Vertex v : m.vertices()) {
+    const auto& p = m.point(v);
+    soup.points.push_back({p.x(), p.y(), p.z()});
+  }
+  Subdivided out;
+  out.input_location = location;
+  std::vector<std::size_t> midpoint(m.number_of_edges(), SIZE_MAX);
+  for (auto e : m.edges()) {
+    const Halfedge h = m.halfedge(e, 0);
+    const Vertex u = m.source(h), w = m.target(h);
+    if (loop_edge[e.idx()] || !on_loop[u.idx()] || !on_loop[w.idx()]) continue;
+    midpoint[e.idx()] = soup.points.size();
+    const auto &p = soup.points[u.idx()], &q = soup.points[w.idx()];
+    soup.points.push_back({0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1]), 0.5 * (p[2] + q[2])});
+    out.input_location.push_back(midpoint_location(location[u.idx()], location[w.idx()]));
+    ++out.chords;
+  }
+  const std::size_t originals = m.number_of_vertices();
+  for (auto f : m.faces()) {
+    std::vector<std::size_t> poly;
+    for (Halfedge h : m.halfedges_around_face(m.halfedge(f))) {
+      poly.push_back(m.source(h).idx());
+      if (midpoint[m.edge(h).idx()] != SIZE_MAX) poly.push_back(midpoint[m.edge(h).idx()]);
+    }
+    auto is_mid = [&](std::size_t v) { return v >= originals; };
+    for (bool cut = true; cut && poly.size() > 3;) {
+      cut = false;
+      for (std::size_t i = 0; i < poly.size() && poly.size() > 3; ++i) {
+        const std::size_t a = poly[(i + poly.size() - 1) % poly.size()], v = poly[i], b = poly[(i + 1) % poly.size()];
+        if (!is_mid(v) && is_mid(a) && is_mid(b)) {
+          soup.polygons.push_back({a, v, b});
+          poly.erase(poly.begin() + static_cast<std::ptrdiff_t>(i));
+          cut = true;
+        }
+      }
+    }
+    if (poly.size() == 3) {
+      soup.polygons.push_back(poly);
+      continue;
+    }
+    const auto mid = std::find_if(poly.begin(), poly.end(), is_mid);
+    std::rotate(poly.begin(), mid, poly.end());
+    for (std::size_t i = 1; i + 1 < poly.size(); ++i) soup.polygons.push_back({poly[0], poly[i], poly[i + 1]});
+  }
+  const mesh::ValidationResult valid = mesh::validate_soup(soup);
+  if (!valid.ok()) throw std::logic_error("slice_along_loops: splitting chords gave an invalid mesh: " + valid.errors.front().describe());
+  out.mesh = mesh::mesh_from_valid_soup(soup);
+  for (const Loop& l : loops) {
+    Loop moved;
+    for (Halfedge h : l) {
+      const Halfedge g = out.mesh.halfedge(m.source(h), m.target(h));
+      if (g == Mesh::null_halfedge()) throw std::logic_error("slice_along_loops: a loop edge was lost splitting chords");
+      moved.push_back(g);
+    }
+    out.loops.push_back(moved);
+  }
+  return out;
+}
+
+double edge_length(const Mesh& m, Halfedge h) {
+  return std::sqrt(CGAL::squared_distance(m.point(m.source(h)), m.point(m.target(h))));
+}
+
+// Parameters j / 2^30 along a loop by normalized arc length: 0 at the start, 2^30 at the end,
+// strictly increasing (rounding ties are pushed apart).
+std::vector<std::int64_t> loop_parameters(const Mesh& m, const Loop& l) {
+  const std::size_t n = l.size();
+  if (n >= static_cast<std::size_t>(kParameterOne)) throw std::invalid_argument("slice_along_loops: a loop has more than 2^30 edges");
+  std::vector<double> s(n + 1, 0.0);
+  for (std::size_t i = 0; i < n; ++i) s[i + 1] = s[i] + edge_length(m, l[i]);
+  std::vector<std::int64_t> j(n + 1);
+  for (std::size_t i = 0; i <= n; ++i) j[i] = std::llround(s[i] / s[n] * static_cast<double>(kParameterOne));
+  j[0] = 0;
+  j[n] = kParameterOne;
+  for (std::size_t i = 1; i < n; ++i) j[i] = std::max(j[i], j[i - 1] + 1);
+  for (std::size_t i = n - 1; i >= 1; --i) j[i] = std::min(j[i], j[i + 1] - 1);
+  return j;
+}
+
+}  // namespace
+
+SlicedSurface slice_along_loops(const Mesh& mesh, const std::vector<InputLocation>& input_location, Vertex base,
+                                const std::vector<Loop>& loops) {
+  if (loops.empty() || loops.size() % 2 != 0) throw std::invalid_argument("slice_along_loops: need 2g loops, got " + std::to_string(loops.size()));
+  if (input_location.size() != mesh.number_of_vertices()) throw std::invalid_argument("slice_along_loops: one input location per vertex");
+  const int genus = static_cast<int>(loops.size() / 2);
+  for (std::size_t i = 0; i < loops.size(); ++i) {
+    const Loop& l = loops[i];
+    if (l.empty() || mesh.source(l.front()) != base || mesh.target(l.back()) != base)
+      throw std::invalid_argument("slice_along_loops: loop " + std::to_string(i) + " does not start and end at the base");
+    for (std::size_t k = 0; k + 1 < l.size(); ++k)
+      if (mesh.target(l[k]) != mesh.source(l[k + 1])) throw std::invalid_argument("slice_along_loops: loop " + std::to_string(i) + " is not a walk");
+  }
+  Subdivided sub = split_chords(mesh, input_location, loops);
+  SlicedSurface out;
+  out.split_chords = sub.chords;
+  out.surface = std::move(sub.mesh);
+  out.input_location = std::move(sub.input_location);
+  out.loops = std::move(sub.loops);
+  out.base = base;
+  const Mesh& m = out.surface;
+
+  std::vector<char> cut(m.number_of_edges(), 0);
+  std::map<std::size_t, int> letter;  // surface halfedge -> signed letter
+  for (std::size_t i = 0; i < out.loops.size(); ++i)
+    for (Halfedge h : out.loops[i]) {
+      if (cut[m.edge(h).idx()]) throw std::invalid_argument("slice_along_loops: loops share an edge");
+      cut[m.edge(h).idx()] = 1;
+      letter[h.idx()] = static_cast<int>(i + 1);
+      letter[m.opposite(h).idx()] = -static_cast<int>(i + 1);
+    }
+  out.disk = topology::cut_along_edges(m, cut);
+  const topology::CutMesh& d = out.disk;
+  const mesh::TopologyReport report = mesh::compute_topology_report(d.mesh);
+  if (report.euler_characteristic != 1 || report.boundary_loops.size() != 1 || report.components != 1)
+    throw std::invalid_argument("slice_along_loops: cutting along the loops does not give one disk (chi = " +
+                                std::to_string(report.euler_characteristic) + ", " + std::to_string(report.boundary_loops.size()) +
+                                " boundary loops)");
+  std::vector<std::size_t> corners;  // boundary positions at copies of the base
+  for (std::size_t k = 0; k < d.boundary.size(); ++k)
+    if (d.original_vertex[d.boundary_vertices[k].idx()] == base) corners.push_back(k);
+  if (corners.size() != 4 * static_cast<std::size_t>(genus))
+    throw std::invalid_argument("slice_along_loops: the base has " + std::to_string(corners.size()) + " copies on the disk, not 4g = " +
+                                std::to_string(4 * genus));
+  // Read the sides between consecutive corners; each must be one whole loop.
+  const std::size_t nb = d.boundary.size(), nc = corners.size();
+  std::vector<DiskSide> sides;
+  for (std::size_t c = 0; c < nc; ++c) {
+    DiskSide s;
+    const std::size_t from = corners[c], to = c + 1 < nc ? corners[c + 1] : corners[0] + nb;
+    s.letter = letter.at(d.boundary[from].idx());
+    s.loop = static_cast<std::size_t>(std::abs(s.letter) - 1);
+    s.forward = s.letter > 0;
+    for (std::size_t k = from; k < to; ++k) {
+      if (letter.at(d.boundary[k % nb].idx()) != s.letter)
+        throw std::invalid_argument("slice_along_loops: a side of the disk is not one whole loop");
+      s.vertices.push_back(d.boundary_vertices[k % nb]);
+    }
+    s.vertices.push_back(d.boundary_vertices[to % nb]);
+    if (s.vertices.size() != out.loops[s.loop].size() + 1) throw std::invalid_argument("slice_along_loops: a side of the disk is not one whole loop");
+    sides.push_back(std::move(s));
+  }
+  // Rotate to the corner where the canonical word starts.
+  const std::vector<int> word = canonical_letters(genus);
+  std::size_t start = nc;
+  for (std::size_t r = 0; r < nc && start == nc; ++r) {
+    bool same = true;
+    for (std::size_t k = 0; k < nc && same; ++k) same = sides[(r + k) % nc].letter == word[k];
+    if (same) start = r;
+  }
+  if (start == nc) throw std::invalid_argument("slice_along_loops: the disk's boundary does not read a1 b1 a1^-1 b1^-1 ... counter-clockwise");
+  std::rotate(sides.begin(), sides.begin() + static_cast<std::ptrdiff_t>(start), sides.end());
+  std::vector<std::vector<std::int64_t>> params;
+  for (const Loop& l : out.loops) params.push_back(loop_parameters(m, l));
+  for (DiskSide& s : sides) {
+    const Loop& l = out.loops[s.loop];
+    const std::vector<std::int64_t>& j = params[s.loop];
+    const std::size_t n = l.size();
+    for (std::size_t k = 0; k <= n; ++k) {
+      // Forward: vertex k of the side is vertex k of the loop; backward: vertex n - k.
+      const std::size_t at = s.forward ? k : n - k;
+      const Vertex expected = at < n ? m.source(l[at]) : m.target(l[n - 1]);
+      if (d.original_vertex[s.vertices[k].idx()] != expected) throw std::logic_error("slice_along_loops: side and loop disagree");
+      s.parameters.push_back(s.forward ? j[k] : kParameterOne - j[n - k]);
+    }
+  }
+  out.sides = std::move(sides);
+  return out;
+}
+
+SlicedSurface slice_along_basis(const topology::BasisSet& set, std::size_t index) {
+  if (index >= set.bases.size()) throw std::invalid_argument("slice_along_basis: no basis " + std::to_string(index));
+  if (!set.bases[index].counter_clockwise)
+    throw std::invalid_argument("slice_along_basis: the basis reads canonically only clockwise (reversed orientation)");
+  return slice_along_loops(set.mesh, set.input_location, set.base, set.bases[index].loops);
+}
+
+}  // namespace topomap::param
