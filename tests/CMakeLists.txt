@@ -37,3 +37,12 @@ topomap_add_test(test_polygon_schema SOURCES topology/test_polygon_schema.cpp LI
                  LABELS "topology;real-data")
 topomap_add_test(test_canonical_basis SOURCES topology/test_canonical_basis.cpp LIBS topomap::topology GMP::GMP
                  LABELS "topology;real-data")
+
+topomap_add_test(test_exact_dot SOURCES exact/test_exact_dot.cpp LIBS topomap::exact LABELS exact)
+topomap_add_test(test_precise_laplacian SOURCES exact/test_precise_laplacian.cpp LIBS topomap::exact LABELS exact)
+topomap_add_test(test_embedding_certificate SOURCES exact/test_embedding_certificate.cpp
+                 LIBS topomap::exact topomap_planar_fixtures LABELS exact)
+topomap_add_test(test_polygon_domain SOURCES param/test_polygon_domain.cpp LIBS topomap::param LABELS param)
+topomap_add_test(test_harmonic_map SOURCES param/test_harmonic_map.cpp LIBS topomap::param LABELS param)
+topomap_add_test(test_slice_basis SOURCES param/test_slice_basis.cpp LIBS topomap::param LABELS "param;real-data")
+topomap_add_test(test_disk_embedding SOURCES param/test_disk_embedding.cpp LIBS topomap::param LABELS "param;real-data")

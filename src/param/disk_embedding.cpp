@@ -1,6 +1,8 @@
 #include "param/disk_embedding.h"
 
+#include <algorithm>
 #include <chrono>
+#include <memory>
 
 namespace topomap::param {
 namespace {
@@ -51,6 +53,19 @@ exact::PlanarTriangulation DiskEmbedding::planar() const {
   return t;
 }
 
+namespace {
+
+std::vector<std::uint32_t> vertices_of(const exact::PlanarTriangulation& t, const std::vector<std::uint32_t>& triangles) {
+  std::vector<std::uint32_t> v;
+  for (std::uint32_t f : triangles)
+    for (std::uint32_t x : t.triangles[f]) v.push_back(x);
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
+}  // namespace
+
 DiskEmbedding embed_disk(SlicedSurface s, const EmbedOptions& options) {
   DiskEmbedding e;
   e.domain = polygon_domain(static_cast<int>(s.loops.size() / 2));
@@ -63,24 +78,62 @@ DiskEmbedding embed_disk(SlicedSurface s, const EmbedOptions& options) {
       fixed[v] = 1;
       border[v] = e.domain.side_point(static_cast<std::size_t>(e.border[v].side), e.border[v].parameter);
     }
-  const HarmonicSolver solver(disk, fixed, options.harmonic);
-  e.uv = solver.solve(border);
+  HarmonicOptions harmonic = options.harmonic;
+  std::unique_ptr<HarmonicSolver> solver;
+  try {
+    solver = std::make_unique<HarmonicSolver>(disk, fixed, harmonic);
+  } catch (const std::runtime_error&) {
+    if (harmonic.solver != LinearSolver::Cholmod) throw;
+    harmonic.solver = LinearSolver::SimplicialLDLT;  // LDL^T takes the tiny pivots LLT rejects
+    solver = std::make_unique<HarmonicSolver>(disk, fixed, harmonic);
+    e.report.solver_fallback = true;
+  }
+  e.uv = solver->solve(border);
   e.sliced = std::move(s);
-  e.report.weights = options.harmonic.weights;
-  e.report.solver = options.harmonic.solver;
-  e.report.free_vertices = solver.free_vertices();
-  e.report.negative_weights = solver.negative_weights();
-  e.report.timings = solver.timings();
+  e.report.weights = harmonic.weights;
+  e.report.solver = harmonic.solver;
+  e.report.free_vertices = solver->free_vertices();
+  e.report.negative_weights = solver->negative_weights();
+  e.report.timings = solver->timings();
   exact::PlanarTriangulation planar = e.planar();
   std::vector<std::uint32_t> bad = exact::non_positive_triangles(planar);
   e.report.failed_before_refinement = bad.size();
   const auto t0 = std::chrono::steady_clock::now();
-  while (!bad.empty() && e.report.refinement_steps < options.max_refinement_steps) {
-    const double change = solver.refine(e.uv);
+  // 1. Global refinement, keeping the best iterate; stop when it stalls.
+  std::vector<exact::Point2> best = e.uv;
+  std::size_t best_bad = bad.size(), stalled = 0;
+  while (!bad.empty() && e.report.refinement_steps < options.max_refinement_steps && stalled < 2) {
+    const double change = solver->refine(e.uv);
     ++e.report.refinement_steps;
     planar.points = e.uv;
     bad = exact::non_positive_triangles(planar);
-    if (change == 0) break;  // the solution no longer moves: refinement has converged
+    if (bad.size() < best_bad) {
+      best = e.uv;
+      best_bad = bad.size();
+      stalled = 0;
+    } else {
+      ++stalled;
+    }
+    if (change == 0) break;
+  }
+  e.uv = std::move(best);
+  planar.points = e.uv;
+  bad = exact::non_positive_triangles(planar);
+  e.report.failed_after_refinement = bad.size();
+  // 2. High-precision solves of growing regions around the failures; then, if allowed, the same
+  //    with uniform weights.
+  for (bool uniform : {false, true}) {
+    if (uniform && !options.uniform_fallback) break;
+    for (int rings = 2; !bad.empty() && rings <= 1 << 12; rings *= 2) {
+      const std::vector<std::uint32_t> region = solver->grow_region(vertices_of(planar, bad), rings);
+      if (region.size() > options.max_precise_vertices) break;
+      solver->solve_region_precisely(e.uv, region, options.precise_bits, uniform);
+      ++e.report.precise_solves;
+      e.report.precise_vertices = region.size();
+      if (uniform) e.report.uniform_vertices = region.size();
+      planar.points = e.uv;
+      bad = exact::non_positive_triangles(planar);
+    }
   }
   e.report.refinement_seconds = seconds_since(t0);
   const auto t1 = std::chrono::steady_clock::now();
@@ -88,8 +141,9 @@ DiskEmbedding embed_disk(SlicedSurface s, const EmbedOptions& options) {
   e.report.certificate_seconds = seconds_since(t1);
   if (!e.certificate.valid()) {
     std::string what = "no certified embedding";
-    if (e.report.refinement_steps > 0)
-      what += " after " + std::to_string(e.report.refinement_steps) + " refinement steps";
+    if (e.report.failed_before_refinement > 0)
+      what += " after " + std::to_string(e.report.refinement_steps) + " refinement steps and " +
+              std::to_string(e.report.precise_solves) + " high-precision solves";
     if (e.report.negative_weights > 0) what += " (" + std::to_string(e.report.negative_weights) + " negative weights)";
     throw EmbeddingError(what + ": " + e.certificate.describe(), e.certificate);
   }

@@ -6,8 +6,14 @@
 // doubles, side pairing exact), the interior is the harmonic map of harmonic_map.h, and the
 // result is certified by exact/embedding_certificate.h: every triangle strictly positive by
 // exact orientation, boundary exactly on the polygon and in order, areas summing exactly to the
-// polygon's. If the double solve fails the certificate, iterative refinement with exact residuals
-// runs until it holds; if it still fails, embed_disk throws EmbeddingError and returns nothing.
+// polygon's. If the double solve leaves triangles flipped or flat, two repairs run in turn:
+// global iterative refinement with exact residuals (when the factorization lost accuracy), then
+// high-precision (MPFR) solves of growing regions around what still fails, the rest held fixed
+// (when it lost more than refinement can recover). When even the exact harmonic positions are
+// not representable in double (features far below the precision of their coordinates), the
+// failing region is re-placed by Tutte's uniform-weight map, which keeps multi-scale features
+// far larger; the report says how many vertices that moved. If the certificate still fails,
+// embed_disk throws EmbeddingError and returns nothing.
 #include "exact/embedding_certificate.h"
 #include "param/harmonic_map.h"
 #include "param/polygon_domain.h"
@@ -30,8 +36,13 @@ struct EmbeddingReport {
   Weights weights = Weights::MeanValue;
   LinearSolver solver = LinearSolver::Cholmod;
   std::size_t free_vertices = 0, negative_weights = 0;
+  bool solver_fallback = false;              // CHOLMOD failed (numerically indefinite): SimplicialLDLT used
   std::size_t failed_before_refinement = 0;  // triangles the double solve left flipped or flat
-  std::size_t refinement_steps = 0;
+  std::size_t refinement_steps = 0;          // global iterative refinement steps (exact residuals)
+  std::size_t failed_after_refinement = 0;   // triangles still failing after them
+  std::size_t precise_solves = 0;            // local high-precision solves around what still failed
+  std::size_t precise_vertices = 0;          // vertices in the last of them
+  std::size_t uniform_vertices = 0;          // vertices finally re-placed with uniform weights (0: the map is harmonic)
   HarmonicTimings timings;
   double refinement_seconds = 0, certificate_seconds = 0;
 };
@@ -51,6 +62,9 @@ struct DiskEmbedding {
 struct EmbedOptions {
   HarmonicOptions harmonic;
   std::size_t max_refinement_steps = 12;
+  std::size_t max_precise_vertices = 800;  // largest region re-solved in high precision
+  int precise_bits = 256;
+  bool uniform_fallback = true;
 };
 
 class EmbeddingError : public std::runtime_error {

@@ -1,6 +1,7 @@
 #include "param/harmonic_map.h"
 
 #include "exact/exact_dot.h"
+#include "exact/precise_laplacian.h"
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/Sparse>
@@ -156,6 +157,7 @@ HarmonicSolver::HarmonicSolver(const Mesh& disk, const std::vector<char>& fixed,
   Eigen::ComputationInfo info;
   if (s.kind == LinearSolver::Cholmod) {
     s.cholmod = std::make_unique<Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower>>();
+    s.cholmod->cholmod().print = 0;  // failures are reported by info(), not printed
     s.cholmod->compute(a);
     info = s.cholmod->info();
   } else {
@@ -234,6 +236,56 @@ double HarmonicSolver::refine(std::vector<exact::Point2>& x) const {
     change = std::max({change, std::fabs(x[v].x - before.x), std::fabs(x[v].y - before.y)});
   }
   return change;
+}
+
+void HarmonicSolver::solve_region_precisely(std::vector<exact::Point2>& x, const std::vector<std::uint32_t>& region, int bits,
+                                            bool uniform) const {
+  const Impl& s = *impl_;
+  std::vector<std::uint32_t> local(s.n, UINT32_MAX);
+  std::vector<std::uint32_t> vertices;
+  for (std::uint32_t v : region)
+    if (v < s.n && s.row[v] >= 0 && local[v] == UINT32_MAX) {
+      local[v] = static_cast<std::uint32_t>(vertices.size());
+      vertices.push_back(v);
+    }
+  exact::LaplacianProblem p;
+  p.unknowns.resize(vertices.size());
+  p.knowns.resize(vertices.size());
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    const std::uint32_t v = vertices[i];
+    for (std::size_t k = s.first[v]; k < s.first[v + 1]; ++k) {
+      const std::uint32_t u = s.neighbour[k];
+      const double w = uniform ? 1.0 : s.weight[k];
+      if (local[u] != UINT32_MAX) p.unknowns[i].push_back({local[u], w});
+      else p.knowns[i].push_back({w, x[u]});
+    }
+  }
+  const std::vector<exact::Point2> solved = exact::solve_laplacian_precisely(p, bits);
+  for (std::size_t i = 0; i < vertices.size(); ++i) x[vertices[i]] = solved[i];
+}
+
+std::vector<std::uint32_t> HarmonicSolver::grow_region(const std::vector<std::uint32_t>& seeds, int rings) const {
+  const Impl& s = *impl_;
+  std::vector<char> in(s.n, 0);
+  std::vector<std::uint32_t> frontier, out;
+  for (std::uint32_t v : seeds)
+    if (v < s.n && !in[v]) {
+      in[v] = 1;
+      frontier.push_back(v);
+    }
+  for (int r = 0; r < rings; ++r) {
+    std::vector<std::uint32_t> next;
+    for (std::uint32_t v : frontier)
+      for (std::size_t k = s.first[v]; k < s.first[v + 1]; ++k)
+        if (!in[s.neighbour[k]]) {
+          in[s.neighbour[k]] = 1;
+          next.push_back(s.neighbour[k]);
+        }
+    frontier = std::move(next);
+  }
+  for (std::uint32_t v = 0; v < s.n; ++v)
+    if (in[v] && s.row[v] >= 0) out.push_back(v);
+  return out;
 }
 
 }  // namespace topomap::param

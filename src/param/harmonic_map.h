@@ -57,6 +57,15 @@ class HarmonicSolver {
   // One step of iterative refinement of `x` (all vertices; fixed ones are not changed). Returns
   // the largest change of a coordinate.
   double refine(std::vector<exact::Point2>& x) const;
+  // Re-solves the free vertices of `region` in `bits` of precision (exact/precise_laplacian.h),
+  // every other vertex held at its position in x. For the few hundred vertices around a failure.
+  // With `uniform`, the region's rows use weight 1 on every edge instead (Tutte's map, which
+  // spreads multi-scale regions far less unevenly): the last resort when the harmonic solution
+  // itself is not representable in double precision.
+  void solve_region_precisely(std::vector<exact::Point2>& x, const std::vector<std::uint32_t>& region, int bits = 256,
+                              bool uniform = false) const;
+  // The free vertices within `rings` edges of `seeds` (seeds included when free).
+  std::vector<std::uint32_t> grow_region(const std::vector<std::uint32_t>& seeds, int rings) const;
 
   std::size_t free_vertices() const;
   std::size_t negative_weights() const;  // edges with w_ij < 0 (cotangent weights only)
