@@ -1,3 +1,4 @@
+#include "cli/closed_input.h"
 #include "cli/commands.h"
 #include "cli/sha256.h"
 #include "mesh/load_mesh.h"
@@ -15,33 +16,6 @@
 namespace topomap::cli {
 namespace fs = std::filesystem;
 
-namespace {
-
-// The default base vertex: one of highest valence (most room for loops to leave it apart),
-// the smallest index among those.
-mesh::Vertex default_base(const mesh::Mesh& m) {
-  mesh::Vertex best(0);
-  std::size_t best_degree = 0;
-  for (mesh::Vertex v : m.vertices())
-    if (m.degree(v) > best_degree) {
-      best = v;
-      best_degree = m.degree(v);
-    }
-  return best;
-}
-
-bool parse_size(const std::string& s, std::size_t& out) {
-  if (s.empty() || s.size() > 9 || s.find_first_not_of("0123456789") != std::string::npos) return false;
-  out = std::stoul(s);
-  return true;
-}
-
-bool same_file(const fs::path& a, const fs::path& b) {
-  std::error_code ec;
-  return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec);
-}
-
-}  // namespace
 
 bool write_basis_outputs(const std::filesystem::path& dir, const std::string& file, const mesh::Mesh& input,
                          long genus, const topology::BasisSet& set) {
@@ -137,68 +111,24 @@ bool write_basis_outputs(const std::filesystem::path& dir, const std::string& fi
 }
 
 int run_basis(const Arguments& args) {
-  const std::string file = args.positional(0);
-  const auto out_dir = args.value("-o");
-  if (!out_dir) throw UsageError("'topomap basis' needs -o DIR");
   std::size_t count = 1;
   if (auto c = args.value("--count"); c && (!parse_size(*c, count) || count == 0))
     throw UsageError("--count expects a positive integer, got '" + *c + "'");
-
-  const mesh::LoadedMesh loaded = mesh::load_mesh(file);
-  for (const std::string& w : loaded.warnings) std::cerr << "topomap: warning: " << file << ": " << w << '\n';
-  if (!loaded.ok()) {
-    report_input_error(file, loaded.errors.front().describe());
-    return kExitInvalidInput;
-  }
-  const mesh::TopologyReport report = mesh::compute_topology_report(loaded.mesh);
-  if (!report.boundary_loops.empty()) {
-    report_input_error(file, "surfaces with boundary are mapped through their features");
-    return kExitInvalidInput;
-  }
-  if (report.genus == 0) {
-    report_input_error(file, "genus-0 meshes need feature curves");
-    return kExitInvalidInput;
-  }
-  mesh::Vertex base = default_base(loaded.mesh);
-  if (auto b = args.value("--base-vertex")) {
-    std::size_t v = 0;
-    if (!parse_size(*b, v)) throw UsageError("--base-vertex expects a vertex index, got '" + *b + "'");
-    // The user numbers vertices as in the file; the mesh may have dropped isolated ones.
-    const auto it = std::find(loaded.input_vertex.begin(), loaded.input_vertex.end(), v);
-    if (it == loaded.input_vertex.end()) {
-      report_input_error(file, "--base-vertex " + *b + " is not a vertex of the mesh");
-      return kExitInvalidInput;
-    }
-    base = mesh::Vertex(static_cast<mesh::Mesh::size_type>(it - loaded.input_vertex.begin()));
-  }
-
-  const fs::path dir = *out_dir;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) {
-    report_input_error(dir.string(), "cannot create the output directory");
-    return kExitInvalidInput;
-  }
-  for (const char* name : {"mesh.off", "basis.json"})
-    if (same_file(dir / name, file)) {
-      report_input_error(file, std::string("writing ") + (dir / name).string() + " would overwrite the input");
-      return kExitInvalidInput;
-    }
-
+  std::optional<ClosedInput> in = open_closed_input(args, "basis", {"mesh.off", "basis.json"});
+  if (!in) return kExitInvalidInput;
   topology::BasisSet set;
   try {
     topology::BasisOptions options;
     options.count = count;
-    set = topology::canonical_bases(loaded.mesh, base, options);
+    set = topology::canonical_bases(in->loaded.mesh, in->base, options);
   } catch (const std::runtime_error& e) {
-    report_input_error(file, e.what());
+    report_input_error(in->file, e.what());
     return kExitInvalidInput;
   }
-
-  if (!write_basis_outputs(dir, file, loaded.mesh, report.genus, set)) return kExitInvalidInput;
-  std::cout << "topomap basis: " << set.bases.size() << " canonical basis(es) of genus " << report.genus
+  if (!write_basis_outputs(in->dir, in->file, in->loaded.mesh, in->report.genus, set)) return kExitInvalidInput;
+  std::cout << "topomap basis: " << set.bases.size() << " canonical basis(es) of genus " << in->report.genus
             << " through vertex " << set.base.idx() << " on a mesh of " << set.mesh.number_of_vertices()
-            << " vertices (input " << loaded.mesh.number_of_vertices() << "), written to " << dir.string() << '\n';
+            << " vertices (input " << in->loaded.mesh.number_of_vertices() << "), written to " << in->dir.string() << '\n';
   return kExitOk;
 }
 

@@ -1,0 +1,91 @@
+#include "cli/closed_input.h"
+
+#include "cli/commands.h"
+
+#include <algorithm>
+#include <iostream>
+
+namespace topomap::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+// The default base vertex: one of highest valence (most room for loops to leave it apart),
+// the smallest index among those.
+mesh::Vertex default_base(const mesh::Mesh& m) {
+  mesh::Vertex best(0);
+  std::size_t best_degree = 0;
+  for (mesh::Vertex v : m.vertices())
+    if (m.degree(v) > best_degree) {
+      best = v;
+      best_degree = m.degree(v);
+    }
+  return best;
+}
+
+bool same_file(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec);
+}
+
+}  // namespace
+
+bool parse_size(const std::string& s, std::size_t& out) {
+  if (s.empty() || s.size() > 9 || s.find_first_not_of("0123456789") != std::string::npos) return false;
+  out = std::stoul(s);
+  return true;
+}
+
+std::optional<ClosedInput> open_closed_input(const Arguments& args, const std::string& command,
+                                             const std::vector<std::string>& outputs) {
+  ClosedInput in;
+  in.file = args.positional(0);
+  const auto out_dir = args.value("-o");
+  if (!out_dir) throw UsageError("'topomap " + command + "' needs -o DIR");
+  std::optional<std::size_t> base_index;
+  if (auto b = args.value("--base-vertex")) {
+    std::size_t v = 0;
+    if (!parse_size(*b, v)) throw UsageError("--base-vertex expects a vertex index, got '" + *b + "'");
+    base_index = v;
+  }
+  in.loaded = mesh::load_mesh(in.file);
+  for (const std::string& w : in.loaded.warnings) std::cerr << "topomap: warning: " << in.file << ": " << w << '\n';
+  if (!in.loaded.ok()) {
+    report_input_error(in.file, in.loaded.errors.front().describe());
+    return std::nullopt;
+  }
+  in.report = mesh::compute_topology_report(in.loaded.mesh);
+  if (!in.report.boundary_loops.empty()) {
+    report_input_error(in.file, "surfaces with boundary are mapped through their features");
+    return std::nullopt;
+  }
+  if (in.report.genus == 0) {
+    report_input_error(in.file, "genus-0 meshes need feature curves");
+    return std::nullopt;
+  }
+  in.base = default_base(in.loaded.mesh);
+  if (base_index) {
+    // The user numbers vertices as in the file; the mesh may have dropped isolated ones.
+    const auto it = std::find(in.loaded.input_vertex.begin(), in.loaded.input_vertex.end(), *base_index);
+    if (it == in.loaded.input_vertex.end()) {
+      report_input_error(in.file, "--base-vertex " + std::to_string(*base_index) + " is not a vertex of the mesh");
+      return std::nullopt;
+    }
+    in.base = mesh::Vertex(static_cast<mesh::Mesh::size_type>(it - in.loaded.input_vertex.begin()));
+  }
+  in.dir = *out_dir;
+  std::error_code ec;
+  fs::create_directories(in.dir, ec);
+  if (ec || !fs::is_directory(in.dir)) {
+    report_input_error(in.dir.string(), "cannot create the output directory");
+    return std::nullopt;
+  }
+  for (const std::string& name : outputs)
+    if (same_file(in.dir / name, in.file)) {
+      report_input_error(in.file, "writing " + (in.dir / name).string() + " would overwrite the input");
+      return std::nullopt;
+    }
+  return in;
+}
+
+}  // namespace topomap::cli

@@ -1,0 +1,31 @@
+#pragma once
+// What `topomap basis` and `topomap param` share before computing anything: read and validate a
+// closed mesh of genus >= 1, pick the base vertex (--base-vertex, numbered as in the file, or one
+// of highest valence), and create the output directory (-o) without overwriting the input.
+#include "cli/arguments.h"
+#include "mesh/load_mesh.h"
+#include "mesh/topology_report.h"
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace topomap::cli {
+
+struct ClosedInput {
+  std::string file;
+  mesh::LoadedMesh loaded;
+  mesh::TopologyReport report;
+  mesh::Vertex base;
+  std::filesystem::path dir;
+};
+
+// Reports the problem and returns nullopt (exit code 1) for bad input; throws UsageError for
+// bad options. `outputs` are the file names the command will write into the directory.
+std::optional<ClosedInput> open_closed_input(const Arguments& args, const std::string& command,
+                                             const std::vector<std::string>& outputs);
+
+bool parse_size(const std::string& s, std::size_t& out);
+
+}  // namespace topomap::cli
