@@ -2,6 +2,7 @@
 #include "cli/info_report.h"
 #include "topology/canonical_basis.h"
 
+#include <chrono>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -12,8 +13,9 @@
 
 namespace topomap::cli {
 
-// Until the map stage lands, the demo validates the bundled meshes and computes a canonical
-// homology basis of each (written like `topomap basis` does); it grows with the pipeline.
+// Until the map stage lands, the demo validates the bundled meshes, computes a canonical homology
+// basis of each and maps it onto its canonical fundamental domain (written like `topomap basis`
+// and `topomap param` do); it grows with the pipeline.
 int run_demo(const Arguments& args) {
   const std::filesystem::path data = args.value("--data").value_or(TOPOMAP_DATA_DIR);
   const std::filesystem::path out = args.value("--out").value_or("out/demo");
@@ -22,7 +24,7 @@ int run_demo(const Arguments& args) {
             << std::left << std::setw(20) << "mesh" << std::right << std::setw(8) << "V" << std::setw(8)
             << "E" << std::setw(8) << "F" << std::setw(6) << "chi" << std::setw(7) << "genus"
             << std::setw(11) << "boundaries" << std::setw(14) << "basis loops" << std::setw(12) << "subdiv. V"
-            << '\n';
+            << std::setw(9) << "disk V" << std::setw(7) << "sides" << "  certificate\n";
   int status = kExitOk;
   for (const char* name : names) {
     const std::string file = (data / name).string();
@@ -37,16 +39,24 @@ int run_demo(const Arguments& args) {
     const std::filesystem::path dir = out / std::filesystem::path(name).stem();
     std::filesystem::create_directories(dir);
     if (!write_basis_outputs(dir, file, info.loaded.mesh, t.genus, set)) status = kExitInvalidInput;
+    const auto t0 = std::chrono::steady_clock::now();
+    const param::DiskEmbedding e = param::embed_disk(param::slice_along_basis(set, 0));
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!write_param_outputs(dir, file, e, 0, seconds)) status = kExitInvalidInput;
     std::cout << std::left << std::setw(20) << name << std::right << std::setw(8) << t.vertices
               << std::setw(8) << t.edges << std::setw(8) << t.faces << std::setw(6)
               << t.euler_characteristic << std::setw(7) << t.genus << std::setw(11)
               << t.boundary_loops.size() << std::setw(14) << set.bases[0].loops.size() << std::setw(12)
-              << set.mesh.number_of_vertices() << '\n';
+              << set.mesh.number_of_vertices() << std::setw(9) << e.uv.size() << std::setw(7) << e.domain.sides() << "  "
+              << (e.certificate.valid() ? "injective (exact)" : "FAILED") << '\n';
   }
   if (status == kExitOk)
     std::cout << "\nEach mesh got a canonical homology basis a1 b1 ... ag bg (intersection matrix J,\n"
-                 "cutting it to one disk); outputs in " << out.string() << "/<mesh>/ (mesh.off, basis_0.obj,\n"
-                 "basis.json). The fundamental domain and map stages are not built yet.\n";
+                 "cutting it to one disk) and its canonical fundamental domain: the disk mapped\n"
+                 "harmonically onto the 4g-gon, boundary exactly on the polygon, every triangle\n"
+                 "positively oriented by exact arithmetic. Outputs in " << out.string() << "/<mesh>/:\n"
+                 "mesh.off, basis_0.obj, basis.json, disk.obj (with vt), disk_uv.off, surface.off,\n"
+                 "domain.json, domain.svg. The map between two meshes is not built yet.\n";
   return status;
 }
 

@@ -34,6 +34,18 @@ const std::vector<Command>& commands() {
          {"--count", "K", "number of distinct bases to compute (default 1)"},
          {"--base-vertex", "V", "base vertex, as numbered in the file (default: one of highest valence)"}}},
        run_basis},
+      {{"param",
+        "Map a closed mesh onto its canonical fundamental domain, certified injective.\n"
+        "Slices along a canonical basis and maps the disk harmonically onto the unit square\n"
+        "(genus 1) or the regular 4g-gon (the paper's section 3.3), boundary exactly on the\n"
+        "polygon; writes disk.obj (with vt), disk_uv.off, surface.off, domain.json and domain.svg.",
+        {"MESH"},
+        {{"-o", "DIR", "output directory (created if needed)"},
+         {"--basis-index", "I", "which canonical basis to use (default 0)"},
+         {"--weights", "W", "mean-value (default), cotan or uniform"},
+         {"--solver", "S", "auto (default: ldlt below 400k vertices, else cholmod), cholmod or ldlt"},
+         {"--base-vertex", "V", "base vertex, as numbered in the file (default: one of highest valence)"}}},
+       run_param},
       {{"demo", "Run the pipeline on the bundled example meshes and say what it produced.", {},
         {{"--data", "DIR", "folder holding the bundled meshes (default: the source tree's data/)"},
          {"--out", "DIR", "where to write the outputs (default: out/demo)"}}},

@@ -185,3 +185,83 @@ BOOST_AUTO_TEST_CASE(basis_refuses_what_it_cannot_map) {
 }
 
 BOOST_AUTO_TEST_SUITE_END()
+
+BOOST_AUTO_TEST_SUITE(cli_param)
+
+BOOST_AUTO_TEST_CASE(param_writes_a_certified_fundamental_domain) {
+  const fs::path dir = fs::temp_directory_path() / ("topomap_param_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const Run r = topomap("param " + data("double_torus.off") + " --basis-index 1 -o '" + dir.string() + "'");
+  BOOST_TEST_REQUIRE(r.code == 0, r.err);
+  BOOST_TEST(r.out.find("injective") != std::string::npos);
+  for (const char* f : {"disk.obj", "disk_uv.off", "surface.off", "domain.json", "domain.svg"}) BOOST_TEST(fs::exists(dir / f), f);
+  const auto j = nlohmann::json::parse(slurp(dir / "domain.json"));
+  BOOST_TEST(j["genus"].get<int>() == 2);
+  BOOST_TEST(j["basis_index"].get<int>() == 1);
+  BOOST_TEST(j["certificate"]["valid"].get<bool>());
+  BOOST_TEST(j["certificate"]["twice_area"] == j["certificate"]["twice_polygon_area"]);
+  BOOST_TEST(j["polygon"].size() == 8u);
+  BOOST_TEST(j["sides"].size() == 8u);
+  BOOST_TEST(j["sides"][0]["letter"].get<std::string>() == "a1");
+  BOOST_TEST(j["sides"][2]["letter"].get<std::string>() == "a1^-1");
+  BOOST_TEST(j["sides"][2]["partner"].get<int>() == 0);
+  BOOST_TEST(j["solve"]["weights"].get<std::string>() == "mean-value");
+  // disk.obj: one vt per v, faces referencing both; the flat OFF has the same counts.
+  const std::string obj = slurp(dir / "disk.obj");
+  std::size_t v = 0, vt = 0, f = 0;
+  std::istringstream in(obj);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("v ", 0) == 0) ++v;
+    if (line.rfind("vt ", 0) == 0) ++vt;
+    if (line.rfind("f ", 0) == 0) ++f;
+  }
+  BOOST_TEST(v == vt);
+  BOOST_TEST(v == j["disk_to_surface_vertex"].size());
+  BOOST_TEST(f == j["certificate"]["triangles"].get<std::size_t>());
+  // The flat mesh is a valid disk (no zero-area face) with one boundary loop, read back by info.
+  const Run info = topomap("info --json '" + (dir / "disk_uv.off").string() + "'");
+  BOOST_TEST_REQUIRE(info.code == 0, info.err);
+  const auto ij = nlohmann::json::parse(info.out);
+  BOOST_TEST(ij["euler_characteristic"].get<int>() == 1);
+  BOOST_TEST(ij["boundary_loops"].size() == 1u);
+  BOOST_TEST(slurp(dir / "domain.svg").find("<svg") == 0u);
+  fs::remove_all(dir);
+}
+
+BOOST_AUTO_TEST_CASE(param_refuses_bad_input_and_options) {
+  const std::string out = "-o '" + (fs::temp_directory_path() / "topomap_param_refused").string() + "'";
+  const Run sphere = topomap("param " + data("bad/isolated_vertex.off") + " " + out);
+  BOOST_TEST(sphere.code == 1);
+  BOOST_TEST(sphere.err.find("topomap: error: ") == sphere.err.rfind("topomap: error: "), "one error line");
+  BOOST_TEST(sphere.err.find("genus-0") != std::string::npos);
+  const Run open = topomap("param " + data("edge_cases/open_square.off") + " " + out);
+  BOOST_TEST(open.code == 1);
+  BOOST_TEST(lines(open.err) == 1u);
+  BOOST_TEST(topomap("param " + data("torus.off")).code == 2);  // no -o
+  BOOST_TEST(topomap("param " + data("torus.off") + " --weights harmonic " + out).code == 2);
+  BOOST_TEST(topomap("param " + data("torus.off") + " --solver lu " + out).code == 2);
+  BOOST_TEST(topomap("param " + data("torus.off") + " --basis-index x " + out).code == 2);
+  // Asking for more bases than the search finds is an error about the input, not a crash.
+  const Run many = topomap("param " + data("torus.off") + " --basis-index 20 " + out);
+  BOOST_TEST(many.code == 1);
+  BOOST_TEST(lines(many.err) == 1u);
+}
+
+BOOST_AUTO_TEST_CASE(param_options_cotan_and_uniform) {
+  const fs::path dir = fs::temp_directory_path() / ("topomap_param_w_" + std::to_string(::getpid()));
+  for (const char* w : {"uniform", "cotan"}) {
+    const Run r = topomap("param " + data("torus.off") + " --weights " + w + " --solver ldlt -o '" + dir.string() + "'");
+    if (std::string(w) == "cotan") BOOST_TEST(r.err.find("warning: cotangent weights") != std::string::npos);
+    // Cotangent weights may fold: then exit 1 with the certificate's reason, never an output that fails it.
+    BOOST_TEST((r.code == 0 || r.code == 1), r.err);
+    if (r.code == 0) {
+      const auto j = nlohmann::json::parse(slurp(dir / "domain.json"));
+      BOOST_TEST(j["certificate"]["valid"].get<bool>());
+      BOOST_TEST(j["solve"]["weights"].get<std::string>() == w);
+      BOOST_TEST(j["solve"]["solver"].get<std::string>() == "simplicial-ldlt");
+    }
+  }
+  fs::remove_all(dir);
+}
+
+BOOST_AUTO_TEST_SUITE_END()
