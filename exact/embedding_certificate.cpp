@@ -14,22 +14,27 @@ struct Halfedges {
 };
 
 Halfedges halfedges_of(const PlanarTriangulation& t) {
+  // One sort by undirected edge (smaller, larger vertex; direction in the low bit): the uses of
+  // an edge become neighbours, two opposite ones pair up, anything else is a defect.
   const std::size_t n = 3 * t.triangles.size();
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(n);
   for (std::size_t h = 0; h < n; ++h) {
     const std::uint64_t u = t.triangles[h / 3][h % 3], v = t.triangles[h / 3][(h % 3 + 1) % 3];
-    keys[h] = {u << 32 | v, static_cast<std::uint32_t>(h)};
+    keys[h] = {(std::min(u, v) << 33) | (std::max(u, v) << 1) | (u > v ? 1 : 0), static_cast<std::uint32_t>(h)};
   }
   std::sort(keys.begin(), keys.end());
   Halfedges out;
   out.opposite.assign(n, kNone);
-  for (std::size_t k = 1; k < n; ++k)
-    if (keys[k].first == keys[k - 1].first) out.duplicate = true;
-  for (std::size_t h = 0; h < n; ++h) {
-    const std::uint64_t u = t.triangles[h / 3][h % 3], v = t.triangles[h / 3][(h % 3 + 1) % 3];
-    const std::uint64_t key = v << 32 | u;
-    const auto it = std::lower_bound(keys.begin(), keys.end(), std::pair<std::uint64_t, std::uint32_t>{key, 0});
-    if (it != keys.end() && it->first == key) out.opposite[h] = it->second;
+  for (std::size_t k = 0; k < n;) {
+    std::size_t e = k + 1;
+    while (e < n && keys[e].first >> 1 == keys[k].first >> 1) ++e;
+    if (e - k == 2 && keys[k].first != keys[k + 1].first) {
+      out.opposite[keys[k].second] = keys[k + 1].second;
+      out.opposite[keys[k + 1].second] = keys[k].second;
+    } else if (e - k >= 2) {
+      out.duplicate = true;  // one direction twice, or an edge of more than two triangles
+    }
+    k = e;
   }
   return out;
 }
@@ -80,7 +85,7 @@ Rational twice_area_sum(const PlanarTriangulation& t) {
 
 std::string check_disk(const PlanarTriangulation& t, const Halfedges& he, const std::vector<BoundaryConstraint>& boundary) {
   const std::size_t nv = t.points.size(), nh = he.opposite.size();
-  if (he.duplicate) return "a directed edge is used twice";
+  if (he.duplicate) return "an edge is used twice in one direction or by more than two triangles";
   std::vector<std::uint32_t> out_degree(nv, 0), boundary_out(nv, kNone);
   std::size_t boundary_halfedges = 0;
   for (std::size_t h = 0; h < nh; ++h) {

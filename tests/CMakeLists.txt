@@ -43,6 +43,8 @@ topomap_add_test(test_precise_laplacian SOURCES exact/test_precise_laplacian.cpp
 topomap_add_test(test_embedding_certificate SOURCES exact/test_embedding_certificate.cpp
                  LIBS topomap::exact topomap_planar_fixtures LABELS exact)
 topomap_add_test(test_polygon_domain SOURCES param/test_polygon_domain.cpp LIBS topomap::param LABELS param)
-topomap_add_test(test_harmonic_map SOURCES param/test_harmonic_map.cpp LIBS topomap::param LABELS param)
+topomap_add_test(test_harmonic_map SOURCES param/test_harmonic_map.cpp LIBS topomap::param CGAL::CGAL Eigen3::Eigen LABELS param)
+# CGAL's parameterizers (the test's independent oracle) need Eigen enabled.
+target_compile_definitions(test_harmonic_map PRIVATE CGAL_EIGEN3_ENABLED)
 topomap_add_test(test_slice_basis SOURCES param/test_slice_basis.cpp LIBS topomap::param LABELS "param;real-data")
 topomap_add_test(test_disk_embedding SOURCES param/test_disk_embedding.cpp LIBS topomap::param LABELS "param;real-data")

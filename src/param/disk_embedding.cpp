@@ -83,15 +83,18 @@ DiskEmbedding embed_disk(SlicedSurface s, const EmbedOptions& options) {
   try {
     solver = std::make_unique<HarmonicSolver>(disk, fixed, harmonic);
   } catch (const std::runtime_error&) {
-    if (harmonic.solver != LinearSolver::Cholmod) throw;
-    harmonic.solver = LinearSolver::SimplicialLDLT;  // LDL^T takes the tiny pivots LLT rejects
+    // A numerically indefinite factorization (tiny pivots of multi-scale meshes; CHOLMOD's LLT
+    // rejects them, LDL^T may not): try the other solver before giving up.
+    const bool ran_cholmod = harmonic.solver == LinearSolver::Cholmod ||
+                             (harmonic.solver == LinearSolver::Automatic && std::count(fixed.begin(), fixed.end(), 0) > static_cast<long>(kCholmodAbove));
+    harmonic.solver = ran_cholmod ? LinearSolver::SimplicialLDLT : LinearSolver::Cholmod;
     solver = std::make_unique<HarmonicSolver>(disk, fixed, harmonic);
     e.report.solver_fallback = true;
   }
   e.uv = solver->solve(border);
   e.sliced = std::move(s);
   e.report.weights = harmonic.weights;
-  e.report.solver = harmonic.solver;
+  e.report.solver = solver->solver();
   e.report.free_vertices = solver->free_vertices();
   e.report.negative_weights = solver->negative_weights();
   e.report.timings = solver->timings();

@@ -34,9 +34,9 @@ struct BoundaryPlace {
 
 struct EmbeddingReport {
   Weights weights = Weights::MeanValue;
-  LinearSolver solver = LinearSolver::Cholmod;
+  LinearSolver solver = LinearSolver::Automatic;  // the one used
   std::size_t free_vertices = 0, negative_weights = 0;
-  bool solver_fallback = false;              // CHOLMOD failed (numerically indefinite): SimplicialLDLT used
+  bool solver_fallback = false;              // the first solver's factorization failed; the other was used
   std::size_t failed_before_refinement = 0;  // triangles the double solve left flipped or flat
   std::size_t refinement_steps = 0;          // global iterative refinement steps (exact residuals)
   std::size_t failed_after_refinement = 0;   // triangles still failing after them

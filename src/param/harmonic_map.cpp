@@ -74,7 +74,14 @@ const char* to_string(Weights w) {
   }
   return "?";
 }
-const char* to_string(LinearSolver s) { return s == LinearSolver::Cholmod ? "cholmod" : "simplicial-ldlt"; }
+const char* to_string(LinearSolver s) {
+  switch (s) {
+    case LinearSolver::Automatic: return "auto";
+    case LinearSolver::Cholmod: return "cholmod";
+    case LinearSolver::SimplicialLDLT: return "simplicial-ldlt";
+  }
+  return "?";
+}
 bool parse_weights(const std::string& s, Weights& w) {
   for (Weights x : {Weights::MeanValue, Weights::Cotangent, Weights::Uniform})
     if (s == to_string(x)) {
@@ -111,7 +118,6 @@ HarmonicSolver::HarmonicSolver(const Mesh& disk, const std::vector<char>& fixed,
   s.n = disk.number_of_vertices();
   if (fixed.size() != s.n) throw std::invalid_argument("HarmonicSolver: one fixed flag per vertex");
   s.fixed = fixed;
-  s.kind = options.solver;
   s.row.assign(s.n, -1);
   int rows = 0;
   for (std::size_t v = 0; v < s.n; ++v)
@@ -153,6 +159,8 @@ HarmonicSolver::HarmonicSolver(const Mesh& disk, const std::vector<char>& fixed,
   SpMat a(rows, rows);
   a.setFromTriplets(triplets.begin(), triplets.end());
   s.timings.assembly = seconds_since(t0);
+  s.kind = options.solver != LinearSolver::Automatic ? options.solver
+           : static_cast<std::size_t>(rows) > kCholmodAbove ? LinearSolver::Cholmod : LinearSolver::SimplicialLDLT;
   const auto t1 = std::chrono::steady_clock::now();
   Eigen::ComputationInfo info;
   if (s.kind == LinearSolver::Cholmod) {
@@ -181,6 +189,7 @@ std::size_t HarmonicSolver::free_vertices() const {
   return k;
 }
 std::size_t HarmonicSolver::negative_weights() const { return impl_->negative; }
+LinearSolver HarmonicSolver::solver() const { return impl_->kind; }
 const HarmonicTimings& HarmonicSolver::timings() const { return impl_->timings; }
 
 std::vector<exact::Point2> HarmonicSolver::solve(const std::vector<exact::Point2>& border) const {

@@ -24,7 +24,10 @@
 namespace topomap::param {
 
 enum class Weights { MeanValue, Cotangent, Uniform };
-enum class LinearSolver { Cholmod, SimplicialLDLT };
+// Automatic: SimplicialLDLT below 400k free vertices, CHOLMOD above (param_bench measures the
+// crossover: CHOLMOD's supernodal factorization wins only on large systems here).
+enum class LinearSolver { Automatic, Cholmod, SimplicialLDLT };
+inline constexpr std::size_t kCholmodAbove = 400000;
 
 const char* to_string(Weights w);
 const char* to_string(LinearSolver s);
@@ -33,7 +36,7 @@ bool parse_weights(const std::string& s, Weights& w);
 
 struct HarmonicOptions {
   Weights weights = Weights::MeanValue;
-  LinearSolver solver = LinearSolver::Cholmod;
+  LinearSolver solver = LinearSolver::Automatic;
 };
 
 struct HarmonicTimings {
@@ -68,6 +71,7 @@ class HarmonicSolver {
   std::vector<std::uint32_t> grow_region(const std::vector<std::uint32_t>& seeds, int rings) const;
 
   std::size_t free_vertices() const;
+  LinearSolver solver() const;  // the one used (never Automatic)
   std::size_t negative_weights() const;  // edges with w_ij < 0 (cotangent weights only)
   const HarmonicTimings& timings() const;
 

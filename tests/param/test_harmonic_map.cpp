@@ -6,6 +6,11 @@
 #include "param/harmonic_map.h"
 #include "support/test_cases.h"
 
+#include <CGAL/Surface_mesh_parameterization/Barycentric_mapping_parameterizer_3.h>
+#include <CGAL/Surface_mesh_parameterization/Discrete_conformal_map_parameterizer_3.h>
+#include <CGAL/Surface_mesh_parameterization/Error_code.h>
+#include <CGAL/Surface_mesh_parameterization/parameterize.h>
+
 #include <cmath>
 #include <random>
 
@@ -57,9 +62,57 @@ double max_distance(const std::vector<Point2>& a, const std::vector<Point2>& b) 
   return d;
 }
 
+namespace SMP = CGAL::Surface_mesh_parameterization;
+
+// A CGAL border parameterizer that keeps the border where the test puts it.
+struct FixedBorder {
+  const std::vector<Point2>* uv = nullptr;
+  template <class Mesh, class Halfedge, class UVMap, class IndexMap, class ParamMap>
+  SMP::Error_code parameterize(const Mesh& m, Halfedge bhd, UVMap uvmap, IndexMap, ParamMap vpmap) {
+    for (auto h : CGAL::halfedges_around_face(bhd, m)) {
+      put(uvmap, source(h, m), mesh::Kernel::Point_2((*uv)[source(h, m).idx()].x, (*uv)[source(h, m).idx()].y));
+      put(vpmap, source(h, m), true);
+    }
+    return SMP::OK;
+  }
+  bool is_border_convex() const { return true; }
+};
+
+// CGAL's fixed-border parameterizer P on m with the border at `border`.
+template <template <class, class, class> class P>
+std::vector<Point2> cgal_map(mesh::Mesh m, const std::vector<Point2>& border) {
+  auto uv = m.add_property_map<mesh::Vertex, mesh::Kernel::Point_2>("v:uv").first;
+  mesh::Halfedge bhd;
+  for (auto h : m.halfedges())
+    if (m.is_border(h)) bhd = h;
+  using Solver = CGAL::Eigen_solver_traits<Eigen::SparseLU<CGAL::Eigen_sparse_matrix<double>::EigenType>>;
+  P<mesh::Mesh, FixedBorder, Solver> p(FixedBorder{&border});
+  BOOST_TEST_REQUIRE((SMP::parameterize(m, p, bhd, uv) == SMP::OK));
+  std::vector<Point2> out;
+  for (auto v : m.vertices()) out.push_back({uv[v].x(), uv[v].y()});
+  return out;
+}
+
 }  // namespace
 
 BOOST_AUTO_TEST_SUITE(harmonic_map_suite)
+
+// CGAL's Tutte map (Barycentric_mapping_parameterizer_3) and discrete conformal map (fixed
+// border, cotangent weights) solve the same systems as uniform and cotangent weights here: an
+// independent implementation of the assembly, on a curved, irregular mesh with a circular border.
+BOOST_AUTO_TEST_CASE(uniform_and_cotangent_agree_with_cgal) {
+  const mesh::Mesh m = grid(24, [](double x, double y) { return 0.4 * std::sin(3 * x + 1) * std::cos(2 * y); }, 0.3, fixtures::run_seed());
+  std::vector<Point2> border = planar_positions(m);
+  for (auto v : m.vertices())
+    if (m.is_border(v)) {
+      const double a = std::atan2(border[v.idx()].y - 0.5, border[v.idx()].x - 0.5);
+      border[v.idx()] = {std::cos(a), std::sin(a)};
+    }
+  const HarmonicSolver uniform(m, border_flags(m), {.weights = Weights::Uniform});
+  BOOST_TEST(max_distance(uniform.solve(border), cgal_map<SMP::Barycentric_mapping_parameterizer_3>(m, border)) < 1e-12);
+  const HarmonicSolver cot(m, border_flags(m), {.weights = Weights::Cotangent});
+  BOOST_TEST(max_distance(cot.solve(border), cgal_map<SMP::Discrete_conformal_map_parameterizer_3>(m, border)) < 1e-12);
+}
 
 // A flat mesh with its own border reproduces itself with cotangent weights (linear precision)
 // and, on the regular grid, with every weight.
