@@ -7,7 +7,8 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 packages=(cmake g++ make libcgal-dev libcgal-demo libgmp-dev libmpfr-dev libeigen3-dev
-          libsuitesparse-dev libboost-test-dev nlohmann-json3-dev)
+          libsuitesparse-dev libopenblas0-pthread libboost-test-dev nlohmann-json3-dev)
+# (OpenBLAS replaces the reference BLAS under CHOLMOD through Debian's alternatives.)
 
 missing=()
 for p in "${packages[@]}"; do

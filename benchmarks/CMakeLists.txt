@@ -9,3 +9,7 @@ target_link_libraries(overlay_bench PRIVATE topomap::exact_reference topomap_pla
 add_executable(basis_bench basis_bench.cpp)
 target_link_libraries(basis_bench PRIVATE topomap::topology topomap_warnings)
 target_compile_definitions(basis_bench PRIVATE TOPOMAP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+add_executable(param_bench param_bench.cpp)
+target_link_libraries(param_bench PRIVATE topomap::param CGAL::CGAL Eigen3::Eigen topomap_warnings)
+target_compile_definitions(param_bench PRIVATE TOPOMAP_DATA_DIR="${PROJECT_SOURCE_DIR}/data" CGAL_EIGEN3_ENABLED)

@@ -14,9 +14,6 @@
 #include "support/planar_fixtures.h"
 
 #include <malloc.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -27,6 +24,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "bench_util.h"
 
 using namespace topomap;
 using Clock = std::chrono::steady_clock;
@@ -40,14 +39,11 @@ struct Measure {
   bool agree = false;  // for the comparison child
 };
 
-// Runs f in a child process; returns its time, its peak resident memory and the overlay counts.
+// Runs f in a child process (bench::in_child); returns its time, its peak resident memory and
+// the overlay counts.
 template <class F>
 Measure in_child(F f, bool compare_child = false) {
-  int fd[2];
-  if (pipe(fd) != 0) return {};
-  const pid_t pid = fork();
-  if (pid == 0) {
-    close(fd[0]);
+  const auto r = bench::in_child([&] {
     Measure m;
     try {
       const auto t = Clock::now();
@@ -64,18 +60,11 @@ Measure in_child(F f, bool compare_child = false) {
     } catch (const std::exception& e) {
       std::cerr << "overlay_bench: " << e.what() << '\n';
     }
-    if (write(fd[1], &m, sizeof m) != sizeof m) _exit(1);
-    _exit(0);
-  }
-  close(fd[1]);
-  Measure m;
-  const bool got = read(fd[0], &m, sizeof m) == sizeof m;
-  close(fd[0]);
-  int status = 0;
-  rusage u{};
-  wait4(pid, &status, 0, &u);
-  if (!got) return {};
-  m.peak_mb = u.ru_maxrss / 1024.0;
+    return m;
+  });
+  if (!r) return {};
+  Measure m = r->first;
+  m.peak_mb = r->second;
   return m;
 }
 
