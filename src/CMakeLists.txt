@@ -2,4 +2,5 @@
 add_subdirectory(mesh)
 add_subdirectory(topology)
 add_subdirectory(param)
+add_subdirectory(map)
 add_subdirectory(cli)

@@ -48,3 +48,4 @@ topomap_add_test(test_harmonic_map SOURCES param/test_harmonic_map.cpp LIBS topo
 target_compile_definitions(test_harmonic_map PRIVATE CGAL_EIGEN3_ENABLED)
 topomap_add_test(test_slice_basis SOURCES param/test_slice_basis.cpp LIBS topomap::param LABELS "param;real-data")
 topomap_add_test(test_disk_embedding SOURCES param/test_disk_embedding.cpp LIBS topomap::param LABELS "param;real-data")
+topomap_add_test(test_surface_map SOURCES map/test_surface_map.cpp LIBS topomap::map CGAL::CGAL LABELS "map;real-data")

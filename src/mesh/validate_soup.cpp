@@ -226,7 +226,7 @@ ValidationResult validate_soup(PolygonSoup soup, const ValidationOptions& option
     polys = std::move(tris);
   }
 
-  if (geometry_ok) {
+  if (geometry_ok && options.reject_zero_area) {
     for (std::size_t f = 0; f < polys.size(); ++f) {
       const auto& t = polys[f];
       if (exact::collinear3(pts[t[0]], pts[t[1]], pts[t[2]])) {

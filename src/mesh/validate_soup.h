@@ -16,6 +16,10 @@ namespace topomap::mesh {
 
 struct ValidationOptions {
   bool triangulate = false;  // fan-triangulate polygons with more than 3 vertices
+  // Reject faces of zero area in 3D (exact). Off only for meshes whose faces are non-degenerate
+  // elsewhere by construction and whose 3D positions are derived (the meta-mesh: its triangles
+  // are certified in the plane; a tiny one may round to collinear in 3D).
+  bool reject_zero_area = true;
 };
 
 struct ValidationResult {

@@ -1,0 +1,490 @@
+#include "map/surface_map.h"
+
+#include "exact/meta_mesh.h"
+#include "mesh/load_mesh.h"
+#include "mesh/topology_report.h"
+#include "mesh/validate_soup.h"
+#include "topology/homology.h"
+
+#include <gmpxx.h>
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <stdexcept>
+
+namespace topomap::map {
+namespace {
+
+using mesh::Halfedge;
+using mesh::Mesh;
+using mesh::Vertex;
+using topology::Loop;
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Loop reversed(const Mesh& m, const Loop& l) {
+  Loop r;
+  for (auto it = l.rbegin(); it != l.rend(); ++it) r.push_back(m.opposite(*it));
+  return r;
+}
+
+// --- exact integer/rational matrices (2g x 2g, small) ---
+using QMatrix = std::vector<std::vector<mpq_class>>;
+
+QMatrix to_q(const Matrix& a) {
+  QMatrix q(a.size(), std::vector<mpq_class>(a.empty() ? 0 : a[0].size()));
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t j = 0; j < a[i].size(); ++j) q[i][j] = a[i][j];
+  return q;
+}
+
+QMatrix multiply(const QMatrix& a, const QMatrix& b) {
+  QMatrix c(a.size(), std::vector<mpq_class>(b[0].size(), 0));
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t k = 0; k < b.size(); ++k)
+      for (std::size_t j = 0; j < b[0].size(); ++j) c[i][j] += a[i][k] * b[k][j];
+  return c;
+}
+
+QMatrix inverse(QMatrix a) {
+  const std::size_t n = a.size();
+  QMatrix inv(n, std::vector<mpq_class>(n, 0));
+  for (std::size_t i = 0; i < n; ++i) inv[i][i] = 1;
+  for (std::size_t c = 0; c < n; ++c) {
+    std::size_t p = c;
+    while (p < n && a[p][c] == 0) ++p;
+    if (p == n) throw std::logic_error("surface_map: singular class matrix");
+    std::swap(a[p], a[c]);
+    std::swap(inv[p], inv[c]);
+    const mpq_class d = a[c][c];
+    for (std::size_t j = 0; j < n; ++j) {
+      a[c][j] /= d;
+      inv[c][j] /= d;
+    }
+    for (std::size_t r = 0; r < n; ++r)
+      if (r != c && a[r][c] != 0) {
+        const mpq_class f = a[r][c];
+        for (std::size_t j = 0; j < n; ++j) {
+          a[r][j] -= f * a[c][j];
+          inv[r][j] -= f * inv[c][j];
+        }
+      }
+  }
+  return inv;
+}
+
+Matrix to_integer(const QMatrix& q) {
+  Matrix m(q.size(), std::vector<long>(q.empty() ? 0 : q[0].size()));
+  for (std::size_t i = 0; i < q.size(); ++i)
+    for (std::size_t j = 0; j < q[i].size(); ++j) {
+      if (q[i][j].get_den() != 1) throw std::logic_error("surface_map: a homology matrix is not integral");
+      m[i][j] = q[i][j].get_num().get_si();
+    }
+  return m;
+}
+
+// Rows of the classes in the rotated order, with the signs of reversed loops.
+Matrix rotate_classes(const Matrix& c, int k) {
+  const std::size_t n = c.size();
+  auto neg = [](std::vector<long> v) {
+    for (long& x : v) x = -x;
+    return v;
+  };
+  if (n == 2) {
+    switch (k) {
+      case 0: return c;
+      case 1: return {c[1], neg(c[0])};
+      case 2: return {neg(c[0]), neg(c[1])};
+      default: return {neg(c[1]), c[0]};
+    }
+  }
+  const std::size_t g = n / 2;
+  Matrix r;
+  for (std::size_t i = 0; i < g; ++i) {
+    const std::size_t from = (i + static_cast<std::size_t>(k)) % g;
+    r.push_back(c[2 * from]);
+    r.push_back(c[2 * from + 1]);
+  }
+  return r;
+}
+
+void check_rotation(int genus, int k) {
+  const int limit = genus == 1 ? 4 : genus;
+  if (k < 0 || k >= limit)
+    throw std::invalid_argument("--rotate " + std::to_string(k) + " is out of range: 0.." + std::to_string(limit - 1) + " for genus " +
+                                std::to_string(genus));
+}
+
+// The halfedge of `to` (the sliced surface) for each halfedge of a loop on `from` (the basis
+// mesh): the same vertex pair, or the two halves of a chord split at its midpoint.
+Loop loop_on_surface(const Mesh& from, const Mesh& to, const Loop& l) {
+  Loop out;
+  for (Halfedge h : l) {
+    const Vertex u = from.source(h), w = from.target(h);
+    const Halfedge g = to.halfedge(u, w);
+    if (g != Mesh::null_halfedge()) {
+      out.push_back(g);
+      continue;
+    }
+    bool found = false;
+    for (Halfedge x : to.halfedges_around_target(to.halfedge(u))) {
+      const Halfedge out_u = to.opposite(x);  // u -> m
+      const Vertex mid = to.target(out_u);
+      const Halfedge second = to.halfedge(mid, w);
+      if (mid.idx() >= from.number_of_vertices() && second != Mesh::null_halfedge()) {
+        out.push_back(out_u);
+        out.push_back(second);
+        found = true;
+        break;
+      }
+    }
+    if (!found) throw std::logic_error("surface_map: a loop edge is missing from the sliced surface");
+  }
+  return out;
+}
+
+struct Side {
+  const param::DiskEmbedding* e;
+  const exact::TriangulationTopology* t;
+};
+
+// The disk vertex of each surface halfedge's source, in the face of that halfedge (faces keep
+// their numbers from the surface to the disk).
+std::vector<std::uint32_t> disk_path(const param::DiskEmbedding& e, const Loop& l) {
+  const Mesh& s = e.sliced.surface;
+  const Mesh& d = e.sliced.disk.mesh;
+  std::vector<std::uint32_t> path;  // pairs (p, q) of disk vertices per halfedge
+  for (Halfedge h : l) {
+    const mesh::Face f(s.face(h).idx());
+    std::uint32_t p = UINT32_MAX, q = UINT32_MAX;
+    for (Halfedge g : d.halfedges_around_face(d.halfedge(f))) {
+      if (e.sliced.disk.original_vertex[d.source(g).idx()] == s.source(h) && e.sliced.disk.original_vertex[d.target(g).idx()] == s.target(h)) {
+        p = d.source(g).idx();
+        q = d.target(g).idx();
+      }
+    }
+    if (p == UINT32_MAX) throw std::logic_error("surface_map: a surface halfedge has no disk copy");
+    path.push_back(p);
+    path.push_back(q);
+  }
+  return path;
+}
+
+}  // namespace
+
+std::vector<Loop> rotate_loops(const Mesh& m, const std::vector<Loop>& loops, int k) {
+  const int genus = static_cast<int>(loops.size() / 2);
+  check_rotation(genus, k);
+  if (genus == 1) {
+    const Loop &a = loops[0], &b = loops[1];
+    switch (k) {
+      case 0: return loops;
+      case 1: return {b, reversed(m, a)};
+      case 2: return {reversed(m, a), reversed(m, b)};
+      default: return {reversed(m, b), a};
+    }
+  }
+  std::vector<Loop> r;
+  for (int i = 0; i < genus; ++i) {
+    const int from = (i + k) % genus;
+    r.push_back(loops[2 * from]);
+    r.push_back(loops[2 * from + 1]);
+  }
+  return r;
+}
+
+bool is_symplectic(const Matrix& f) {
+  const std::size_t n = f.size();
+  if (n == 0 || n % 2 != 0) return false;
+  for (const auto& row : f)
+    if (row.size() != n) return false;
+  auto j = [](std::size_t r, std::size_t c) -> long {
+    if (r % 2 == 0 && c == r + 1) return 1;
+    if (r % 2 == 1 && c + 1 == r) return -1;
+    return 0;
+  };
+  for (std::size_t r = 0; r < n; ++r)
+    for (std::size_t c = 0; c < n; ++c) {
+      long v = 0;
+      for (std::size_t x = 0; x < n; ++x)
+        for (std::size_t y = 0; y < n; ++y) v += f[r][x] * j(x, y) * f[c][y];
+      if (v != j(r, c)) return false;
+    }
+  return true;
+}
+
+topology::BasisSet default_bases(const Mesh& m, std::size_t count) {
+  Vertex best(0);
+  for (Vertex v : m.vertices())
+    if (m.degree(v) > m.degree(best)) best = v;
+  topology::BasisOptions o;
+  o.count = count;
+  return topology::canonical_bases(m, best, o);
+}
+
+Matrix predicted_homology(const topology::BasisSet& ss, const topology::BasisSet& ts, std::size_t i, std::size_t j, int k) {
+  // f* = S0 Si^-1 R T0^-1 (rows: classes in generator coordinates; R: target basis j rotated).
+  const QMatrix s0 = to_q(ss.bases.at(0).classes), si = to_q(ss.bases.at(i).classes);
+  const QMatrix r = to_q(rotate_classes(ts.bases.at(j).classes, k));
+  const QMatrix t0i = inverse(to_q(ts.bases.at(0).classes));
+  return to_integer(multiply(multiply(multiply(s0, inverse(si)), r), t0i));
+}
+
+std::optional<Choice> realize_homology(const topology::BasisSet& ss, const topology::BasisSet& ts, const Matrix& wanted) {
+  const int genus = static_cast<int>(ss.bases.at(0).loops.size() / 2);
+  const int rotations = genus == 1 ? 4 : genus;
+  for (std::size_t sum = 0; sum < ss.bases.size() + ts.bases.size(); ++sum)
+    for (std::size_t i = 0; i < ss.bases.size() && i <= sum; ++i) {
+      const std::size_t j = sum - i;
+      if (j >= ts.bases.size()) continue;
+      for (int k = 0; k < rotations; ++k)
+        if (predicted_homology(ss, ts, i, j, k) == wanted) return Choice{i, j, k};
+    }
+  return std::nullopt;
+}
+
+SurfaceMap map_surfaces(const Mesh& source, const Mesh& target, const MapOptions& options) {
+  const mesh::TopologyReport rs = mesh::compute_topology_report(source), rt = mesh::compute_topology_report(target);
+  if (!rs.boundary_loops.empty() || !rt.boundary_loops.empty())
+    throw std::invalid_argument("surfaces with boundary are mapped through their features");
+  if (rs.genus != rt.genus)
+    throw std::invalid_argument("genus differs: source " + std::to_string(rs.genus) + ", target " + std::to_string(rt.genus));
+  if (rs.genus < 1) throw std::invalid_argument("genus-0 meshes need feature curves");
+  check_rotation(static_cast<int>(rs.genus), options.rotate);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t check = options.source_basis == 0 ? 1 : 0;
+  const topology::BasisSet ss = default_bases(source, std::max(options.source_basis, check) + 1);
+  const topology::BasisSet ts = default_bases(target, options.target_basis + 1);
+  const double bases = seconds_since(t0);
+  SurfaceMap out = map_surfaces(ss, ts, options);
+  out.timings.bases = bases;
+  return out;
+}
+
+SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& ts, const MapOptions& options) {
+  SurfaceMap out;
+  out.genus = static_cast<int>(ss.bases.at(0).loops.size() / 2);
+  if (static_cast<int>(ts.bases.at(0).loops.size() / 2) != out.genus) throw std::invalid_argument("genus differs");
+  out.rotate = options.rotate;
+  out.source_basis = options.source_basis;
+  out.target_basis = options.target_basis;
+  check_rotation(out.genus, options.rotate);
+  std::size_t check = 0;
+  while (check < ss.bases.size() && check == options.source_basis) ++check;
+  if (check >= ss.bases.size() || options.source_basis >= ss.bases.size() || options.target_basis >= ts.bases.size())
+    throw std::invalid_argument("map_surfaces: the bases asked for were not computed");
+  auto t0 = std::chrono::steady_clock::now();
+
+  // 2. Embeddings; tau relabels the target's loops.
+  t0 = std::chrono::steady_clock::now();
+  out.source = param::embed_disk(param::slice_along_basis(ss, options.source_basis), options.embed);
+  const std::vector<Loop> rotated = rotate_loops(ts.mesh, ts.bases[options.target_basis].loops, options.rotate);
+  out.target = param::embed_disk(param::slice_along_loops(ts.mesh, ts.input_location, ts.base, rotated), options.embed);
+  out.source_input = out.source.sliced.input_location;
+  out.target_input = out.target.sliced.input_location;
+  out.certificate.source_embedding_injective = out.source.certificate.valid();
+  out.certificate.target_embedding_injective = out.target.certificate.valid();
+  out.timings.embeddings = seconds_since(t0);
+
+  out.predicted = predicted_homology(ss, ts, options.source_basis, options.target_basis, options.rotate);
+  if (options.preview) return out;
+
+  // 3. Exact overlay of the two embeddings.
+  t0 = std::chrono::steady_clock::now();
+  const exact::PlanarTriangulation pa = out.source.planar(), pb = out.target.planar();
+  const exact::TriangulationTopology ta(pa), tb(pb);
+  out.overlay = exact::overlay(pa, pb);
+  const exact::OverlayCertificate oc = exact::certify_overlay(out.overlay, pa, pb);
+  out.certificate.overlay_valid = oc.valid();
+  if (!oc.valid()) out.certificate.problem = "overlay: " + oc.problem;
+  out.timings.overlay = seconds_since(t0);
+
+  // 4. Meta-mesh: triangulate, lift, glue the partner sides.
+  t0 = std::chrono::steady_clock::now();
+  const exact::MetaTriangulation tri = exact::triangulate_faces(out.overlay, ta, tb);
+  const std::vector<exact::MetaVertexLocation> at = exact::locate_meta_vertices(out.overlay, ta, tb);
+  auto xyz = [](const Mesh& m) {
+    std::vector<double> v;
+    for (Vertex x : m.vertices())
+      for (int i = 0; i < 3; ++i) v.push_back(m.point(x)[i]);
+    return v;
+  };
+  const std::vector<double> src = exact::interpolate(at, true, pa, xyz(out.source.sliced.disk.mesh), 3);
+  const std::vector<double> dst = exact::interpolate(at, false, pb, xyz(out.target.sliced.disk.mesh), 3);
+  const std::size_t nm = out.overlay.vertices.size();
+  const std::size_t sides = out.source.domain.sides();
+  // Border key of a meta-vertex: (side, j) of the input vertex it is, glued with (partner, 1 - j).
+  auto border_key = [&](std::uint32_t v) -> std::int64_t {
+    const exact::MetaVertex& mv = out.overlay.vertices[v];
+    const param::BoundaryPlace* p = nullptr;
+    using K = exact::MetaVertexKind;
+    if ((mv.kind == K::Both || mv.kind == K::AVertexOnBEdge || mv.kind == K::AVertexInBFace) && out.source.border[mv.a].on_border())
+      p = &out.source.border[mv.a];
+    else if ((mv.kind == K::Both || mv.kind == K::BVertexOnAEdge || mv.kind == K::BVertexInAFace) && out.target.border[mv.b].on_border())
+      p = &out.target.border[mv.b];
+    if (!p) return -1;
+    if (p->parameter == 0) return 0;  // every corner is the base vertex
+    const std::int64_t here = static_cast<std::int64_t>(p->side) * param::kParameterOne + p->parameter;
+    const std::int64_t there = static_cast<std::int64_t>(out.source.domain.partner(static_cast<std::size_t>(p->side))) * param::kParameterOne +
+                               (param::kParameterOne - p->parameter);
+    return 1 + std::min(here, there);
+  };
+  (void)sides;
+  out.meta.glued_from.assign(nm, UINT32_MAX);
+  std::map<std::int64_t, std::uint32_t> glued;
+  std::vector<std::uint32_t> representative;
+  for (std::uint32_t v = 0; v < nm; ++v) {
+    const std::int64_t key = border_key(v);
+    if (key >= 0) {
+      const auto [it, fresh] = glued.emplace(key, static_cast<std::uint32_t>(representative.size()));
+      if (fresh) representative.push_back(v);
+      out.meta.glued_from[v] = it->second;
+    } else {
+      out.meta.glued_from[v] = static_cast<std::uint32_t>(representative.size());
+      representative.push_back(v);
+    }
+  }
+  mesh::PolygonSoup soup;
+  for (std::uint32_t r : representative) soup.points.push_back({src[3 * r], src[3 * r + 1], src[3 * r + 2]});
+  for (const auto& t : tri.triangles)
+    soup.polygons.push_back({out.meta.glued_from[t[0]], out.meta.glued_from[t[1]], out.meta.glued_from[t[2]]});
+  mesh::ValidationOptions vo;
+  vo.reject_zero_area = false;
+  const mesh::ValidationResult valid = mesh::validate_soup(soup, vo);
+  if (!valid.ok()) {
+    out.certificate.problem = "meta-mesh: " + valid.errors.front().describe();
+    out.timings.metamesh = seconds_since(t0);
+    return out;
+  }
+  if (valid.input_vertex.size() != representative.size()) {
+    out.certificate.problem = "meta-mesh: a glued vertex is in no triangle";
+    return out;
+  }
+  out.meta.mesh = mesh::mesh_from_valid_soup(soup);
+  const mesh::TopologyReport rm = mesh::compute_topology_report(out.meta.mesh);
+  out.certificate.metamesh_closed_manifold = rm.boundary_loops.empty() && rm.components == 1 && rm.genus == out.genus &&
+                                             rm.euler_characteristic == 2 - 2 * out.genus;
+  if (!out.certificate.metamesh_closed_manifold) out.certificate.problem = "meta-mesh: not a closed surface of genus " + std::to_string(out.genus);
+  for (std::uint32_t r : representative) {
+    out.meta.target_position.emplace_back(dst[3 * r], dst[3 * r + 1], dst[3 * r + 2]);
+    out.meta.kind.push_back(out.overlay.vertices[r].kind);
+  }
+  // Every surface vertex is one meta-vertex: all its disk copies glue to the same one.
+  auto vertex_map = [&](const param::DiskEmbedding& e, bool of_a) {
+    std::vector<Vertex> m(e.sliced.surface.number_of_vertices(), Mesh::null_vertex());
+    std::vector<std::uint32_t> meta_of_disk(e.uv.size(), UINT32_MAX);
+    using K = exact::MetaVertexKind;
+    for (std::uint32_t v = 0; v < nm; ++v) {
+      const exact::MetaVertex& mv = out.overlay.vertices[v];
+      const bool is_input = of_a ? (mv.kind == K::Both || mv.kind == K::AVertexInBFace || mv.kind == K::AVertexOnBEdge)
+                                 : (mv.kind == K::Both || mv.kind == K::BVertexInAFace || mv.kind == K::BVertexOnAEdge);
+      if (is_input) meta_of_disk[of_a ? mv.a : mv.b] = v;
+    }
+    bool ok = true;
+    for (std::size_t d = 0; d < meta_of_disk.size(); ++d) {
+      if (meta_of_disk[d] == UINT32_MAX) {
+        ok = false;
+        continue;
+      }
+      const Vertex glued_vertex(out.meta.glued_from[meta_of_disk[d]]);
+      Vertex& slot = m[e.sliced.disk.original_vertex[d].idx()];
+      if (slot == Mesh::null_vertex()) slot = glued_vertex;
+      else if (slot != glued_vertex) ok = false;
+    }
+    for (Vertex v : m) ok = ok && v != Mesh::null_vertex();
+    return std::pair{m, ok};
+  };
+  auto [sv, sok] = vertex_map(out.source, true);
+  auto [tv, tok] = vertex_map(out.target, false);
+  out.meta.source_vertex_at = std::move(sv);
+  out.meta.target_vertex_at = std::move(tv);
+  out.certificate.contains_every_vertex = sok && tok;
+  if (!out.certificate.contains_every_vertex && out.certificate.problem.empty())
+    out.certificate.problem = "meta-mesh: a surface vertex is missing or split";
+  out.timings.metamesh = seconds_since(t0);
+  if (!out.certificate.metamesh_closed_manifold || !out.certificate.contains_every_vertex) return out;
+
+  // 5. f* measured on the meta-mesh: source basis `check` and target basis 0 as meta-edge walks.
+  t0 = std::chrono::steady_clock::now();
+  const Mesh& mm = out.meta.mesh;
+  // Meta-vertices along each input edge, in order: from the supports of the meta-edges.
+  auto edges_by_support = [&](bool of_a) {
+    std::vector<std::vector<std::uint32_t>> by(of_a ? ta.edges() : tb.edges());
+    for (std::uint32_t k = 0; k < out.overlay.edges.size(); ++k) {
+      const exact::Support& sup = of_a ? out.overlay.edges[k].a : out.overlay.edges[k].b;
+      if (sup.kind == exact::Support::Edge) by[sup.id].push_back(k);
+    }
+    return by;
+  };
+  const std::vector<std::vector<std::uint32_t>> a_edges = edges_by_support(true), b_edges = edges_by_support(false);
+  auto meta_walk = [&](const param::DiskEmbedding& e, const exact::TriangulationTopology& topo, bool of_a, const Loop& surface_loop) {
+    const std::vector<std::vector<std::uint32_t>>& by_support = of_a ? a_edges : b_edges;
+    std::vector<std::uint32_t> meta_of_disk(e.uv.size(), UINT32_MAX);
+    using K = exact::MetaVertexKind;
+    for (std::uint32_t v = 0; v < nm; ++v) {
+      const exact::MetaVertex& mv = out.overlay.vertices[v];
+      const bool is_input = of_a ? (mv.kind == K::Both || mv.kind == K::AVertexInBFace || mv.kind == K::AVertexOnBEdge)
+                                 : (mv.kind == K::Both || mv.kind == K::BVertexInAFace || mv.kind == K::BVertexOnAEdge);
+      if (is_input) meta_of_disk[of_a ? mv.a : mv.b] = v;
+    }
+    const std::vector<std::uint32_t> path = disk_path(e, surface_loop);
+    Loop walk;
+    for (std::size_t i = 0; i < path.size(); i += 2) {
+      const std::uint32_t p = path[i], q = path[i + 1];
+      // Find the edge id of (p, q) in the topology: the outgoing halfedge of p towards q.
+      std::uint32_t edge = exact::kNone;
+      for (std::uint32_t h = topo.first_out(p); h != exact::kNone;) {
+        if (topo.target(h) == q) {
+          edge = topo.edge(h);
+          break;
+        }
+        h = topo.ccw_out(h);
+        if (h == topo.first_out(p)) break;
+      }
+      if (edge == exact::kNone) throw std::logic_error("surface_map: a disk edge is missing");
+      // Walk the meta-edges carried by that edge from p's meta-vertex to q's.
+      std::map<std::uint32_t, std::vector<std::uint32_t>> next;
+      for (std::uint32_t k : by_support[edge]) {
+        const exact::MetaEdge& me = out.overlay.edges[k];
+        next[me.v0].push_back(me.v1);
+        next[me.v1].push_back(me.v0);
+      }
+      std::uint32_t at_v = meta_of_disk[p], prev = UINT32_MAX;
+      while (at_v != meta_of_disk[q]) {
+        const auto& n = next.at(at_v);
+        const std::uint32_t go = n[0] != prev ? n[0] : n.at(1);
+        const Halfedge h = mm.halfedge(Vertex(out.meta.glued_from[at_v]), Vertex(out.meta.glued_from[go]));
+        if (h == Mesh::null_halfedge()) throw std::logic_error("surface_map: a meta-edge is missing from the meta-mesh");
+        walk.push_back(h);
+        prev = at_v;
+        at_v = go;
+      }
+    }
+    return walk;
+  };
+  std::vector<Loop> src_loops, dst_loops;
+  for (const Loop& l : ss.bases[check].loops)
+    src_loops.push_back(meta_walk(out.source, ta, true, loop_on_surface(ss.mesh, out.source.sliced.surface, l)));
+  for (const Loop& l : ts.bases[0].loops)
+    dst_loops.push_back(meta_walk(out.target, tb, false, loop_on_surface(ts.mesh, out.target.sliced.surface, l)));
+  const std::size_t n = dst_loops.size();
+  QMatrix measured(n, std::vector<mpq_class>(n, 0));  // rows: source basis `check` in target basis 0 coordinates
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; j += 2) {
+      measured[i][j] = topology::algebraic_intersection(mm, src_loops[i], dst_loops[j + 1]);
+      measured[i][j + 1] = -topology::algebraic_intersection(mm, src_loops[i], dst_loops[j]);
+    }
+  // In source basis 0 coordinates: F = S0 Scheck^-1 M.
+  const QMatrix s0 = to_q(ss.bases[0].classes), sc = to_q(ss.bases[check].classes);
+  out.computed = to_integer(multiply(multiply(s0, inverse(sc)), measured));
+  out.certificate.homology_matches_prediction = out.computed == out.predicted;
+  if (!out.certificate.homology_matches_prediction && out.certificate.problem.empty())
+    out.certificate.problem = "the induced map on homology measured on the meta-mesh differs from the prediction";
+  out.timings.homology = seconds_since(t0);
+  return out;
+}
+
+}  // namespace topomap::map

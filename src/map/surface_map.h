@@ -1,0 +1,104 @@
+#pragma once
+// The surface map rho = phi1^-1 o tau o phi2 between two closed meshes of one genus (the paper's
+// equation (2), sections 3.3 and 5), materialized as a closed meta-mesh carrying both geometries.
+//
+// Both meshes get canonical bases (the ones the user picks), are sliced along them and embedded
+// in the same canonical polygon (param/disk_embedding.h, certified). tau is a rotation of the
+// target's polygon, realized exactly by relabelling the target's loops (handle i -> i + K for
+// g >= 2; (a, b) -> (b, a^-1) per quarter turn for the torus), so no coordinate is rounded. The
+// two embeddings are overlaid exactly (exact/overlay.h), the meta-faces triangulated, and the
+// partner sides glued back by their exact dyadic side parameters (t on side k is 1 - t on its
+// partner), giving one closed meta-mesh M^ that contains every vertex of both surfaces.
+//
+// The induced map on homology is predicted from the bases' classes and, independently,
+// computed on M^ itself: loops of a different source basis and target basis 0 are pushed onto
+// M^ edge by edge, and their algebraic intersection numbers on M^ give f* in the coordinates of
+// source basis 0 and target basis 0.
+#include "exact/overlay.h"
+#include "param/disk_embedding.h"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace topomap::map {
+
+using Matrix = std::vector<std::vector<long>>;
+
+struct MapOptions {
+  int rotate = 0;                   // K: 0..g-1 (g >= 2), 0..3 (torus)
+  std::size_t source_basis = 0, target_basis = 0;
+  param::EmbedOptions embed;
+  bool preview = false;             // stop after the embeddings: vertex correspondence only
+};
+
+struct MetaMesh {
+  mesh::Mesh mesh;                             // closed, oriented; points are positions on the source
+  std::vector<mesh::Point3> target_position;   // per vertex, on the target
+  std::vector<exact::MetaVertexKind> kind;     // per vertex, how it arose (of one of its copies)
+  std::vector<std::uint32_t> glued_from;       // per overlay meta-vertex: its vertex of `mesh`
+  std::vector<mesh::Vertex> source_vertex_at;  // per source surface vertex: its vertex of `mesh`
+  std::vector<mesh::Vertex> target_vertex_at;  // per target surface vertex: its vertex of `mesh`
+};
+
+struct MapCertificate {
+  bool source_embedding_injective = false, target_embedding_injective = false;
+  bool overlay_valid = false;
+  bool metamesh_closed_manifold = false;  // validated as a closed, oriented, connected surface of genus g
+  bool contains_every_vertex = false;     // every vertex of both (subdivided) surfaces is one meta-vertex
+  bool homology_matches_prediction = false;
+  std::string problem;
+  bool valid() const {
+    return source_embedding_injective && target_embedding_injective && overlay_valid && metamesh_closed_manifold &&
+           contains_every_vertex && homology_matches_prediction;
+  }
+};
+
+struct MapTimings {
+  double bases = 0, embeddings = 0, overlay = 0, metamesh = 0, homology = 0;
+};
+
+struct SurfaceMap {
+  int genus = 0;
+  int rotate = 0;
+  std::size_t source_basis = 0, target_basis = 0;
+  param::DiskEmbedding source, target;  // the target's loops already relabelled by tau
+  std::vector<topology::InputLocation> source_input, target_input;  // surface vertex -> input mesh
+  exact::Overlay overlay;
+  MetaMesh meta;
+  Matrix predicted;  // f*: rows = images of source basis 0 classes, in target basis 0 coordinates
+  Matrix computed;   // the same, measured on the meta-mesh (empty in preview)
+  MapCertificate certificate;
+  MapTimings timings;
+};
+
+// The target loops relabelled by the rotation tau_K. \pre 0 <= K < (g >= 2 ? g : 4)
+std::vector<topology::Loop> rotate_loops(const mesh::Mesh& m, const std::vector<topology::Loop>& loops, int k);
+// Symplectic check of a 2g x 2g integer matrix in the paper's form (rows a1, b1, ...): F J F^T = J.
+bool is_symplectic(const Matrix& f);
+
+// \pre both closed, connected, oriented, same genus >= 1. Throws std::invalid_argument for
+// unequal genus or a bad rotation, std::runtime_error when a stage fails (with its reason).
+SurfaceMap map_surfaces(const mesh::Mesh& source, const mesh::Mesh& target, const MapOptions& options = {});
+
+// The same from bases computed beforehand. \pre source has a basis other than
+// options.source_basis (the independent homology check uses it), target has basis 0 and
+// options.target_basis; both through the base vertices their BasisSets name.
+SurfaceMap map_surfaces(const topology::BasisSet& source, const topology::BasisSet& target, const MapOptions& options);
+
+// The bases both meshes get by default: through a vertex of highest valence, `count` of them.
+topology::BasisSet default_bases(const mesh::Mesh& m, std::size_t count);
+
+// f* of the map built from source basis i, target basis j and rotation k, in the coordinates of
+// source basis 0 and target basis 0 (rows: images of a1, b1, ...).
+Matrix predicted_homology(const topology::BasisSet& source, const topology::BasisSet& target, std::size_t i, std::size_t j, int k);
+
+// The (i, j, k) with i, j < the bases available and k a valid rotation whose predicted f* is
+// `wanted`, searched in increasing i + j, then k; nullopt if none.
+struct Choice {
+  std::size_t source_basis = 0, target_basis = 0;
+  int rotate = 0;
+};
+std::optional<Choice> realize_homology(const topology::BasisSet& source, const topology::BasisSet& target, const Matrix& wanted);
+
+}  // namespace topomap::map
