@@ -46,6 +46,22 @@ const std::vector<Command>& commands() {
          {"--solver", "S", "auto (default: ldlt below 400k vertices, else cholmod), cholmod or ldlt"},
          {"--base-vertex", "V", "base vertex, as numbered in the file (default: one of highest valence)"}}},
        run_param},
+      {{"map",
+        "Map one closed mesh onto another of the same genus, in a chosen homotopy class.\n"
+        "rho = phi1^-1 o tau o phi2 (the paper's equation (2)): both meshes on the canonical\n"
+        "4g-gon, tau a rotation, an exact overlay glued into one closed meta-mesh carrying both\n"
+        "geometries; the induced map on homology is predicted and measured on the meta-mesh.\n"
+        "Writes report.json, metamesh.ply, source_colored.ply, target_colored.ply, transfer.ply\n"
+        "and morph_T.ply.",
+        {"SOURCE", "TARGET"},
+        {{"-o", "DIR", "output directory (created if needed)"},
+         {"--rotate", "K", "tau: handle i -> i+K (genus g >= 2, K < g) or K quarter turns (torus, K < 4)"},
+         {"--source-basis", "I", "which canonical basis of the source (default 0)"},
+         {"--target-basis", "J", "which canonical basis of the target (default 0)"},
+         {"--homology", "MATRIX", "the induced map on H1 wanted, JSON rows in source/target basis 0 coordinates"},
+         {"--morph", "T1,T2,...", "morph times in [0, 1] (default 0.25,0.5,0.75)"},
+         {"--preview", "", "stop after the embeddings: bases, homology matrix and report only"}}},
+       run_map},
       {{"demo", "Run the pipeline on the bundled example meshes and say what it produced.", {},
         {{"--data", "DIR", "folder holding the bundled meshes (default: the source tree's data/)"},
          {"--out", "DIR", "where to write the outputs (default: out/demo)"}}},

@@ -1,0 +1,313 @@
+#include "cli/closed_input.h"
+#include "cli/commands.h"
+#include "cli/sha256.h"
+#include "map/surface_map.h"
+#include "mesh/load_mesh.h"
+#include "mesh/topology_report.h"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <optional>
+#include <sstream>
+
+namespace topomap::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+using Rgb = std::array<int, 3>;
+
+// The correspondence colour coding: a smooth colour of the position on the source surface
+// (normalized to the source's bounding box), so corresponding regions share a colour.
+struct Coding {
+  std::array<double, 3> lo{}, hi{};
+  explicit Coding(const mesh::Mesh& m) {
+    lo = {1e300, 1e300, 1e300};
+    hi = {-1e300, -1e300, -1e300};
+    for (auto v : m.vertices())
+      for (int i = 0; i < 3; ++i) {
+        lo[i] = std::min(lo[i], m.point(v)[i]);
+        hi[i] = std::max(hi[i], m.point(v)[i]);
+      }
+  }
+  Rgb smooth(const mesh::Point3& p) const {
+    Rgb c{};
+    for (int i = 0; i < 3; ++i) c[i] = static_cast<int>(std::lround(30 + 225 * (p[i] - lo[i]) / std::max(hi[i] - lo[i], 1e-300)));
+    return c;
+  }
+  // A checkerboard texture on the source (8 cells across the largest extent): what `transfer`
+  // carries to the target.
+  Rgb checker(const mesh::Point3& p) const {
+    double extent = 0;
+    for (int i = 0; i < 3; ++i) extent = std::max(extent, hi[i] - lo[i]);
+    long parity = 0;
+    for (int i = 0; i < 3; ++i) parity += static_cast<long>(std::floor(8 * (p[i] - lo[i]) / extent));
+    return parity % 2 == 0 ? Rgb{240, 240, 240} : Rgb{200, 40, 40};
+  }
+};
+
+struct PlyVertex {
+  mesh::Point3 p;
+  const mesh::Point3* second = nullptr;
+  Rgb rgb{};
+};
+
+bool write_ply(const fs::path& path, const std::vector<PlyVertex>& v, const std::vector<std::array<std::uint32_t, 3>>& faces, bool second) {
+  std::ofstream o(path);
+  o.precision(std::numeric_limits<double>::max_digits10);
+  o << "ply\nformat ascii 1.0\ncomment topomap map\nelement vertex " << v.size()
+    << "\nproperty double x\nproperty double y\nproperty double z\n";
+  if (second) o << "property double x2\nproperty double y2\nproperty double z2\n";
+  o << "property uchar red\nproperty uchar green\nproperty uchar blue\nelement face " << faces.size()
+    << "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const PlyVertex& x : v) {
+    o << x.p.x() << ' ' << x.p.y() << ' ' << x.p.z();
+    if (second) o << ' ' << x.second->x() << ' ' << x.second->y() << ' ' << x.second->z();
+    o << ' ' << x.rgb[0] << ' ' << x.rgb[1] << ' ' << x.rgb[2] << '\n';
+  }
+  for (const auto& f : faces) o << "3 " << f[0] << ' ' << f[1] << ' ' << f[2] << '\n';
+  return static_cast<bool>(o);
+}
+
+std::vector<std::array<std::uint32_t, 3>> faces_of(const mesh::Mesh& m) {
+  std::vector<std::array<std::uint32_t, 3>> out;
+  for (auto f : m.faces()) {
+    std::array<std::uint32_t, 3> t{};
+    int i = 0;
+    for (auto v : m.vertices_around_face(m.halfedge(f))) t[i++] = v.idx();
+    out.push_back(t);
+  }
+  return out;
+}
+
+std::vector<double> parse_times(const std::string& s) {
+  std::vector<double> t;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');) {
+    std::size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || item.empty() || !(x >= 0 && x <= 1)) throw UsageError("--morph expects times in [0, 1] separated by commas, got '" + s + "'");
+    t.push_back(x);
+  }
+  return t;
+}
+
+std::string morph_name(double t) {
+  std::ostringstream s;
+  s << "morph_" << t << ".ply";
+  return s.str();
+}
+
+}  // namespace
+
+int run_map(const Arguments& args) {
+  const std::string source_file = args.positional(0), target_file = args.positional(1);
+  const auto out_dir = args.value("-o");
+  if (!out_dir) throw UsageError("'topomap map' needs -o DIR");
+  map::MapOptions options;
+  std::size_t value = 0;
+  if (auto r = args.value("--rotate")) {
+    if (!parse_size(*r, value)) throw UsageError("--rotate expects a non-negative integer, got '" + *r + "'");
+    options.rotate = static_cast<int>(value);
+  }
+  if (auto b = args.value("--source-basis")) {
+    if (!parse_size(*b, options.source_basis)) throw UsageError("--source-basis expects a non-negative integer, got '" + *b + "'");
+  }
+  if (auto b = args.value("--target-basis")) {
+    if (!parse_size(*b, options.target_basis)) throw UsageError("--target-basis expects a non-negative integer, got '" + *b + "'");
+  }
+  const std::vector<double> morphs = parse_times(args.value("--morph").value_or("0.25,0.5,0.75"));
+  options.preview = args.flag("--preview");
+
+  mesh::LoadedMesh meshes[2];
+  const std::string files[2] = {source_file, target_file};
+  for (int i = 0; i < 2; ++i) {
+    meshes[i] = mesh::load_mesh(files[i]);
+    for (const std::string& w : meshes[i].warnings) std::cerr << "topomap: warning: " << files[i] << ": " << w << '\n';
+    if (!meshes[i].ok()) {
+      report_input_error(files[i], meshes[i].errors.front().describe());
+      return kExitInvalidInput;
+    }
+    const mesh::TopologyReport r = mesh::compute_topology_report(meshes[i].mesh);
+    if (!r.boundary_loops.empty()) {
+      report_input_error(files[i], "surfaces with boundary are mapped through their features");
+      return kExitInvalidInput;
+    }
+    if (r.genus == 0) {
+      report_input_error(files[i], "genus-0 meshes need feature curves");
+      return kExitInvalidInput;
+    }
+  }
+  const long g0 = mesh::compute_topology_report(meshes[0].mesh).genus, g1 = mesh::compute_topology_report(meshes[1].mesh).genus;
+  if (g0 != g1) {
+    report_input_error(target_file, "genus " + std::to_string(g1) + " differs from the source's genus " + std::to_string(g0));
+    return kExitInvalidInput;
+  }
+  const int limit = g0 == 1 ? 4 : static_cast<int>(g0);
+  if (options.rotate >= limit) {
+    report_input_error(target_file, "--rotate " + std::to_string(options.rotate) + " is out of range 0.." + std::to_string(limit - 1) +
+                                        " for genus " + std::to_string(g0));
+    return kExitInvalidInput;
+  }
+  const fs::path dir = *out_dir;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    report_input_error(dir.string(), "cannot create the output directory");
+    return kExitInvalidInput;
+  }
+  std::vector<std::string> outputs = {"report.json", "metamesh.ply", "source_colored.ply", "target_colored.ply", "transfer.ply"};
+  for (double t : morphs) outputs.push_back(morph_name(t));
+  for (const std::string& name : outputs)
+    for (const std::string& f : files)
+      if (fs::exists(dir / name, ec) && fs::equivalent(dir / name, f, ec)) {
+        report_input_error(f, "writing " + (dir / name).string() + " would overwrite the input");
+        return kExitInvalidInput;
+      }
+
+  // --homology: a 2g x 2g integer symplectic matrix, realized by searching bases and rotations.
+  std::optional<map::Matrix> wanted;
+  if (auto h = args.value("--homology")) {
+    map::Matrix f;
+    try {
+      const nlohmann::json jm = nlohmann::json::parse(*h);
+      f = jm.get<map::Matrix>();
+    } catch (const std::exception&) {
+      report_input_error(source_file, "--homology expects a JSON list of integer rows, e.g. [[1,0],[0,1]], got '" + *h + "'");
+      return kExitInvalidInput;
+    }
+    if (f.size() != static_cast<std::size_t>(2 * g0)) {
+      report_input_error(source_file, "--homology must be " + std::to_string(2 * g0) + " x " + std::to_string(2 * g0) + " for genus " + std::to_string(g0));
+      return kExitInvalidInput;
+    }
+    if (!map::is_symplectic(f)) {
+      report_input_error(source_file, "--homology is not symplectic (F J F^T != J): no map of the surfaces induces it");
+      return kExitInvalidInput;
+    }
+    wanted = f;
+  }
+
+  const auto t0 = std::chrono::steady_clock::now();
+  map::SurfaceMap m;
+  try {
+    if (wanted) {
+      constexpr std::size_t kSearchBases = 3;
+      const topology::BasisSet ss = map::default_bases(meshes[0].mesh, kSearchBases);
+      const topology::BasisSet ts = map::default_bases(meshes[1].mesh, kSearchBases);
+      const std::optional<map::Choice> choice = map::realize_homology(ss, ts, *wanted);
+      if (!choice) {
+        report_input_error(source_file, "--homology cannot be realized within the search (" + std::to_string(kSearchBases) +
+                                            " bases per mesh, every rotation)");
+        return kExitInvalidInput;
+      }
+      options.source_basis = choice->source_basis;
+      options.target_basis = choice->target_basis;
+      options.rotate = choice->rotate;
+      m = map::map_surfaces(ss, ts, options);
+    } else {
+      m = map::map_surfaces(meshes[0].mesh, meshes[1].mesh, options);
+    }
+  } catch (const std::runtime_error& e) {
+    report_input_error(source_file, e.what());
+    return kExitInvalidInput;
+  } catch (const std::invalid_argument& e) {
+    report_input_error(source_file, e.what());
+    return kExitInvalidInput;
+  }
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  using nlohmann::json;
+  json j;
+  auto describe = [&](int i, const mesh::Mesh& surface) {
+    return json{{"path", files[i]}, {"sha256", sha256_file(files[i])}, {"vertices", meshes[i].mesh.number_of_vertices()},
+                {"faces", meshes[i].mesh.number_of_faces()}, {"genus", i == 0 ? g0 : g1}, {"surface_vertices", surface.number_of_vertices()}};
+  };
+  j["source"] = describe(0, m.source.sliced.surface);
+  j["target"] = describe(1, m.target.sliced.surface);
+  j["genus"] = m.genus;
+  j["rotate"] = m.rotate;
+  j["source_basis"] = m.source_basis;
+  j["target_basis"] = m.target_basis;
+  j["homology_matrix"] = m.predicted;
+  j["homology_matrix_measured"] = m.computed;
+  if (wanted) j["homology_requested"] = *wanted;
+  j["preview"] = options.preview;
+  const map::MapCertificate& c = m.certificate;
+  j["certificate"] = {{"source_embedding_injective", c.source_embedding_injective},
+                      {"target_embedding_injective", c.target_embedding_injective},
+                      {"overlay_valid", c.overlay_valid},
+                      {"metamesh_closed_manifold", c.metamesh_closed_manifold},
+                      {"contains_every_vertex", c.contains_every_vertex},
+                      {"homology_matches_request", c.homology_matches_prediction && (!wanted || m.predicted == *wanted)},
+                      {"valid", c.valid()},
+                      {"problem", c.problem}};
+  j["timings_s"] = {{"bases", m.timings.bases}, {"embeddings", m.timings.embeddings}, {"overlay", m.timings.overlay},
+                    {"metamesh", m.timings.metamesh}, {"homology", m.timings.homology}, {"total", total}};
+  const Coding coding(m.source.sliced.surface);
+  bool ok = true;
+  if (!options.preview && c.metamesh_closed_manifold) {
+    const mesh::Mesh& mm = m.meta.mesh;
+    const auto faces = faces_of(mm);
+    std::vector<PlyVertex> v;
+    for (auto x : mm.vertices()) v.push_back({mm.point(x), &m.meta.target_position[x.idx()], coding.smooth(mm.point(x))});
+    const mesh::TopologyReport r = mesh::compute_topology_report(mm);
+    j["metamesh"] = {{"vertices", r.vertices}, {"edges", r.edges}, {"faces", r.faces}, {"euler_characteristic", r.euler_characteristic}};
+    ok = ok && write_ply(dir / "metamesh.ply", v, faces, true);
+    for (double t : morphs) {
+      std::vector<PlyVertex> w = v;
+      for (auto x : mm.vertices()) {
+        const mesh::Point3 &a = mm.point(x), &b = m.meta.target_position[x.idx()];
+        w[x.idx()].p = mesh::Point3((1 - t) * a.x() + t * b.x(), (1 - t) * a.y() + t * b.y(), (1 - t) * a.z() + t * b.z());
+      }
+      ok = ok && write_ply(dir / morph_name(t), w, faces, false);
+    }
+    // The inputs coloured by the coding; the target through the map (each target vertex is a
+    // meta-vertex, whose source position gives its colour), and the source's checkerboard
+    // carried to the target.
+    auto coloured = [&](const mesh::Mesh& s, const std::vector<mesh::Vertex>& at, bool target, bool checker) {
+      std::vector<PlyVertex> out;
+      for (auto x : s.vertices()) {
+        const mesh::Point3& on_source = target ? mm.point(at[x.idx()]) : s.point(x);
+        out.push_back({s.point(x), nullptr, checker ? coding.checker(on_source) : coding.smooth(on_source)});
+      }
+      return out;
+    };
+    // The input meshes: their vertices are the first ones of the (subdivided) surfaces.
+    const mesh::Mesh& ss = meshes[0].mesh;
+    const mesh::Mesh& ts = meshes[1].mesh;
+    ok = ok && write_ply(dir / "source_colored.ply", coloured(ss, m.meta.source_vertex_at, false, false), faces_of(ss), false);
+    ok = ok && write_ply(dir / "target_colored.ply", coloured(ts, m.meta.target_vertex_at, true, false), faces_of(ts), false);
+    ok = ok && write_ply(dir / "transfer.ply", coloured(ts, m.meta.target_vertex_at, true, true), faces_of(ts), false);
+  }
+  {
+    std::ofstream r(dir / "report.json");
+    r << j.dump(1) << '\n';
+    ok = ok && static_cast<bool>(r);
+  }
+  if (!ok) {
+    report_input_error(dir.string(), "cannot write the outputs");
+    return kExitInvalidInput;
+  }
+  if (!options.preview && !c.valid()) {
+    report_input_error(source_file, "the map failed its certificate: " + c.problem);
+    return kExitInvalidInput;
+  }
+  std::cout << "topomap map: genus " << m.genus << ", rotate " << m.rotate << ", bases " << m.source_basis << "/" << m.target_basis;
+  if (options.preview) std::cout << " (preview: embeddings only)";
+  else std::cout << ": meta-mesh of " << m.meta.mesh.number_of_vertices() << " vertices, " << m.meta.mesh.number_of_faces() << " faces; certified";
+  std::cout << "; " << total << " s; written to " << dir.string() << '\n';
+  return kExitOk;
+}
+
+}  // namespace topomap::cli
