@@ -13,9 +13,10 @@
 
 namespace topomap::cli {
 
-// Until the map stage lands, the demo validates the bundled meshes, computes a canonical homology
-// basis of each and maps it onto its canonical fundamental domain (written like `topomap basis`
-// and `topomap param` do); it grows with the pipeline.
+// The demo validates the bundled meshes, computes a canonical homology basis of each and maps it
+// onto its canonical fundamental domain (written like `topomap basis` and `topomap param` do),
+// then runs `topomap map` on two bundled pairs: the torus onto itself a quarter turn round
+// ((a, b) -> (b, a^-1)) and the double torus onto itself with its handles exchanged.
 int run_demo(const Arguments& args) {
   const std::filesystem::path data = args.value("--data").value_or(TOPOMAP_DATA_DIR);
   const std::filesystem::path out = args.value("--out").value_or("out/demo");
@@ -50,13 +51,28 @@ int run_demo(const Arguments& args) {
               << set.mesh.number_of_vertices() << std::setw(9) << e.uv.size() << std::setw(7) << e.domain.sides() << "  "
               << (e.certificate.valid() ? "injective (exact)" : "FAILED") << '\n';
   }
-  if (status == kExitOk)
-    std::cout << "\nEach mesh got a canonical homology basis a1 b1 ... ag bg (intersection matrix J,\n"
-                 "cutting it to one disk) and its canonical fundamental domain: the disk mapped\n"
-                 "harmonically onto the 4g-gon, boundary exactly on the polygon, every triangle\n"
-                 "positively oriented by exact arithmetic. Outputs in " << out.string() << "/<mesh>/:\n"
-                 "mesh.off, basis_0.obj, basis.json, disk.obj (with vt), disk_uv.off, surface.off,\n"
-                 "domain.json, domain.svg. The map between two meshes is not built yet.\n";
+  if (status != kExitOk) return status;
+  std::cout << "\nEach mesh got a canonical homology basis a1 b1 ... ag bg (intersection matrix J,\n"
+               "cutting it to one disk) and its canonical fundamental domain: the disk mapped\n"
+               "harmonically onto the 4g-gon, boundary exactly on the polygon, every triangle\n"
+               "positively oriented by exact arithmetic. Outputs in " << out.string() << "/<mesh>/:\n"
+               "mesh.off, basis_0.obj, basis.json, disk.obj (with vt), disk_uv.off, surface.off,\n"
+               "domain.json, domain.svg.\n\nSurface maps (topomap map):\n";
+  const Command* map = nullptr;
+  for (const Command& c : commands())
+    if (c.spec.name == "map") map = &c;
+  struct Pair {
+    const char *source, *target, *rotate, *folder;
+  };
+  for (const Pair& p : {Pair{"torus.off", "torus.off", "1", "map_torus_quarter_turn"},
+                        Pair{"double_torus.off", "double_torus.off", "1", "map_double_torus_handles_exchanged"}}) {
+    const std::string dir = (out / p.folder).string();
+    const int code = map->run(Arguments(map->spec, {(data / p.source).string(), (data / p.target).string(), "--rotate", p.rotate, "-o", dir}));
+    if (code != kExitOk) return code;
+  }
+  std::cout << "\nEach map folder holds report.json (certificate, induced map on homology, timings),\n"
+               "metamesh.ply (both geometries per vertex), source_colored.ply, target_colored.ply,\n"
+               "transfer.ply and morph_0.25/0.5/0.75.ply.\n";
   return status;
 }
 

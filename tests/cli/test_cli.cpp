@@ -265,3 +265,71 @@ BOOST_AUTO_TEST_CASE(param_options_cotan_and_uniform) {
 }
 
 BOOST_AUTO_TEST_SUITE_END()
+
+BOOST_AUTO_TEST_SUITE(cli_map)
+
+BOOST_AUTO_TEST_CASE(map_writes_a_certified_meta_mesh_and_its_products) {
+  const fs::path dir = fs::temp_directory_path() / ("topomap_map_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const Run r = topomap("map " + data("torus.off") + " " + data("torus.off") + " --rotate 1 --morph 0,0.5,1 -o '" + dir.string() + "'");
+  BOOST_TEST_REQUIRE(r.code == 0, r.err);
+  for (const char* f : {"report.json", "metamesh.ply", "source_colored.ply", "target_colored.ply", "transfer.ply", "morph_0.ply",
+                        "morph_0.5.ply", "morph_1.ply"})
+    BOOST_TEST(fs::exists(dir / f), f);
+  const auto j = nlohmann::json::parse(slurp(dir / "report.json"));
+  for (const char* k : {"source_embedding_injective", "target_embedding_injective", "overlay_valid", "metamesh_closed_manifold",
+                        "homology_matches_request"})
+    BOOST_TEST(j["certificate"][k].get<bool>(), k);
+  BOOST_TEST(j["genus"].get<int>() == 1);
+  BOOST_TEST(j["rotate"].get<int>() == 1);
+  // A quarter turn: a -> b, b -> a^-1.
+  BOOST_TEST((j["homology_matrix"] == nlohmann::json::parse("[[0,1],[-1,0]]")));
+  BOOST_TEST((j["homology_matrix_measured"] == j["homology_matrix"]));
+  BOOST_TEST(j["metamesh"]["euler_characteristic"].get<int>() == 0);
+  for (const char* k : {"bases", "embeddings", "overlay", "metamesh", "homology", "total"}) BOOST_TEST(j["timings_s"].contains(k), k);
+  // The meta-mesh and the morphs read back as valid closed genus-1 meshes; morph 0 is the
+  // meta-mesh on the source.
+  for (const char* f : {"metamesh.ply", "morph_0.ply", "morph_1.ply"}) {
+    const Run info = topomap("info --json '" + (dir / f).string() + "'");
+    BOOST_TEST_REQUIRE(info.code == 0, f << ": " << info.err);
+    const auto ij = nlohmann::json::parse(info.out);
+    BOOST_TEST(ij["genus"].get<int>() == 1, f);
+    BOOST_TEST(ij["boundaries"].get<int>() == 0, f);
+    BOOST_TEST(ij["vertices"] == j["metamesh"]["vertices"], f);
+  }
+  const std::string ply = slurp(dir / "metamesh.ply");
+  BOOST_TEST(ply.find("property double x2") != std::string::npos);
+  BOOST_TEST(ply.find("property uchar red") != std::string::npos);
+  fs::remove_all(dir);
+}
+
+BOOST_AUTO_TEST_CASE(map_homology_requests_and_preview) {
+  const fs::path dir = fs::temp_directory_path() / ("topomap_map_h_" + std::to_string(::getpid()));
+  const std::string out = " -o '" + dir.string() + "'";
+  // (a, b) -> (a^-1, b^-1): two quarter turns, found by the search; preview writes the report only.
+  const Run r = topomap("map " + data("torus.off") + " " + data("torus.off") + " --preview --homology '[[-1,0],[0,-1]]'" + out);
+  BOOST_TEST_REQUIRE(r.code == 0, r.err);
+  const auto j = nlohmann::json::parse(slurp(dir / "report.json"));
+  BOOST_TEST(j["rotate"].get<int>() == 2);
+  BOOST_TEST(j["preview"].get<bool>());
+  BOOST_TEST(!fs::exists(dir / "metamesh.ply"));
+  fs::remove_all(dir);
+}
+
+BOOST_AUTO_TEST_CASE(map_refuses_with_one_line) {
+  const std::string out = " -o '" + (fs::temp_directory_path() / "topomap_map_refused").string() + "'";
+  auto one_error = [](const Run& r) { return r.code == 1 && r.err.find("topomap: error: ") == r.err.rfind("topomap: error: ") && lines(r.err) == 1; };
+  const Run genus = topomap("map " + data("torus.off") + " " + data("double_torus.off") + out);
+  BOOST_TEST(one_error(genus), genus.err);
+  BOOST_TEST(genus.err.find("genus") != std::string::npos);
+  BOOST_TEST(one_error(topomap("map " + data("edge_cases/open_square.off") + " " + data("torus.off") + out)));
+  BOOST_TEST(one_error(topomap("map " + data("bad/moebius.off") + " " + data("torus.off") + out)));
+  BOOST_TEST(one_error(topomap("map " + data("torus.off") + " " + data("torus.off") + " --rotate 4" + out)));
+  BOOST_TEST(one_error(topomap("map " + data("torus.off") + " " + data("torus.off") + " --homology '[[1,1],[1,1]]'" + out)));
+  BOOST_TEST(one_error(topomap("map " + data("torus.off") + " " + data("torus.off") + " --homology '[[1,0,0],[0,1,0]]'" + out)));
+  BOOST_TEST(one_error(topomap("map " + data("torus.off") + " " + data("torus.off") + " --homology 'x'" + out)));
+  BOOST_TEST(topomap("map " + data("torus.off") + " " + data("torus.off") + " --morph 2" + out).code == 2);
+  BOOST_TEST(topomap("map " + data("torus.off") + " " + data("torus.off")).code == 2);
+}
+
+BOOST_AUTO_TEST_SUITE_END()
