@@ -13,3 +13,8 @@ target_compile_definitions(basis_bench PRIVATE TOPOMAP_DATA_DIR="${PROJECT_SOURC
 add_executable(param_bench param_bench.cpp)
 target_link_libraries(param_bench PRIVATE topomap::param CGAL::CGAL Eigen3::Eigen topomap_warnings)
 target_compile_definitions(param_bench PRIVATE TOPOMAP_DATA_DIR="${PROJECT_SOURCE_DIR}/data" CGAL_EIGEN3_ENABLED)
+
+add_executable(map_bench map_bench.cpp)
+target_link_libraries(map_bench PRIVATE topomap::map CGAL::CGAL topomap_warnings)
+target_compile_definitions(map_bench PRIVATE TOPOMAP_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+                           TOPOMAP_EXTERNAL_DATA_DIR="${TOPOMAP_EXTERNAL_DATA_DIR}")

@@ -29,6 +29,7 @@ int run_demo(const Arguments& args);
 int run_basis(const Arguments& args);
 int run_param(const Arguments& args);
 int run_map(const Arguments& args);
+int run_verify(const Arguments& args);
 
 // Writes DIR/mesh.off, DIR/basis_K.obj and DIR/basis.json for a set of bases of `file`; false
 // (after reporting) if a file cannot be written.

@@ -62,6 +62,14 @@ const std::vector<Command>& commands() {
          {"--morph", "T1,T2,...", "morph times in [0, 1] (default 0.25,0.5,0.75)"},
          {"--preview", "", "stop after the embeddings: bases, homology matrix and report only"}}},
        run_map},
+      {{"verify",
+        "Re-check what `topomap map` wrote, independently of the code that wrote it.\n"
+        "Reads DIR/report.json and DIR/metamesh.ply and checks: a valid closed manifold with\n"
+        "chi = 2 - 2g, the counts, both inputs unchanged (sha256), every meta-vertex on both\n"
+        "surfaces and every input vertex among the meta-vertices (CGAL AABB tree).",
+        {"DIR"},
+        {}},
+       run_verify},
       {{"demo", "Run the pipeline on the bundled example meshes and say what it produced.", {},
         {{"--data", "DIR", "folder holding the bundled meshes (default: the source tree's data/)"},
          {"--out", "DIR", "where to write the outputs (default: out/demo)"}}},

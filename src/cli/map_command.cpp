@@ -230,7 +230,7 @@ int run_map(const Arguments& args) {
   using nlohmann::json;
   json j;
   auto describe = [&](int i, const mesh::Mesh& surface) {
-    return json{{"path", files[i]}, {"sha256", sha256_file(files[i])}, {"vertices", meshes[i].mesh.number_of_vertices()},
+    return json{{"path", files[i]}, {"absolute_path", fs::absolute(files[i]).string()}, {"sha256", sha256_file(files[i])}, {"vertices", meshes[i].mesh.number_of_vertices()},
                 {"faces", meshes[i].mesh.number_of_faces()}, {"genus", i == 0 ? g0 : g1}, {"surface_vertices", surface.number_of_vertices()}};
   };
   j["source"] = describe(0, m.source.sliced.surface);

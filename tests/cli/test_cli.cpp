@@ -300,6 +300,23 @@ BOOST_AUTO_TEST_CASE(map_writes_a_certified_meta_mesh_and_its_products) {
   const std::string ply = slurp(dir / "metamesh.ply");
   BOOST_TEST(ply.find("property double x2") != std::string::npos);
   BOOST_TEST(ply.find("property uchar red") != std::string::npos);
+  // verify re-checks the outputs; a meta-vertex moved off the target surface is caught.
+  const Run ok = topomap("verify '" + dir.string() + "'");
+  BOOST_TEST(ok.code == 0, ok.out << ok.err);
+  BOOST_TEST(ok.out.find("verified") != std::string::npos);
+  const std::size_t body = ply.find("end_header\n") + 11;
+  const std::size_t eol = ply.find('\n', body);
+  std::istringstream first(ply.substr(body, eol - body));
+  double x, y, z, x2, y2, z2;
+  first >> x >> y >> z >> x2 >> y2 >> z2;
+  std::ostringstream moved;
+  moved.precision(17);
+  moved << x << ' ' << y << ' ' << z << ' ' << x2 + 0.5 << ' ' << y2 << ' ' << z2 << " 0 0 0";
+  std::ofstream(dir / "metamesh.ply") << ply.substr(0, body) << moved.str() << ply.substr(eol);
+  const Run bad = topomap("verify '" + dir.string() + "'");
+  BOOST_TEST(bad.code == 1);
+  BOOST_TEST(bad.out.find("FAIL  every meta-vertex on the target") != std::string::npos, bad.out);
+  BOOST_TEST(topomap("verify '" + (dir / "nothing").string() + "'").code == 1);
   fs::remove_all(dir);
 }
 

@@ -1,0 +1,177 @@
+// topomap verify DIR: re-reads what `topomap map` wrote and re-checks it with code paths of its
+// own (a PLY reader here, the mesh validator, CGAL's AABB tree), trusting nothing in the report
+// but the file names and the counts it claims.
+#include "cli/commands.h"
+#include "cli/sha256.h"
+#include "mesh/load_mesh.h"
+#include "mesh/topology_report.h"
+#include "mesh/validate_soup.h"
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+namespace topomap::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct MetaPly {
+  mesh::PolygonSoup source, target;  // the same faces, the two geometries
+};
+
+// The ASCII PLY `topomap map` writes: x y z x2 y2 z2 red green blue, then triangles.
+bool read_metamesh(const fs::path& path, MetaPly& out, std::string& problem) {
+  std::ifstream in(path);
+  std::string line;
+  std::size_t vertices = 0, faces = 0;
+  std::vector<std::string> props;
+  bool in_vertex = false;
+  while (std::getline(in, line) && line != "end_header") {
+    std::istringstream s(line);
+    std::string w;
+    s >> w;
+    if (w == "element") {
+      std::string what;
+      std::size_t n = 0;
+      s >> what >> n;
+      in_vertex = what == "vertex";
+      (in_vertex ? vertices : faces) = n;
+    } else if (w == "property" && in_vertex) {
+      std::string type, name;
+      s >> type >> name;
+      props.push_back(name);
+    }
+  }
+  const std::vector<std::string> want = {"x", "y", "z", "x2", "y2", "z2", "red", "green", "blue"};
+  if (props != want) {
+    problem = "vertex properties are not x y z x2 y2 z2 red green blue";
+    return false;
+  }
+  for (std::size_t v = 0; v < vertices; ++v) {
+    exact::Point3 a, b;
+    int r, g, bl;
+    if (!(in >> a[0] >> a[1] >> a[2] >> b[0] >> b[1] >> b[2] >> r >> g >> bl)) {
+      problem = "vertex " + std::to_string(v) + " cannot be read";
+      return false;
+    }
+    out.source.points.push_back(a);
+    out.target.points.push_back(b);
+  }
+  for (std::size_t f = 0; f < faces; ++f) {
+    std::size_t k, a, b, c;
+    if (!(in >> k >> a >> b >> c) || k != 3) {
+      problem = "face " + std::to_string(f) + " is not a triangle";
+      return false;
+    }
+    out.source.polygons.push_back({a, b, c});
+  }
+  out.target.polygons = out.source.polygons;
+  return true;
+}
+
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<mesh::Kernel, CGAL::AABB_face_graph_triangle_primitive<mesh::Mesh>>>;
+
+double diagonal(const mesh::Mesh& m) {
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (auto v : m.vertices())
+    for (int i = 0; i < 3; ++i) {
+      lo[i] = std::min(lo[i], m.point(v)[i]);
+      hi[i] = std::max(hi[i], m.point(v)[i]);
+    }
+  return std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
+}
+
+// Largest distance of the points to the surface and whether every surface vertex is one of the
+// points (within tol), both relative to the surface's bounding-box diagonal.
+std::pair<double, bool> against(const mesh::Mesh& surface, const std::vector<exact::Point3>& points, double tol) {
+  Tree tree(faces(surface).first, faces(surface).second, surface);
+  tree.accelerate_distance_queries();
+  const double d = diagonal(surface);
+  double worst = 0;
+  for (const auto& p : points) worst = std::max(worst, std::sqrt(tree.squared_distance(mesh::Point3(p[0], p[1], p[2]))));
+  std::vector<exact::Point3> sorted = points;
+  std::sort(sorted.begin(), sorted.end());
+  bool all = true;
+  for (auto v : surface.vertices()) {
+    const auto& q = surface.point(v);
+    auto it = std::lower_bound(sorted.begin(), sorted.end(), exact::Point3{q.x() - tol * d, -1e300, -1e300});
+    bool found = false;
+    for (; it != sorted.end() && (*it)[0] <= q.x() + tol * d && !found; ++it)
+      found = std::fabs((*it)[1] - q.y()) <= tol * d && std::fabs((*it)[2] - q.z()) <= tol * d;
+    all = all && found;
+  }
+  return {worst / d, all};
+}
+
+}  // namespace
+
+int run_verify(const Arguments& args) {
+  const fs::path dir = args.positional(0);
+  const fs::path report_path = dir / "report.json";
+  nlohmann::json report;
+  try {
+    std::ifstream in(report_path);
+    report = nlohmann::json::parse(in);
+  } catch (const std::exception&) {
+    report_input_error(report_path.string(), "cannot read the report");
+    return kExitInvalidInput;
+  }
+  if (report.value("preview", false)) {
+    report_input_error(report_path.string(), "a preview has no meta-mesh to verify");
+    return kExitInvalidInput;
+  }
+  MetaPly ply;
+  std::string problem;
+  if (!read_metamesh(dir / "metamesh.ply", ply, problem)) {
+    report_input_error((dir / "metamesh.ply").string(), problem);
+    return kExitInvalidInput;
+  }
+  bool ok = true;
+  auto check = [&](bool pass, const std::string& what) {
+    std::cout << (pass ? "  ok    " : "  FAIL  ") << what << '\n';
+    ok = ok && pass;
+  };
+  std::cout << "topomap verify: " << dir.string() << '\n';
+  mesh::ValidationOptions vo;
+  vo.reject_zero_area = false;
+  const mesh::ValidationResult valid = mesh::validate_soup(ply.source, vo);
+  check(valid.ok(), "metamesh.ply is a valid oriented manifold mesh" + (valid.ok() ? std::string() : ": " + valid.errors.front().describe()));
+  if (!valid.ok()) return kExitInvalidInput;
+  const mesh::Mesh meta = mesh::mesh_from_valid_soup(ply.source);
+  const mesh::TopologyReport r = mesh::compute_topology_report(meta);
+  const long genus = report.at("genus").get<long>();
+  check(r.boundary_loops.empty() && r.components == 1 && r.euler_characteristic == 2 - 2 * genus,
+        "closed and connected with chi = " + std::to_string(r.euler_characteristic) + " = 2 - 2g for g = " + std::to_string(genus));
+  check(report["metamesh"]["vertices"].get<std::size_t>() == r.vertices && report["metamesh"]["faces"].get<std::size_t>() == r.faces,
+        "counts as reported");
+  const char* sides[2] = {"source", "target"};
+  for (int i = 0; i < 2; ++i) {
+    const std::string file = report[sides[i]].value("absolute_path", report[sides[i]]["path"].get<std::string>());
+    mesh::LoadedMesh lm = mesh::load_mesh(file);
+    if (!lm.ok()) {
+      check(false, std::string(sides[i]) + " " + file + " readable");
+      continue;
+    }
+    check(sha256_file(file) == report[sides[i]]["sha256"].get<std::string>(), std::string(sides[i]) + " is the file that was mapped");
+    const auto [worst, all] = against(lm.mesh, (i == 0 ? ply.source : ply.target).points, 1e-9);
+    std::ostringstream w;
+    w << worst;
+    check(worst <= 1e-9, std::string("every meta-vertex on the ") + sides[i] + " (max distance " + w.str() + " of the diagonal)");
+    check(all, std::string("every ") + sides[i] + " vertex is a meta-vertex");
+  }
+  const bool certified = report["certificate"]["valid"].get<bool>();
+  check(certified, "the report's certificate holds");
+  std::cout << (ok ? "verified\n" : "NOT verified\n");
+  return ok ? kExitOk : kExitInvalidInput;
+}
+
+}  // namespace topomap::cli
