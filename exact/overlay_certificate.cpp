@@ -3,6 +3,7 @@
 #include "exact/overlay.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <sstream>
@@ -147,46 +148,173 @@ OverlayCertificate certify_overlay(const Overlay& o, const PlanarTriangulation& 
 
   // Exact areas: every face convex and counter-clockwise; per A triangle, per B triangle and in
   // total the face areas add up to the triangles' areas exactly.
-  std::vector<RationalPoint2> pos(o.vertices.size());
-  for (std::uint32_t v = 0; v < o.vertices.size(); ++v) pos[v] = exact_position(o, v, ta, tb);
-  std::vector<Rational> sum_a(ta.triangles()), sum_b(tb.triangles());
+  //
+  // Orientation is decided in homogeneous integer coordinates (inputs scaled to integers by one
+  // power of two; a crossing of A edge p0p1 with B edge q0q1 is (d0 p1 - d1 p0) / (d0 - d1) with
+  // d = orient(q0, q1, p)), so no rational is ever normalized. The area sums are proved exactly
+  // rather than summed: over the faces inside one triangle, sum cross(u, v) over their directed
+  // edges; every edge inside the triangle appears once in each direction and cancels exactly,
+  // and what remains must be, along each of the triangle's edges, one path of meta-edges from
+  // its first to its last vertex through points on that edge's line, whose cross products
+  // telescope exactly to the edge's own. The sum is then the triangle's twice-area, exactly.
+  int scale = 0;
+  bool any = false;
+  for (const PlanarTriangulation* t : {&a, &b})
+    for (const Point2& p : t->points)
+      for (double x : {p.x, p.y})
+        if (x != 0) {
+          int e;
+          std::frexp(x, &e);
+          scale = any ? std::min(scale, e - 53) : e - 53;
+          any = true;
+        }
+  auto integer = [&](double x) {
+    mpz_class z;
+    if (x == 0) return z;
+    int e;
+    const double m = std::frexp(x, &e);
+    z = mpz_class(std::ldexp(m, 53));
+    mpz_mul_2exp(z.get_mpz_t(), z.get_mpz_t(), static_cast<mp_bitcnt_t>(e - 53 - scale));
+    return z;
+  };
+  struct H {
+    mpz_class x, y, w;
+  };
+  auto input = [&](const Point2& p) { return H{integer(p.x), integer(p.y), 1}; };
+  auto orient_h = [](const H& p, const H& q, const H& r) {
+    const mpz_class det = p.x * (q.y * r.w - r.y * q.w) - p.y * (q.x * r.w - r.x * q.w) + p.w * (q.x * r.y - r.x * q.y);
+    return sgn(det);  // all w > 0
+  };
+  std::vector<H> pos(o.vertices.size());
+  for (std::uint32_t v = 0; v < o.vertices.size(); ++v) {
+    const MetaVertex& m = o.vertices[v];
+    if (m.kind != MetaVertexKind::Crossing) {
+      pos[v] = input(input_point(m, ta, tb));
+      continue;
+    }
+    const auto& ea = ta.edge_vertices(m.a);
+    const auto& eb = tb.edge_vertices(m.b);
+    const H p0 = input(ta.point(ea[0])), p1 = input(ta.point(ea[1])), q0 = input(tb.point(eb[0])), q1 = input(tb.point(eb[1]));
+    const mpz_class d0 = (q1.x - q0.x) * (p0.y - q0.y) - (q1.y - q0.y) * (p0.x - q0.x);
+    const mpz_class d1 = (q1.x - q0.x) * (p1.y - q0.y) - (q1.y - q0.y) * (p1.x - q0.x);
+    H h{d0 * p1.x - d1 * p0.x, d0 * p1.y - d1 * p0.y, d0 - d1};
+    if (sgn(h.w) == 0) {
+      fail("crossing " + std::to_string(v) + " of parallel edges");
+      return c;
+    }
+    if (sgn(h.w) < 0) h = H{-h.x, -h.y, -h.w};
+    pos[v] = std::move(h);
+  }
   c.faces_convex = true;
-  for (std::size_t f = 0; f < o.faces.size(); ++f) {
-    const MetaFace& mf = o.faces[f];
-    Rational area2 = 0;
+  for (std::size_t f = 0; f < o.faces.size() && c.faces_convex; ++f) {
     const auto cyc = o.cycle(f);
     const std::size_t n = cyc.size();
+    bool strict = false;
     for (std::size_t i = 0; i < n; ++i) {
-      const RationalPoint2 &p = pos[cyc[i]], &q = pos[cyc[(i + 1) % n]], &r = pos[cyc[(i + 2) % n]];
-      area2 += p.x * q.y - q.x * p.y;
-      if (orient2d(p, q, r) == Sign::Negative) c.faces_convex = false;
+      const int s = orient_h(pos[cyc[i]], pos[cyc[(i + 1) % n]], pos[cyc[(i + 2) % n]]);
+      if (s < 0) c.faces_convex = false;
+      strict = strict || s > 0;
     }
-    if (sgn(area2) <= 0) c.faces_convex = false;
-    if (!c.faces_convex) {
-      fail("face " + std::to_string(f) + " is not convex and counter-clockwise");
-      break;
-    }
-    if (mf.a_face < sum_a.size()) sum_a[mf.a_face] += area2;
-    if (mf.b_face < sum_b.size()) sum_b[mf.b_face] += area2;
+    // Left turns only, one strictly: a ccw convex polygon (turning number 1: it is the boundary
+    // of a face of a planar subdivision, checked above to lie in one triangle pair).
+    if (!strict) c.faces_convex = false;
+    if (!c.faces_convex) fail("face " + std::to_string(f) + " is not convex and counter-clockwise");
   }
   c.areas_sum_exactly = c.faces_convex;
-  auto check_sums = [&](const PlanarTriangulation& t, const std::vector<Rational>& sums, const char* which) {
-    Rational total = 0;
-    for (std::size_t f = 0; f < t.triangles.size() && c.areas_sum_exactly; ++f) {
-      const auto& tri = t.triangles[f];
-      const Rational want = twice_signed_area(rational(t.points[tri[0]]), rational(t.points[tri[1]]), rational(t.points[tri[2]]));
-      total += want;
-      if (sums[f] != want) {
+  // The meta-vertex that is each input vertex.
+  auto vertex_of = [&](bool of_a) {
+    std::vector<std::uint32_t> at((of_a ? ta : tb).vertices(), kNone);
+    for (std::uint32_t v = 0; v < o.vertices.size(); ++v) {
+      const MetaVertex& m = o.vertices[v];
+      using K = MetaVertexKind;
+      if (m.kind == K::Both || m.kind == (of_a ? K::AVertexInBFace : K::BVertexInAFace) || m.kind == (of_a ? K::AVertexOnBEdge : K::BVertexOnAEdge))
+        at[of_a ? m.a : m.b] = v;
+    }
+    return at;
+  };
+  auto prove = [&](bool of_a) {
+    const TriangulationTopology& t = of_a ? ta : tb;
+    const TriangulationTopology& other = of_a ? tb : ta;
+    const std::vector<std::uint32_t> at = vertex_of(of_a);
+    std::vector<std::vector<std::uint32_t>> faces_in(t.triangles());
+    for (std::uint32_t f = 0; f < o.faces.size(); ++f) {
+      const std::uint32_t in = of_a ? o.faces[f].a_face : o.faces[f].b_face;
+      if (in >= t.triangles()) {
         c.areas_sum_exactly = false;
-        fail(std::string("the faces inside ") + which + " triangle " + std::to_string(f) + " do not cover it exactly");
+        fail("face " + std::to_string(f) + " names no triangle");
+        return Rational(0);
+      }
+      faces_in[in].push_back(f);
+    }
+    // A point on the line of input edge e: a crossing with e, or a vertex of the other input
+    // lying exactly on e.
+    auto on_edge = [&](std::uint32_t v, std::uint32_t e) {
+      const MetaVertex& m = o.vertices[v];
+      using K = MetaVertexKind;
+      if (m.kind == K::Crossing) return (of_a ? m.a : m.b) == e;
+      if (m.kind != (of_a ? K::BVertexOnAEdge : K::AVertexOnBEdge) || (of_a ? m.a : m.b) != e) return false;
+      const auto& ev = t.edge_vertices(e);
+      return orient2d(t.point(ev[0]), t.point(ev[1]), other.point(of_a ? m.b : m.a)) == Sign::Zero;
+    };
+    for (std::uint32_t tri = 0; tri < t.triangles(); ++tri) {
+      std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
+      for (std::uint32_t f : faces_in[tri]) {
+        const auto cyc = o.cycle(f);
+        for (std::size_t i = 0; i < cyc.size(); ++i) {
+          const std::uint32_t u = cyc[i], v = cyc[(i + 1) % cyc.size()];
+          if (u < v) ++directed[{u, v}];
+          else --directed[{v, u}];
+        }
+      }
+      // What remains, as pieces u -> v.
+      std::map<std::uint32_t, std::uint32_t> next;
+      bool ok = true;
+      for (const auto& [uv, count] : directed) {
+        if (count == 0) continue;
+        if (count != 1 && count != -1) ok = false;
+        const std::uint32_t u = count > 0 ? uv.first : uv.second, v = count > 0 ? uv.second : uv.first;
+        if (!next.emplace(u, v).second) ok = false;
+      }
+      // Along each edge of the triangle, counter-clockwise: one path from its start to its end.
+      std::size_t used = 0;
+      for (int i = 0; i < 3 && ok; ++i) {
+        const std::uint32_t h = 3 * tri + static_cast<std::uint32_t>(i), e = t.edge(h);
+        std::uint32_t v = at[t.source(h)];
+        const std::uint32_t end = at[t.target(h)];
+        if (v == kNone || end == kNone) {
+          ok = false;
+          break;
+        }
+        for (std::size_t steps = 0; v != end && ok; ++steps) {
+          const auto it = next.find(v);
+          if (it == next.end() || steps > next.size()) {
+            ok = false;
+            break;
+          }
+          v = it->second;
+          ++used;
+          if (v != end && !on_edge(v, e)) ok = false;
+        }
+      }
+      if (!ok || used != next.size()) {
+        c.areas_sum_exactly = false;
+        fail(std::string("the faces inside ") + (of_a ? "A" : "B") + " triangle " + std::to_string(tri) + " do not cover it exactly");
+        return Rational(0);
       }
     }
+    Rational total = 0;
+    for (std::uint32_t tri = 0; tri < t.triangles(); ++tri)
+      total += twice_signed_area(rational(t.point(t.source(3 * tri))), rational(t.point(t.source(3 * tri + 1))),
+                                 rational(t.point(t.source(3 * tri + 2))));
     return total;
   };
-  const Rational area_a = check_sums(a, sum_a, "A"), area_b = check_sums(b, sum_b, "B");
-  if (c.areas_sum_exactly && area_a != area_b) {
-    c.areas_sum_exactly = false;
-    fail("A and B do not cover the same area");
+  if (c.areas_sum_exactly) {
+    const Rational area_a = prove(true);
+    const Rational area_b = c.areas_sum_exactly ? prove(false) : Rational(0);
+    if (c.areas_sum_exactly && area_a != area_b) {
+      c.areas_sum_exactly = false;
+      fail("A and B do not cover the same area");
+    }
   }
   return c;
 }
