@@ -3,7 +3,6 @@
 #include "exact/meta_mesh.h"
 #include "mesh/load_mesh.h"
 #include "mesh/topology_report.h"
-#include "mesh/validate_soup.h"
 #include "topology/homology.h"
 
 #include <gmpxx.h>
@@ -255,8 +254,7 @@ SurfaceMap map_surfaces(const Mesh& source, const Mesh& target, const MapOptions
   if (rs.genus < 1) throw std::invalid_argument("genus-0 meshes need feature curves");
   check_rotation(static_cast<int>(rs.genus), options.rotate);
   const auto t0 = std::chrono::steady_clock::now();
-  const std::size_t check = options.source_basis == 0 ? 1 : 0;
-  const topology::BasisSet ss = default_bases(source, std::max(options.source_basis, check) + 1);
+  const topology::BasisSet ss = default_bases(source, options.source_basis + 1);
   const topology::BasisSet ts = default_bases(target, options.target_basis + 1);
   const double bases = seconds_since(t0);
   SurfaceMap out = map_surfaces(ss, ts, options);
@@ -272,9 +270,7 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
   out.source_basis = options.source_basis;
   out.target_basis = options.target_basis;
   check_rotation(out.genus, options.rotate);
-  std::size_t check = 0;
-  while (check < ss.bases.size() && check == options.source_basis) ++check;
-  if (check >= ss.bases.size() || options.source_basis >= ss.bases.size() || options.target_basis >= ts.bases.size())
+  if (options.source_basis >= ss.bases.size() || options.target_basis >= ts.bases.size())
     throw std::invalid_argument("map_surfaces: the bases asked for were not computed");
   auto t0 = std::chrono::steady_clock::now();
 
@@ -347,23 +343,37 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
       representative.push_back(v);
     }
   }
-  mesh::PolygonSoup soup;
-  for (std::uint32_t r : representative) soup.points.push_back({src[3 * r], src[3 * r + 1], src[3 * r + 2]});
-  for (const auto& t : tri.triangles)
-    soup.polygons.push_back({out.meta.glued_from[t[0]], out.meta.glued_from[t[1]], out.meta.glued_from[t[2]]});
-  mesh::ValidationOptions vo;
-  vo.reject_zero_area = false;
-  const mesh::ValidationResult valid = mesh::validate_soup(soup, vo);
-  if (!valid.ok()) {
-    out.certificate.problem = "meta-mesh: " + valid.errors.front().describe();
-    out.timings.metamesh = seconds_since(t0);
-    return out;
+  // Built face by face: Surface_mesh refuses a face that would make an edge or a vertex
+  // non-manifold or orient an edge twice the same way, which is the combinatorial check.
+  Mesh& mm_build = out.meta.mesh;
+  mm_build.reserve(static_cast<Mesh::size_type>(representative.size()), static_cast<Mesh::size_type>(3 * tri.triangles.size() / 2),
+                   static_cast<Mesh::size_type>(tri.triangles.size()));
+  for (std::uint32_t r : representative) mm_build.add_vertex(mesh::Point3(src[3 * r], src[3 * r + 1], src[3 * r + 2]));
+  for (std::size_t k = 0; k < tri.triangles.size(); ++k) {
+    const auto& t = tri.triangles[k];
+    const Vertex a(out.meta.glued_from[t[0]]), b(out.meta.glued_from[t[1]]), c(out.meta.glued_from[t[2]]);
+    if (a == b || b == c || a == c || mm_build.add_face(a, b, c) == Mesh::null_face()) {
+      out.certificate.problem = "meta-mesh: triangle " + std::to_string(k) + " cannot be glued in (degenerate or non-manifold)";
+      out.timings.metamesh = seconds_since(t0);
+      return out;
+    }
   }
-  if (valid.input_vertex.size() != representative.size()) {
-    out.certificate.problem = "meta-mesh: a glued vertex is in no triangle";
-    return out;
+  for (Vertex v : mm_build.vertices())
+    if (mm_build.is_isolated(v)) {
+      out.certificate.problem = "meta-mesh: a glued vertex is in no triangle";
+      return out;
+    }
+  // One umbrella per vertex: the halfedges into it, counted directly, are the ones its
+  // circulator visits (a pinched vertex would have two disjoint fans).
+  {
+    std::vector<std::uint32_t> into(mm_build.number_of_vertices(), 0);
+    for (Halfedge h : mm_build.halfedges()) ++into[mm_build.target(h).idx()];
+    for (Vertex v : mm_build.vertices())
+      if (into[v.idx()] != mm_build.degree(v)) {
+        out.certificate.problem = "meta-mesh: vertex " + std::to_string(v.idx()) + " is not manifold";
+        return out;
+      }
   }
-  out.meta.mesh = mesh::mesh_from_valid_soup(soup);
   const mesh::TopologyReport rm = mesh::compute_topology_report(out.meta.mesh);
   out.certificate.metamesh_closed_manifold = rm.boundary_loops.empty() && rm.components == 1 && rm.genus == out.genus &&
                                              rm.euler_characteristic == 2 - 2 * out.genus;
@@ -407,7 +417,8 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
   out.timings.metamesh = seconds_since(t0);
   if (!out.certificate.metamesh_closed_manifold || !out.certificate.contains_every_vertex) return out;
 
-  // 5. f* measured on the meta-mesh: source basis `check` and target basis 0 as meta-edge walks.
+  // 5. f* measured on the meta-mesh: the source's own tree-cotree generator loops (not the
+  //    loops the map was built from) and target basis 0, as meta-edge walks.
   t0 = std::chrono::steady_clock::now();
   const Mesh& mm = out.meta.mesh;
   // Meta-vertices along each input edge, in order: from the supports of the meta-edges.
@@ -466,20 +477,24 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
     return walk;
   };
   std::vector<Loop> src_loops, dst_loops;
-  for (const Loop& l : ss.bases[check].loops)
-    src_loops.push_back(meta_walk(out.source, ta, true, loop_on_surface(ss.mesh, out.source.sliced.surface, l)));
+  const topology::TreeCotree tc = topology::tree_cotree(ss.mesh, ss.base);
+  const topology::HomologyCoordinates hc(ss.mesh, tc);
+  for (mesh::Edge e : tc.generators)
+    src_loops.push_back(meta_walk(out.source, ta, true, loop_on_surface(ss.mesh, out.source.sliced.surface, topology::generator_loop(ss.mesh, tc, e))));
   for (const Loop& l : ts.bases[0].loops)
     dst_loops.push_back(meta_walk(out.target, tb, false, loop_on_surface(ts.mesh, out.target.sliced.surface, l)));
   const std::size_t n = dst_loops.size();
-  QMatrix measured(n, std::vector<mpq_class>(n, 0));  // rows: source basis `check` in target basis 0 coordinates
+  if (src_loops.size() != n) throw std::logic_error("surface_map: the generator loops are not 2g");
+  QMatrix measured(n, std::vector<mpq_class>(n, 0));  // rows: generator loops in target basis 0 coordinates
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = 0; j < n; j += 2) {
       measured[i][j] = topology::algebraic_intersection(mm, src_loops[i], dst_loops[j + 1]);
       measured[i][j + 1] = -topology::algebraic_intersection(mm, src_loops[i], dst_loops[j]);
     }
-  // In source basis 0 coordinates: F = S0 Scheck^-1 M.
-  const QMatrix s0 = to_q(ss.bases[0].classes), sc = to_q(ss.bases[check].classes);
-  out.computed = to_integer(multiply(multiply(s0, inverse(sc)), measured));
+  // Source basis 0 in the generators' coordinates (generator i has class e_i): F = C0 M.
+  Matrix c0;
+  for (const Loop& l : ss.bases[0].loops) c0.push_back(hc.of(l));
+  out.computed = to_integer(multiply(to_q(c0), measured));
   out.certificate.homology_matches_prediction = out.computed == out.predicted;
   if (!out.certificate.homology_matches_prediction && out.certificate.problem.empty())
     out.certificate.problem = "the induced map on homology measured on the meta-mesh differs from the prediction";

@@ -11,9 +11,9 @@
 // partner), giving one closed meta-mesh M^ that contains every vertex of both surfaces.
 //
 // The induced map on homology is predicted from the bases' classes and, independently,
-// computed on M^ itself: loops of a different source basis and target basis 0 are pushed onto
-// M^ edge by edge, and their algebraic intersection numbers on M^ give f* in the coordinates of
-// source basis 0 and target basis 0.
+// computed on M^ itself: the source's own tree-cotree generator loops (not the loops the map was
+// built from) and target basis 0 are pushed onto M^ edge by edge, and their algebraic
+// intersection numbers on M^ give f* in the coordinates of source basis 0 and target basis 0.
 #include "exact/overlay.h"
 #include "param/disk_embedding.h"
 
@@ -81,9 +81,8 @@ bool is_symplectic(const Matrix& f);
 // unequal genus or a bad rotation, std::runtime_error when a stage fails (with its reason).
 SurfaceMap map_surfaces(const mesh::Mesh& source, const mesh::Mesh& target, const MapOptions& options = {});
 
-// The same from bases computed beforehand. \pre source has a basis other than
-// options.source_basis (the independent homology check uses it), target has basis 0 and
-// options.target_basis; both through the base vertices their BasisSets name.
+// The same from bases computed beforehand. \pre source has basis options.source_basis and
+// basis 0, target has basis 0 and options.target_basis.
 SurfaceMap map_surfaces(const topology::BasisSet& source, const topology::BasisSet& target, const MapOptions& options);
 
 // The bases both meshes get by default: through a vertex of highest valence, `count` of them.
