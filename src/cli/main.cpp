@@ -60,7 +60,7 @@ const std::vector<Command>& commands() {
          {"--target-basis", "J", "which canonical basis of the target (default 0)"},
          {"--homology", "MATRIX", "the induced map on H1 wanted, JSON rows in source/target basis 0 coordinates"},
          {"--morph", "T1,T2,...", "morph times in [0, 1] (default 0.25,0.5,0.75)"},
-         {"--preview", "", "stop after the embeddings: bases, homology matrix and report only"}}},
+         {"--preview", "", "quick look: vertex correspondence (correspondence.csv) and colours, no meta-mesh"}}},
        run_map},
       {{"verify",
         "Re-check what `topomap map` wrote, independently of the code that wrote it.\n"

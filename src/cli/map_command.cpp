@@ -1,6 +1,7 @@
 #include "cli/closed_input.h"
 #include "cli/commands.h"
 #include "cli/sha256.h"
+#include "map/point_locator.h"
 #include "map/surface_map.h"
 #include "mesh/load_mesh.h"
 #include "mesh/topology_report.h"
@@ -167,7 +168,8 @@ int run_map(const Arguments& args) {
     report_input_error(dir.string(), "cannot create the output directory");
     return kExitInvalidInput;
   }
-  std::vector<std::string> outputs = {"report.json", "metamesh.ply", "source_colored.ply", "target_colored.ply", "transfer.ply"};
+  std::vector<std::string> outputs = {"report.json", "metamesh.ply", "source_colored.ply", "target_colored.ply", "transfer.ply",
+                                      "correspondence.csv"};
   for (double t : morphs) outputs.push_back(morph_name(t));
   for (const std::string& name : outputs)
     for (const std::string& f : files)
@@ -290,6 +292,48 @@ int run_map(const Arguments& args) {
     ok = ok && write_ply(dir / "target_colored.ply", coloured(ts, m.meta.target_vertex_at, true, false), faces_of(ts), false);
     ok = ok && write_ply(dir / "transfer.ply", coloured(ts, m.meta.target_vertex_at, true, true), faces_of(ts), false);
   }
+  if (options.preview) {
+    // The quick look (the paper's section 4): each target vertex located in the source's
+    // embedding, its position on the source giving its colour; no meta-mesh.
+    const exact::PlanarTriangulation source_planar = m.source.planar();
+    const map::PointLocator locator(source_planar);
+    const mesh::Mesh& sd = m.source.sliced.disk.mesh;
+    const mesh::Mesh& ts = meshes[1].mesh;
+    std::vector<std::uint32_t> copy(m.target.sliced.surface.number_of_vertices(), UINT32_MAX);
+    for (std::uint32_t d = 0; d < m.target.uv.size(); ++d) {
+      const std::uint32_t v = m.target.sliced.disk.original_vertex[d].idx();
+      if (copy[v] == UINT32_MAX) copy[v] = d;
+    }
+    std::ofstream csv(dir / "correspondence.csv");
+    csv.precision(std::numeric_limits<double>::max_digits10);
+    csv << "target_vertex,source_surface_face,b0,b1,b2,x,y,z\n";
+    std::vector<PlyVertex> tv;
+    std::size_t located = 0;
+    for (auto x : ts.vertices()) {
+      const auto at = locator.locate(m.target.uv[copy[x.idx()]]);
+      mesh::Point3 on_source = ts.point(x);
+      if (at) {
+        ++located;
+        const auto& tri = source_planar.triangles[at->triangle];
+        double p[3] = {0, 0, 0};
+        for (int k = 0; k < 3; ++k)
+          for (int i = 0; i < 3; ++i) p[i] += at->barycentric[k] * sd.point(mesh::Vertex(tri[k]))[i];
+        on_source = mesh::Point3(p[0], p[1], p[2]);
+        csv << x.idx() << ',' << at->triangle << ',' << at->barycentric[0] << ',' << at->barycentric[1] << ',' << at->barycentric[2] << ','
+            << p[0] << ',' << p[1] << ',' << p[2] << '\n';
+      }
+      tv.push_back({ts.point(x), nullptr, coding.smooth(on_source)});
+    }
+    std::vector<PlyVertex> sv;
+    for (auto x : meshes[0].mesh.vertices()) sv.push_back({meshes[0].mesh.point(x), nullptr, coding.smooth(meshes[0].mesh.point(x))});
+    ok = ok && static_cast<bool>(csv) && write_ply(dir / "target_colored.ply", tv, faces_of(ts), false) &&
+         write_ply(dir / "source_colored.ply", sv, faces_of(meshes[0].mesh), false);
+    j["correspondence"] = {{"target_vertices", ts.number_of_vertices()}, {"located", located}};
+    if (located != ts.number_of_vertices()) {
+      report_input_error(target_file, "preview: " + std::to_string(ts.number_of_vertices() - located) + " target vertices fall outside the source's domain");
+      ok = false;
+    }
+  }
   {
     std::ofstream r(dir / "report.json");
     r << j.dump(1) << '\n';
@@ -304,7 +348,7 @@ int run_map(const Arguments& args) {
     return kExitInvalidInput;
   }
   std::cout << "topomap map: genus " << m.genus << ", rotate " << m.rotate << ", bases " << m.source_basis << "/" << m.target_basis;
-  if (options.preview) std::cout << " (preview: embeddings only)";
+  if (options.preview) std::cout << " (preview: vertex correspondence and colours, no meta-mesh)";
   else std::cout << ": meta-mesh of " << m.meta.mesh.number_of_vertices() << " vertices, " << m.meta.mesh.number_of_faces() << " faces; certified";
   std::cout << "; " << total << " s; written to " << dir.string() << '\n';
   return kExitOk;

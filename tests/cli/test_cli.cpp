@@ -330,6 +330,9 @@ BOOST_AUTO_TEST_CASE(map_homology_requests_and_preview) {
   BOOST_TEST(j["rotate"].get<int>() == 2);
   BOOST_TEST(j["preview"].get<bool>());
   BOOST_TEST(!fs::exists(dir / "metamesh.ply"));
+  BOOST_TEST(fs::exists(dir / "target_colored.ply"));
+  BOOST_TEST(j["correspondence"]["located"] == j["correspondence"]["target_vertices"]);
+  BOOST_TEST(lines(slurp(dir / "correspondence.csv")) == j["correspondence"]["located"].get<std::size_t>() + 1);
   fs::remove_all(dir);
 }
 

@@ -3,6 +3,7 @@
 #include <boost/test/data/test_case.hpp>
 #include <boost/test/unit_test.hpp>
 
+#include "map/point_locator.h"
 #include "map/surface_map.h"
 #include "mesh/topology_report.h"
 #include "support/mesh_fixtures.h"
@@ -125,6 +126,34 @@ BOOST_AUTO_TEST_CASE(homology_requests_are_realized_by_bases_and_rotations) {
   BOOST_TEST(!map::is_symplectic({{1, 0, 0, 0}, {0, 2, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}));
   BOOST_TEST(!map::is_symplectic({{1, 0}, {0, 1}, {0, 0}}));
   BOOST_TEST(!map::realize_homology(ss, ts, {{1, 1, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}).has_value());
+}
+
+// The preview's correspondence (point location of target vertices in the source's embedding)
+// and the full map (exact overlay, meta-mesh) are two code paths for the same map: every target
+// vertex must land at the same source position.
+BOOST_AUTO_TEST_CASE(preview_correspondence_agrees_with_the_meta_mesh) {
+  const mesh::Mesh source = fixtures::load_fixture({"double_torus.off", false, 2});
+  const mesh::Mesh target = fixtures::load_fixture({"joint.off", true, 2});
+  const topology::BasisSet ss = map::default_bases(source, 1), ts = map::default_bases(target, 1);
+  map::MapOptions o;
+  o.rotate = 1;
+  const map::SurfaceMap m = map::map_surfaces(ss, ts, o);
+  BOOST_TEST_REQUIRE(m.certificate.valid(), m.certificate.problem);
+  const exact::PlanarTriangulation sp = m.source.planar();
+  const map::PointLocator locator(sp);
+  const mesh::Mesh& sd = m.source.sliced.disk.mesh;
+  double worst = 0;
+  for (std::uint32_t d = 0; d < m.target.uv.size(); ++d) {
+    const auto at = locator.locate(m.target.uv[d]);
+    BOOST_TEST_REQUIRE(at.has_value(), "target disk vertex " << d);
+    double p[3] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k)
+      for (int i = 0; i < 3; ++i) p[i] += at->barycentric[k] * sd.point(mesh::Vertex(sp.triangles[at->triangle][k]))[i];
+    const mesh::Vertex meta = m.meta.target_vertex_at[m.target.sliced.disk.original_vertex[d].idx()];
+    worst = std::max(worst, std::sqrt(CGAL::squared_distance(mesh::Point3(p[0], p[1], p[2]), m.meta.mesh.point(meta))));
+  }
+  BOOST_TEST(worst <= 1e-9 * diagonal(source), "largest disagreement " << worst);
+  BOOST_TEST(!locator.locate({5, 5}).has_value());
 }
 
 BOOST_AUTO_TEST_CASE(what_cannot_be_mapped_is_refused) {
