@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -290,7 +291,27 @@ int run_map(const Arguments& args) {
     const mesh::Mesh& ts = meshes[1].mesh;
     ok = ok && write_ply(dir / "source_colored.ply", coloured(ss, m.meta.source_vertex_at, false, false), faces_of(ss), false);
     ok = ok && write_ply(dir / "target_colored.ply", coloured(ts, m.meta.target_vertex_at, true, false), faces_of(ts), false);
-    ok = ok && write_ply(dir / "transfer.ply", coloured(ts, m.meta.target_vertex_at, true, true), faces_of(ts), false);
+    // transfer.ply: the source file's own vertex colours when it has them, interpolated at each
+    // target vertex's place on the source; else the source's checkerboard.
+    std::vector<PlyVertex> transfer = coloured(ts, m.meta.target_vertex_at, true, true);
+    const std::vector<mesh::Rgb>& colors = meshes[0].vertex_colors;
+    if (!colors.empty()) {
+      const mesh::Mesh& sd = m.source.sliced.disk.mesh;
+      for (auto x : ts.vertices()) {
+        const std::uint32_t mv = m.meta.target_vertex_at[x.idx()].idx();
+        const mesh::Face f(m.meta.source_face[mv]);
+        double rgb[3] = {0, 0, 0};
+        int k = 0;
+        for (auto d : sd.vertices_around_face(sd.halfedge(f))) {
+          const double w = m.meta.source_bary[mv][k++];
+          for (const auto& [input, share] : m.source.sliced.input_location[m.source.sliced.disk.original_vertex[d.idx()].idx()])
+            for (int i = 0; i < 3; ++i) rgb[i] += w * share * colors[input.idx()][i];
+        }
+        for (int i = 0; i < 3; ++i) transfer[x.idx()].rgb[i] = static_cast<int>(std::clamp(std::lround(rgb[i]), 0L, 255L));
+      }
+    }
+    j["transfer"] = colors.empty() ? "source checkerboard (the source file has no vertex colours)" : "source vertex colours";
+    ok = ok && write_ply(dir / "transfer.ply", transfer, faces_of(ts), false);
   }
   if (options.preview) {
     // The quick look (the paper's section 4): each target vertex located in the source's

@@ -381,6 +381,8 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
   for (std::uint32_t r : representative) {
     out.meta.target_position.emplace_back(dst[3 * r], dst[3 * r + 1], dst[3 * r + 2]);
     out.meta.kind.push_back(out.overlay.vertices[r].kind);
+    out.meta.source_face.push_back(at[r].a_face);
+    out.meta.source_bary.push_back(at[r].a_bary);
   }
   // Every surface vertex is one meta-vertex: all its disk copies glue to the same one.
   auto vertex_map = [&](const param::DiskEmbedding& e, bool of_a) {

@@ -17,6 +17,7 @@
 #include "exact/overlay.h"
 #include "param/disk_embedding.h"
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,6 +37,8 @@ struct MetaMesh {
   mesh::Mesh mesh;                             // closed, oriented; points are positions on the source
   std::vector<mesh::Point3> target_position;   // per vertex, on the target
   std::vector<exact::MetaVertexKind> kind;     // per vertex, how it arose (of one of its copies)
+  std::vector<std::uint32_t> source_face;      // per vertex: a source disk (= surface) triangle containing it
+  std::vector<std::array<double, 3>> source_bary;  // its weights of that triangle's vertices
   std::vector<std::uint32_t> glued_from;       // per overlay meta-vertex: its vertex of `mesh`
   std::vector<mesh::Vertex> source_vertex_at;  // per source surface vertex: its vertex of `mesh`
   std::vector<mesh::Vertex> target_vertex_at;  // per target surface vertex: its vertex of `mesh`

@@ -43,6 +43,8 @@ LoadedMesh load_mesh(const std::filesystem::path& file, const LoadOptions& optio
   out.soup_components = v.components;
   if (!out.ok()) return out;
   out.input_vertex = std::move(v.input_vertex);
+  if (!read.vertex_colors.empty())
+    for (std::size_t file_vertex : out.input_vertex) out.vertex_colors.push_back(read.vertex_colors.at(file_vertex));
   out.mesh = mesh_from_valid_soup(v.soup);
   return out;
 }

@@ -20,6 +20,7 @@ struct LoadedMesh {
   std::vector<MeshIssue> errors;          // why the file was refused; first is the headline
   std::vector<std::string> warnings;
   std::vector<std::size_t> input_vertex;  // mesh vertex index -> file vertex index
+  std::vector<Rgb> vertex_colors;         // per mesh vertex, when the file has vertex colours
   // What could be counted even when the mesh is invalid (for reports).
   std::size_t soup_vertices = 0, soup_faces = 0, soup_edges = 0, soup_components = 0;
 

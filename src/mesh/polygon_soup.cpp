@@ -80,8 +80,23 @@ SoupReadResult read_polygon_soup(const std::filesystem::path& file) {
   try {
     SilenceStream quiet_err(std::cerr);
     SilenceStream quiet_out(std::cout);
-    ok = CGAL::IO::read_polygon_soup(file.string(), points, result.soup.polygons,
-                                     CGAL::parameters::verbose(false));
+    if (ext == ".obj") {
+      ok = CGAL::IO::read_polygon_soup(file.string(), points, result.soup.polygons, CGAL::parameters::verbose(false));
+    } else {
+      // OFF and PLY may carry vertex colours: read them too (what `topomap map` transfers).
+      std::vector<CGAL::IO::Color> colors;
+      std::ifstream in(file, std::ios::binary);
+      const auto np = CGAL::parameters::verbose(false).vertex_color_output_iterator(std::back_inserter(colors));
+      if (ext == ".off") {
+        ok = CGAL::IO::read_OFF(in, points, result.soup.polygons, np);
+      } else {
+        std::vector<CGAL::IO::Color> face_colors;
+        CGAL::IO::set_mode(in, CGAL::IO::BINARY);
+        ok = CGAL::IO::read_PLY(in, points, result.soup.polygons, np.face_color_output_iterator(std::back_inserter(face_colors)));
+      }
+      if (ok && colors.size() == points.size())
+        for (const CGAL::IO::Color& c : colors) result.vertex_colors.push_back({c.red(), c.green(), c.blue()});
+    }
   } catch (const std::exception& e) {
     result.error = MeshIssue{Status::FileMalformed, e.what()};
     return result;

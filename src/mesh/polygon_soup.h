@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -20,8 +21,11 @@ struct PolygonSoup {
   std::vector<std::vector<std::size_t>> polygons;
 };
 
+using Rgb = std::array<unsigned char, 3>;
+
 struct SoupReadResult {
   PolygonSoup soup;
+  std::vector<Rgb> vertex_colors;  // one per point when the file has vertex colours (OFF, PLY), else empty
   std::optional<MeshIssue> error;  // set when the file could not be read
 };
 

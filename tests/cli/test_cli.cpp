@@ -336,6 +336,47 @@ BOOST_AUTO_TEST_CASE(map_homology_requests_and_preview) {
   fs::remove_all(dir);
 }
 
+// A mesh mapped onto itself with the identity class carries its own vertex colours over exactly.
+BOOST_AUTO_TEST_CASE(map_transfers_the_source_colours) {
+  const fs::path dir = fs::temp_directory_path() / ("topomap_map_c_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  // torus.off with a colour per vertex (COFF).
+  std::istringstream in(slurp(fs::path(TOPOMAP_DATA_DIR) / "torus.off"));
+  std::string header;
+  std::size_t nv = 0, nf = 0, ne = 0;
+  in >> header >> nv >> nf >> ne;
+  std::ostringstream coff;
+  coff.precision(17);
+  coff << "COFF\n" << nv << ' ' << nf << " 0\n";
+  std::vector<std::array<int, 3>> colours;
+  for (std::size_t v = 0; v < nv; ++v) {
+    double x, y, z;
+    in >> x >> y >> z;
+    colours.push_back({static_cast<int>(v * 37 % 256), static_cast<int>(v * 101 % 256), static_cast<int>(v * 7 % 256)});
+    coff << x << ' ' << y << ' ' << z << ' ' << colours.back()[0] << ' ' << colours.back()[1] << ' ' << colours.back()[2] << " 255\n";
+  }
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) coff << line << '\n';
+  const fs::path src = dir / "coloured_torus.off";
+  std::ofstream(src) << coff.str();
+  const Run r = topomap("map '" + src.string() + "' '" + src.string() + "' --morph 0.5 -o '" + (dir / "out").string() + "'");
+  BOOST_TEST_REQUIRE(r.code == 0, r.err);
+  const auto j = nlohmann::json::parse(slurp(dir / "out" / "report.json"));
+  BOOST_TEST(j["transfer"].get<std::string>() == "source vertex colours");
+  std::istringstream ply(slurp(dir / "out" / "transfer.ply"));
+  for (std::string line; std::getline(ply, line) && line != "end_header";) {
+  }
+  std::size_t same = 0;
+  for (std::size_t v = 0; v < nv; ++v) {
+    double x, y, z;
+    int cr, cg, cb;
+    ply >> x >> y >> z >> cr >> cg >> cb;
+    same += cr == colours[v][0] && cg == colours[v][1] && cb == colours[v][2];
+  }
+  BOOST_TEST(same == nv);
+  fs::remove_all(dir);
+}
+
 BOOST_AUTO_TEST_CASE(map_refuses_with_one_line) {
   const std::string out = " -o '" + (fs::temp_directory_path() / "topomap_map_refused").string() + "'";
   auto one_error = [](const Run& r) { return r.code == 1 && r.err.find("topomap: error: ") == r.err.rfind("topomap: error: ") && lines(r.err) == 1; };

@@ -100,6 +100,25 @@ BOOST_AUTO_TEST_CASE(missing_file_and_directory_are_unreadable) {
   BOOST_TEST((load_mesh(kData).errors.front().status == Status::FileUnreadable));
 }
 
+BOOST_AUTO_TEST_CASE(vertex_colours_are_read_from_ply_and_off) {
+  const LoadedMesh ply = load_mesh(fs::path(TOPOMAP_EXTERNAL_DATA_DIR) / "colored_tetra.ply");
+  BOOST_TEST_REQUIRE(ply.ok());
+  BOOST_TEST_REQUIRE(ply.vertex_colors.size() == ply.mesh.number_of_vertices());
+  // The file's first vertex, read independently.
+  std::ifstream in(fs::path(TOPOMAP_EXTERNAL_DATA_DIR) / "colored_tetra.ply");
+  std::string line;
+  while (std::getline(in, line) && line != "end_header") {
+  }
+  double x, y, z, nx, ny, nz;
+  int r, g, b;
+  in >> x >> y >> z >> nx >> ny >> nz >> r >> g >> b;
+  BOOST_TEST(int(ply.vertex_colors[0][0]) == r);
+  BOOST_TEST(int(ply.vertex_colors[0][1]) == g);
+  BOOST_TEST(int(ply.vertex_colors[0][2]) == b);
+  const LoadedMesh plain = load_mesh(fs::path(TOPOMAP_DATA_DIR) / "torus.off");
+  BOOST_TEST(plain.vertex_colors.empty());
+}
+
 BOOST_AUTO_TEST_CASE(isolated_vertex_is_dropped_and_mapped_back) {
   const LoadedMesh m = load_mesh(kData / "bad" / "isolated_vertex.off");
   BOOST_TEST_REQUIRE(m.ok());
