@@ -2,6 +2,8 @@
 // exact positions, comparison of two overlays up to numbering, and the certificate.
 #include "exact/overlay.h"
 
+#include <CGAL/Interval_nt.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -185,13 +187,15 @@ OverlayCertificate certify_overlay(const Overlay& o, const PlanarTriangulation& 
     const mpz_class det = p.x * (q.y * r.w - r.y * q.w) - p.y * (q.x * r.w - r.x * q.w) + p.w * (q.x * r.y - r.x * q.y);
     return sgn(det);  // all w > 0
   };
+  // Exact homogeneous positions, computed only where the interval filter below cannot decide.
   std::vector<H> pos(o.vertices.size());
-  for (std::uint32_t v = 0; v < o.vertices.size(); ++v) {
+  std::vector<char> have(o.vertices.size(), 0);
+  bool parallel = false;
+  auto exact_of = [&](std::uint32_t v) -> const H& {
+    if (have[v]) return pos[v];
+    have[v] = 1;
     const MetaVertex& m = o.vertices[v];
-    if (m.kind != MetaVertexKind::Crossing) {
-      pos[v] = input(input_point(m, ta, tb));
-      continue;
-    }
+    if (m.kind != MetaVertexKind::Crossing) return pos[v] = input(input_point(m, ta, tb));
     const auto& ea = ta.edge_vertices(m.a);
     const auto& eb = tb.edge_vertices(m.b);
     const H p0 = input(ta.point(ea[0])), p1 = input(ta.point(ea[1])), q0 = input(tb.point(eb[0])), q1 = input(tb.point(eb[1]));
@@ -199,26 +203,67 @@ OverlayCertificate certify_overlay(const Overlay& o, const PlanarTriangulation& 
     const mpz_class d1 = (q1.x - q0.x) * (p1.y - q0.y) - (q1.y - q0.y) * (p1.x - q0.x);
     H h{d0 * p1.x - d1 * p0.x, d0 * p1.y - d1 * p0.y, d0 - d1};
     if (sgn(h.w) == 0) {
-      fail("crossing " + std::to_string(v) + " of parallel edges");
-      return c;
+      parallel = true;
+      h.w = 1;  // reported below; any value keeps the arithmetic defined
     }
     if (sgn(h.w) < 0) h = H{-h.x, -h.y, -h.w};
-    pos[v] = std::move(h);
-  }
+    return pos[v] = std::move(h);
+  };
   c.faces_convex = true;
-  for (std::size_t f = 0; f < o.faces.size() && c.faces_convex; ++f) {
-    const auto cyc = o.cycle(f);
-    const std::size_t n = cyc.size();
-    bool strict = false;
-    for (std::size_t i = 0; i < n; ++i) {
-      const int s = orient_h(pos[cyc[i]], pos[cyc[(i + 1) % n]], pos[cyc[(i + 2) % n]]);
-      if (s < 0) c.faces_convex = false;
-      strict = strict || s > 0;
+  {
+    // The same formulas in interval arithmetic on the doubles decide almost every orientation;
+    // an interval containing 0 (or a crossing whose w may vanish) goes to the exact integers.
+    CGAL::Protect_FPU_rounding<true> rounding;
+    using I = CGAL::Interval_nt<false>;
+    struct HI {
+      I x, y, w;
+      bool known;
+    };
+    std::vector<HI> ipos(o.vertices.size());
+    for (std::uint32_t v = 0; v < o.vertices.size(); ++v) {
+      const MetaVertex& m = o.vertices[v];
+      if (m.kind != MetaVertexKind::Crossing) {
+        const Point2& p = input_point(m, ta, tb);
+        ipos[v] = {I(p.x), I(p.y), I(1), true};
+        continue;
+      }
+      const auto& ea = ta.edge_vertices(m.a);
+      const auto& eb = tb.edge_vertices(m.b);
+      const Point2 &p0 = ta.point(ea[0]), &p1 = ta.point(ea[1]), &q0 = tb.point(eb[0]), &q1 = tb.point(eb[1]);
+      const I d0 = (I(q1.x) - q0.x) * (I(p0.y) - q0.y) - (I(q1.y) - q0.y) * (I(p0.x) - q0.x);
+      const I d1 = (I(q1.x) - q0.x) * (I(p1.y) - q0.y) - (I(q1.y) - q0.y) * (I(p1.x) - q0.x);
+      HI h{d0 * p1.x - d1 * p0.x, d0 * p1.y - d1 * p0.y, d0 - d1, true};
+      if (h.w.sup() < 0) h = {-h.x, -h.y, -h.w, true};
+      else if (!(h.w.inf() > 0)) h.known = false;
+      ipos[v] = h;
     }
-    // Left turns only, one strictly: a ccw convex polygon (turning number 1: it is the boundary
-    // of a face of a planar subdivision, checked above to lie in one triangle pair).
-    if (!strict) c.faces_convex = false;
-    if (!c.faces_convex) fail("face " + std::to_string(f) + " is not convex and counter-clockwise");
+    auto orient = [&](std::uint32_t a, std::uint32_t b, std::uint32_t d) {
+      const HI &p = ipos[a], &q = ipos[b], &r = ipos[d];
+      if (p.known && q.known && r.known) {
+        const I det = p.x * (q.y * r.w - r.y * q.w) - p.y * (q.x * r.w - r.x * q.w) + p.w * (q.x * r.y - r.x * q.y);
+        if (det.inf() > 0) return 1;
+        if (det.sup() < 0) return -1;
+      }
+      return orient_h(exact_of(a), exact_of(b), exact_of(d));
+    };
+    for (std::size_t f = 0; f < o.faces.size() && c.faces_convex; ++f) {
+      const auto cyc = o.cycle(f);
+      const std::size_t n = cyc.size();
+      bool strict = false;
+      for (std::size_t i = 0; i < n; ++i) {
+        const int s = orient(cyc[i], cyc[(i + 1) % n], cyc[(i + 2) % n]);
+        if (s < 0) c.faces_convex = false;
+        strict = strict || s > 0;
+      }
+      // Left turns only, one strictly: a ccw convex polygon (turning number 1: it is the
+      // boundary of a face of a planar subdivision, checked above to lie in one triangle pair).
+      if (!strict) c.faces_convex = false;
+      if (!c.faces_convex) fail("face " + std::to_string(f) + " is not convex and counter-clockwise");
+    }
+  }
+  if (parallel) {
+    c.faces_convex = false;
+    fail("a crossing of parallel edges");
   }
   c.areas_sum_exactly = c.faces_convex;
   // The meta-vertex that is each input vertex.
@@ -256,25 +301,37 @@ OverlayCertificate certify_overlay(const Overlay& o, const PlanarTriangulation& 
       const auto& ev = t.edge_vertices(e);
       return orient2d(t.point(ev[0]), t.point(ev[1]), other.point(of_a ? m.b : m.a)) == Sign::Zero;
     };
+    std::vector<std::pair<std::uint64_t, int>> directed;   // (smaller << 32 | larger, +1 / -1)
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pieces;  // what remains, u -> v, sorted by u
     for (std::uint32_t tri = 0; tri < t.triangles(); ++tri) {
-      std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
+      directed.clear();
       for (std::uint32_t f : faces_in[tri]) {
         const auto cyc = o.cycle(f);
         for (std::size_t i = 0; i < cyc.size(); ++i) {
           const std::uint32_t u = cyc[i], v = cyc[(i + 1) % cyc.size()];
-          if (u < v) ++directed[{u, v}];
-          else --directed[{v, u}];
+          directed.push_back(u < v ? std::pair{std::uint64_t(u) << 32 | v, 1} : std::pair{std::uint64_t(v) << 32 | u, -1});
         }
       }
-      // What remains, as pieces u -> v.
-      std::map<std::uint32_t, std::uint32_t> next;
+      std::sort(directed.begin(), directed.end());
+      pieces.clear();
       bool ok = true;
-      for (const auto& [uv, count] : directed) {
-        if (count == 0) continue;
-        if (count != 1 && count != -1) ok = false;
-        const std::uint32_t u = count > 0 ? uv.first : uv.second, v = count > 0 ? uv.second : uv.first;
-        if (!next.emplace(u, v).second) ok = false;
+      for (std::size_t k = 0; k < directed.size();) {
+        std::size_t e = k;
+        int count = 0;
+        while (e < directed.size() && directed[e].first == directed[k].first) count += directed[e++].second;
+        const std::uint32_t lo = static_cast<std::uint32_t>(directed[k].first >> 32), hi = static_cast<std::uint32_t>(directed[k].first);
+        if (count == 1) pieces.push_back({lo, hi});
+        else if (count == -1) pieces.push_back({hi, lo});
+        else if (count != 0) ok = false;
+        k = e;
       }
+      std::sort(pieces.begin(), pieces.end());
+      for (std::size_t k = 1; k < pieces.size(); ++k)
+        if (pieces[k].first == pieces[k - 1].first) ok = false;  // two pieces leave one vertex
+      auto next_of = [&](std::uint32_t u) -> std::uint32_t {
+        const auto it = std::lower_bound(pieces.begin(), pieces.end(), std::pair<std::uint32_t, std::uint32_t>{u, 0});
+        return it != pieces.end() && it->first == u ? it->second : kNone;
+      };
       // Along each edge of the triangle, counter-clockwise: one path from its start to its end.
       std::size_t used = 0;
       for (int i = 0; i < 3 && ok; ++i) {
@@ -286,17 +343,17 @@ OverlayCertificate certify_overlay(const Overlay& o, const PlanarTriangulation& 
           break;
         }
         for (std::size_t steps = 0; v != end && ok; ++steps) {
-          const auto it = next.find(v);
-          if (it == next.end() || steps > next.size()) {
+          const std::uint32_t w = next_of(v);
+          if (w == kNone || steps > pieces.size()) {
             ok = false;
             break;
           }
-          v = it->second;
+          v = w;
           ++used;
           if (v != end && !on_edge(v, e)) ok = false;
         }
       }
-      if (!ok || used != next.size()) {
+      if (!ok || used != pieces.size()) {
         c.areas_sum_exactly = false;
         fail(std::string("the faces inside ") + (of_a ? "A" : "B") + " triangle " + std::to_string(tri) + " do not cover it exactly");
         return Rational(0);
