@@ -18,6 +18,7 @@
 // Usage: param_bench [--csv FILE] [--max-vertices N] [--cgal-max-vertices N]
 #include "exact/embedding_certificate.h"
 #include "mesh/load_mesh.h"
+#include "mesh/triangle_indices.h"
 #include "param/disk_embedding.h"
 
 #include <CGAL/Subdivision_method_3/subdivision_methods_3.h>
@@ -174,14 +175,7 @@ int main(int argc, char** argv) {
         fixed[v] = 1;
         border[v] = domain.side_point(static_cast<std::size_t>(places[v].side), places[v].parameter);
       }
-    exact::PlanarTriangulation topology;
-    topology.points.resize(places.size());
-    for (auto f : s.disk.mesh.faces()) {
-      std::array<std::uint32_t, 3> tri{};
-      int i = 0;
-      for (auto v : s.disk.mesh.vertices_around_face(s.disk.mesh.halfedge(f))) tri[i++] = v.idx();
-      topology.triangles.push_back(tri);
-    }
+    const exact::PlanarTriangulation topology{std::vector<exact::Point2>(places.size()), mesh::triangle_indices(s.disk.mesh)};
     const std::vector<exact::BoundaryConstraint> bc = param::boundary_constraints(s);
     // LDLT here: the parent must not start BLAS threads (CHOLMOD) before it forks.
     const std::vector<exact::Point2> ours =

@@ -5,6 +5,7 @@
 #include "map/surface_map.h"
 #include "mesh/load_mesh.h"
 #include "mesh/topology_report.h"
+#include "mesh/triangle_indices.h"
 
 #include <nlohmann/json.hpp>
 
@@ -75,17 +76,6 @@ bool write_ply(const fs::path& path, const std::vector<PlyVertex>& v, const std:
   }
   for (const auto& f : faces) o << "3 " << f[0] << ' ' << f[1] << ' ' << f[2] << '\n';
   return static_cast<bool>(o);
-}
-
-std::vector<std::array<std::uint32_t, 3>> faces_of(const mesh::Mesh& m) {
-  std::vector<std::array<std::uint32_t, 3>> out;
-  for (auto f : m.faces()) {
-    std::array<std::uint32_t, 3> t{};
-    int i = 0;
-    for (auto v : m.vertices_around_face(m.halfedge(f))) t[i++] = v.idx();
-    out.push_back(t);
-  }
-  return out;
 }
 
 std::vector<double> parse_times(const std::string& s) {
@@ -261,7 +251,7 @@ int run_map(const Arguments& args) {
   bool ok = true;
   if (!options.preview && c.metamesh_closed_manifold) {
     const mesh::Mesh& mm = m.meta.mesh;
-    const auto faces = faces_of(mm);
+    const auto faces = mesh::triangle_indices(mm);
     std::vector<PlyVertex> v;
     for (auto x : mm.vertices()) v.push_back({mm.point(x), &m.meta.target_position[x.idx()], coding.smooth(mm.point(x))});
     const mesh::TopologyReport r = mesh::compute_topology_report(mm);
@@ -289,8 +279,8 @@ int run_map(const Arguments& args) {
     // The input meshes: their vertices are the first ones of the (subdivided) surfaces.
     const mesh::Mesh& ss = meshes[0].mesh;
     const mesh::Mesh& ts = meshes[1].mesh;
-    ok = ok && write_ply(dir / "source_colored.ply", coloured(ss, m.meta.source_vertex_at, false, false), faces_of(ss), false);
-    ok = ok && write_ply(dir / "target_colored.ply", coloured(ts, m.meta.target_vertex_at, true, false), faces_of(ts), false);
+    ok = ok && write_ply(dir / "source_colored.ply", coloured(ss, m.meta.source_vertex_at, false, false), mesh::triangle_indices(ss), false);
+    ok = ok && write_ply(dir / "target_colored.ply", coloured(ts, m.meta.target_vertex_at, true, false), mesh::triangle_indices(ts), false);
     // transfer.ply: the source file's own vertex colours when it has them, interpolated at each
     // target vertex's place on the source; else the source's checkerboard.
     std::vector<PlyVertex> transfer = coloured(ts, m.meta.target_vertex_at, true, true);
@@ -311,7 +301,7 @@ int run_map(const Arguments& args) {
       }
     }
     j["transfer"] = colors.empty() ? "source checkerboard (the source file has no vertex colours)" : "source vertex colours";
-    ok = ok && write_ply(dir / "transfer.ply", transfer, faces_of(ts), false);
+    ok = ok && write_ply(dir / "transfer.ply", transfer, mesh::triangle_indices(ts), false);
   }
   if (options.preview) {
     // The quick look (the paper's section 4): each target vertex located in the source's
@@ -347,8 +337,8 @@ int run_map(const Arguments& args) {
     }
     std::vector<PlyVertex> sv;
     for (auto x : meshes[0].mesh.vertices()) sv.push_back({meshes[0].mesh.point(x), nullptr, coding.smooth(meshes[0].mesh.point(x))});
-    ok = ok && static_cast<bool>(csv) && write_ply(dir / "target_colored.ply", tv, faces_of(ts), false) &&
-         write_ply(dir / "source_colored.ply", sv, faces_of(meshes[0].mesh), false);
+    ok = ok && static_cast<bool>(csv) && write_ply(dir / "target_colored.ply", tv, mesh::triangle_indices(ts), false) &&
+         write_ply(dir / "source_colored.ply", sv, mesh::triangle_indices(meshes[0].mesh), false);
     j["correspondence"] = {{"target_vertices", ts.number_of_vertices()}, {"located", located}};
     if (located != ts.number_of_vertices()) {
       report_input_error(target_file, "preview: " + std::to_string(ts.number_of_vertices() - located) + " target vertices fall outside the source's domain");

@@ -1,6 +1,7 @@
 #include "cli/closed_input.h"
 #include "cli/commands.h"
 #include "cli/sha256.h"
+#include "mesh/triangle_indices.h"
 #include "mesh/write_mesh.h"
 #include "param/disk_embedding.h"
 
@@ -24,17 +25,6 @@ std::string letter_name(int letter) {
 
 std::string rational_string(const exact::Rational& q) { return q.get_str(); }
 
-std::vector<std::array<std::uint32_t, 3>> faces_of(const mesh::Mesh& m) {
-  std::vector<std::array<std::uint32_t, 3>> out;
-  for (auto f : m.faces()) {
-    std::array<std::uint32_t, 3> t{};
-    int i = 0;
-    for (auto v : m.vertices_around_face(m.halfedge(f))) t[i++] = v.idx();
-    out.push_back(t);
-  }
-  return out;
-}
-
 bool write_disk_obj(const fs::path& path, const param::DiskEmbedding& e) {
   std::ofstream o(path);
   o.precision(std::numeric_limits<double>::max_digits10);
@@ -42,7 +32,7 @@ bool write_disk_obj(const fs::path& path, const param::DiskEmbedding& e) {
   o << "# topomap param: the surface cut along a canonical basis, with its coordinates in the 4g-gon\n";
   for (auto v : d.vertices()) o << "v " << d.point(v).x() << ' ' << d.point(v).y() << ' ' << d.point(v).z() << '\n';
   for (const auto& p : e.uv) o << "vt " << p.x << ' ' << p.y << '\n';
-  for (const auto& t : faces_of(d))
+  for (const auto& t : mesh::triangle_indices(d))
     o << "f " << t[0] + 1 << '/' << t[0] + 1 << ' ' << t[1] + 1 << '/' << t[1] + 1 << ' ' << t[2] + 1 << '/' << t[2] + 1 << '\n';
   return static_cast<bool>(o);
 }
@@ -50,7 +40,7 @@ bool write_disk_obj(const fs::path& path, const param::DiskEmbedding& e) {
 bool write_uv_off(const fs::path& path, const param::DiskEmbedding& e) {
   std::ofstream o(path);
   o.precision(std::numeric_limits<double>::max_digits10);
-  const auto faces = faces_of(e.sliced.disk.mesh);
+  const auto faces = mesh::triangle_indices(e.sliced.disk.mesh);
   o << "OFF\n" << e.uv.size() << ' ' << faces.size() << " 0\n";
   for (const auto& p : e.uv) o << p.x << ' ' << p.y << " 0\n";
   for (const auto& t : faces) o << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';

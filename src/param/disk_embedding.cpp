@@ -1,5 +1,7 @@
 #include "param/disk_embedding.h"
 
+#include "mesh/triangle_indices.h"
+
 #include <algorithm>
 #include <chrono>
 #include <memory>
@@ -40,17 +42,7 @@ std::vector<exact::BoundaryConstraint> boundary_constraints(const SlicedSurface&
 }
 
 exact::PlanarTriangulation DiskEmbedding::planar() const {
-  exact::PlanarTriangulation t;
-  t.points = uv;
-  const mesh::Mesh& m = sliced.disk.mesh;
-  t.triangles.reserve(m.number_of_faces());
-  for (auto f : m.faces()) {
-    std::array<std::uint32_t, 3> tri{};
-    int i = 0;
-    for (auto v : m.vertices_around_face(m.halfedge(f))) tri[i++] = v.idx();
-    t.triangles.push_back(tri);
-  }
-  return t;
+  return {uv, mesh::triangle_indices(sliced.disk.mesh)};
 }
 
 namespace {
