@@ -145,10 +145,21 @@ Loop loop_on_surface(const Mesh& from, const Mesh& to, const Loop& l) {
   return out;
 }
 
-struct Side {
-  const param::DiskEmbedding* e;
-  const exact::TriangulationTopology* t;
-};
+// Whether a meta-vertex is a vertex of input A (of_a) or B: kind Both, or that input's vertex
+// inside a face or on an edge of the other.
+bool is_vertex_of(const exact::MetaVertex& mv, bool of_a) {
+  using K = exact::MetaVertexKind;
+  return mv.kind == K::Both || mv.kind == (of_a ? K::AVertexInBFace : K::BVertexInAFace) ||
+         mv.kind == (of_a ? K::AVertexOnBEdge : K::BVertexOnAEdge);
+}
+
+// The meta-vertex that is each vertex of input A (of_a) or B.
+std::vector<std::uint32_t> meta_vertex_of_inputs(const exact::Overlay& o, bool of_a, std::size_t inputs) {
+  std::vector<std::uint32_t> at(inputs, UINT32_MAX);
+  for (std::uint32_t v = 0; v < o.vertices.size(); ++v)
+    if (is_vertex_of(o.vertices[v], of_a)) at[of_a ? o.vertices[v].a : o.vertices[v].b] = v;
+  return at;
+}
 
 // The disk vertex of each surface halfedge's source, in the face of that halfedge (faces keep
 // their numbers from the surface to the disk).
@@ -311,16 +322,12 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
   const std::vector<double> src = exact::interpolate(at, true, pa, xyz(out.source.sliced.disk.mesh), 3);
   const std::vector<double> dst = exact::interpolate(at, false, pb, xyz(out.target.sliced.disk.mesh), 3);
   const std::size_t nm = out.overlay.vertices.size();
-  const std::size_t sides = out.source.domain.sides();
   // Border key of a meta-vertex: (side, j) of the input vertex it is, glued with (partner, 1 - j).
   auto border_key = [&](std::uint32_t v) -> std::int64_t {
     const exact::MetaVertex& mv = out.overlay.vertices[v];
     const param::BoundaryPlace* p = nullptr;
-    using K = exact::MetaVertexKind;
-    if ((mv.kind == K::Both || mv.kind == K::AVertexOnBEdge || mv.kind == K::AVertexInBFace) && out.source.border[mv.a].on_border())
-      p = &out.source.border[mv.a];
-    else if ((mv.kind == K::Both || mv.kind == K::BVertexOnAEdge || mv.kind == K::BVertexInAFace) && out.target.border[mv.b].on_border())
-      p = &out.target.border[mv.b];
+    if (is_vertex_of(mv, true) && out.source.border[mv.a].on_border()) p = &out.source.border[mv.a];
+    else if (is_vertex_of(mv, false) && out.target.border[mv.b].on_border()) p = &out.target.border[mv.b];
     if (!p) return -1;
     if (p->parameter == 0) return 0;  // every corner is the base vertex
     const std::int64_t here = static_cast<std::int64_t>(p->side) * param::kParameterOne + p->parameter;
@@ -328,7 +335,6 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
                                (param::kParameterOne - p->parameter);
     return 1 + std::min(here, there);
   };
-  (void)sides;
   out.meta.glued_from.assign(nm, UINT32_MAX);
   std::map<std::int64_t, std::uint32_t> glued;
   std::vector<std::uint32_t> representative;
@@ -385,16 +391,11 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
     out.meta.source_bary.push_back(at[r].a_bary);
   }
   // Every surface vertex is one meta-vertex: all its disk copies glue to the same one.
+  const std::vector<std::uint32_t> meta_of_a = meta_vertex_of_inputs(out.overlay, true, out.source.uv.size());
+  const std::vector<std::uint32_t> meta_of_b = meta_vertex_of_inputs(out.overlay, false, out.target.uv.size());
   auto vertex_map = [&](const param::DiskEmbedding& e, bool of_a) {
     std::vector<Vertex> m(e.sliced.surface.number_of_vertices(), Mesh::null_vertex());
-    std::vector<std::uint32_t> meta_of_disk(e.uv.size(), UINT32_MAX);
-    using K = exact::MetaVertexKind;
-    for (std::uint32_t v = 0; v < nm; ++v) {
-      const exact::MetaVertex& mv = out.overlay.vertices[v];
-      const bool is_input = of_a ? (mv.kind == K::Both || mv.kind == K::AVertexInBFace || mv.kind == K::AVertexOnBEdge)
-                                 : (mv.kind == K::Both || mv.kind == K::BVertexInAFace || mv.kind == K::BVertexOnAEdge);
-      if (is_input) meta_of_disk[of_a ? mv.a : mv.b] = v;
-    }
+    const std::vector<std::uint32_t>& meta_of_disk = of_a ? meta_of_a : meta_of_b;
     bool ok = true;
     for (std::size_t d = 0; d < meta_of_disk.size(); ++d) {
       if (meta_of_disk[d] == UINT32_MAX) {
@@ -435,14 +436,7 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
   const std::vector<std::vector<std::uint32_t>> a_edges = edges_by_support(true), b_edges = edges_by_support(false);
   auto meta_walk = [&](const param::DiskEmbedding& e, const exact::TriangulationTopology& topo, bool of_a, const Loop& surface_loop) {
     const std::vector<std::vector<std::uint32_t>>& by_support = of_a ? a_edges : b_edges;
-    std::vector<std::uint32_t> meta_of_disk(e.uv.size(), UINT32_MAX);
-    using K = exact::MetaVertexKind;
-    for (std::uint32_t v = 0; v < nm; ++v) {
-      const exact::MetaVertex& mv = out.overlay.vertices[v];
-      const bool is_input = of_a ? (mv.kind == K::Both || mv.kind == K::AVertexInBFace || mv.kind == K::AVertexOnBEdge)
-                                 : (mv.kind == K::Both || mv.kind == K::BVertexInAFace || mv.kind == K::BVertexOnAEdge);
-      if (is_input) meta_of_disk[of_a ? mv.a : mv.b] = v;
-    }
+    const std::vector<std::uint32_t>& meta_of_disk = of_a ? meta_of_a : meta_of_b;
     const std::vector<std::uint32_t> path = disk_path(e, surface_loop);
     Loop walk;
     for (std::size_t i = 0; i < path.size(); i += 2) {
