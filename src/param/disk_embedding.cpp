@@ -77,9 +77,8 @@ DiskEmbedding embed_disk(SlicedSurface s, const EmbedOptions& options) {
   } catch (const std::runtime_error&) {
     // A numerically indefinite factorization (tiny pivots of multi-scale meshes; CHOLMOD's LLT
     // rejects them, LDL^T may not): try the other solver before giving up.
-    const bool ran_cholmod = harmonic.solver == LinearSolver::Cholmod ||
-                             (harmonic.solver == LinearSolver::Automatic && std::count(fixed.begin(), fixed.end(), 0) > static_cast<long>(kCholmodAbove));
-    harmonic.solver = ran_cholmod ? LinearSolver::SimplicialLDLT : LinearSolver::Cholmod;
+    const auto free = static_cast<std::size_t>(std::count(fixed.begin(), fixed.end(), 0));
+    harmonic.solver = resolve_solver(harmonic.solver, free) == LinearSolver::Cholmod ? LinearSolver::SimplicialLDLT : LinearSolver::Cholmod;
     solver = std::make_unique<HarmonicSolver>(disk, fixed, harmonic);
     e.report.solver_fallback = true;
   }

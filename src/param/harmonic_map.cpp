@@ -159,8 +159,7 @@ HarmonicSolver::HarmonicSolver(const Mesh& disk, const std::vector<char>& fixed,
   SpMat a(rows, rows);
   a.setFromTriplets(triplets.begin(), triplets.end());
   s.timings.assembly = seconds_since(t0);
-  s.kind = options.solver != LinearSolver::Automatic ? options.solver
-           : static_cast<std::size_t>(rows) > kCholmodAbove ? LinearSolver::Cholmod : LinearSolver::SimplicialLDLT;
+  s.kind = resolve_solver(options.solver, static_cast<std::size_t>(rows));
   const auto t1 = std::chrono::steady_clock::now();
   Eigen::ComputationInfo info;
   if (s.kind == LinearSolver::Cholmod) {

@@ -28,6 +28,11 @@ enum class Weights { MeanValue, Cotangent, Uniform };
 // crossover: CHOLMOD's supernodal factorization wins only on large systems here).
 enum class LinearSolver { Automatic, Cholmod, SimplicialLDLT };
 inline constexpr std::size_t kCholmodAbove = 400000;
+// The solver `requested` means for a system of `free_vertices` unknowns (never Automatic).
+inline LinearSolver resolve_solver(LinearSolver requested, std::size_t free_vertices) {
+  if (requested != LinearSolver::Automatic) return requested;
+  return free_vertices > kCholmodAbove ? LinearSolver::Cholmod : LinearSolver::SimplicialLDLT;
+}
 
 const char* to_string(Weights w);
 const char* to_string(LinearSolver s);
