@@ -156,7 +156,9 @@ BOOST_AUTO_TEST_CASE(solvers_agree_and_the_factorization_is_reused) {
     }
   }
   BOOST_TEST(a.free_vertices() == 29u * 29u);
-  BOOST_TEST(a.timings().factorization >= 0);
+  BOOST_TEST((a.solver() == LinearSolver::Cholmod && b.solver() == LinearSolver::SimplicialLDLT));
+  BOOST_TEST((HarmonicSolver(m, fixed).solver() == LinearSolver::SimplicialLDLT), "automatic: LDLT at this size");
+  BOOST_TEST((resolve_solver(LinearSolver::Automatic, kCholmodAbove + 1) == LinearSolver::Cholmod));
 }
 
 BOOST_AUTO_TEST_CASE(refinement_reduces_a_perturbed_solution_to_the_solution) {
@@ -174,8 +176,6 @@ BOOST_AUTO_TEST_CASE(refinement_reduces_a_perturbed_solution_to_the_solution) {
   for (int i = 0; i < 4 && change > 0; ++i) change = s.refine(y);
   BOOST_TEST(max_distance(x, y) < 1e-14);
   // The high-precision path agrees on a whole region.
-  std::vector<std::uint32_t> all;
-  for (std::uint32_t v = 0; v < y.size(); ++v) all.push_back(v);
   std::vector<Point2> z = x;
   s.solve_region_precisely(z, s.grow_region({210}, 4));
   BOOST_TEST(max_distance(x, z) < 1e-14);
