@@ -23,12 +23,32 @@ mesh::Vertex default_base(const mesh::Mesh& m) {
   return best;
 }
 
+}  // namespace
+
 bool same_file(const fs::path& a, const fs::path& b) {
   std::error_code ec;
   return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec);
 }
 
-}  // namespace
+std::optional<ClosedMesh> read_closed_mesh(const std::string& file) {
+  ClosedMesh m;
+  m.loaded = mesh::load_mesh(file);
+  for (const std::string& w : m.loaded.warnings) std::cerr << "topomap: warning: " << file << ": " << w << '\n';
+  if (!m.loaded.ok()) {
+    report_input_error(file, m.loaded.errors.front().describe());
+    return std::nullopt;
+  }
+  m.report = mesh::compute_topology_report(m.loaded.mesh);
+  if (!m.report.boundary_loops.empty()) {
+    report_input_error(file, "surfaces with boundary are mapped through their features");
+    return std::nullopt;
+  }
+  if (m.report.genus == 0) {
+    report_input_error(file, "genus-0 meshes need feature curves");
+    return std::nullopt;
+  }
+  return m;
+}
 
 bool parse_size(const std::string& s, std::size_t& out) {
   if (s.empty() || s.size() > 9 || s.find_first_not_of("0123456789") != std::string::npos) return false;
@@ -48,21 +68,10 @@ std::optional<ClosedInput> open_closed_input(const Arguments& args, const std::s
     if (!parse_size(*b, v)) throw UsageError("--base-vertex expects a vertex index, got '" + *b + "'");
     base_index = v;
   }
-  in.loaded = mesh::load_mesh(in.file);
-  for (const std::string& w : in.loaded.warnings) std::cerr << "topomap: warning: " << in.file << ": " << w << '\n';
-  if (!in.loaded.ok()) {
-    report_input_error(in.file, in.loaded.errors.front().describe());
-    return std::nullopt;
-  }
-  in.report = mesh::compute_topology_report(in.loaded.mesh);
-  if (!in.report.boundary_loops.empty()) {
-    report_input_error(in.file, "surfaces with boundary are mapped through their features");
-    return std::nullopt;
-  }
-  if (in.report.genus == 0) {
-    report_input_error(in.file, "genus-0 meshes need feature curves");
-    return std::nullopt;
-  }
+  std::optional<ClosedMesh> closed = read_closed_mesh(in.file);
+  if (!closed) return std::nullopt;
+  in.loaded = std::move(closed->loaded);
+  in.report = std::move(closed->report);
   in.base = default_base(in.loaded.mesh);
   if (base_index) {
     // The user numbers vertices as in the file; the mesh may have dropped isolated ones.

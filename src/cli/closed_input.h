@@ -13,6 +13,18 @@
 
 namespace topomap::cli {
 
+struct ClosedMesh {
+  mesh::LoadedMesh loaded;
+  mesh::TopologyReport report;
+};
+
+// Reads `file` (warnings to stderr) and checks that it is a closed mesh of genus >= 1; reports the
+// problem in one line and returns nullopt otherwise.
+std::optional<ClosedMesh> read_closed_mesh(const std::string& file);
+
+// Whether two paths name the same existing file.
+bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
+
 struct ClosedInput {
   std::string file;
   mesh::LoadedMesh loaded;

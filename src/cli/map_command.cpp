@@ -124,24 +124,14 @@ int run_map(const Arguments& args) {
 
   mesh::LoadedMesh meshes[2];
   const std::string files[2] = {source_file, target_file};
+  long genus[2] = {0, 0};
   for (int i = 0; i < 2; ++i) {
-    meshes[i] = mesh::load_mesh(files[i]);
-    for (const std::string& w : meshes[i].warnings) std::cerr << "topomap: warning: " << files[i] << ": " << w << '\n';
-    if (!meshes[i].ok()) {
-      report_input_error(files[i], meshes[i].errors.front().describe());
-      return kExitInvalidInput;
-    }
-    const mesh::TopologyReport r = mesh::compute_topology_report(meshes[i].mesh);
-    if (!r.boundary_loops.empty()) {
-      report_input_error(files[i], "surfaces with boundary are mapped through their features");
-      return kExitInvalidInput;
-    }
-    if (r.genus == 0) {
-      report_input_error(files[i], "genus-0 meshes need feature curves");
-      return kExitInvalidInput;
-    }
+    std::optional<ClosedMesh> closed = read_closed_mesh(files[i]);
+    if (!closed) return kExitInvalidInput;
+    meshes[i] = std::move(closed->loaded);
+    genus[i] = closed->report.genus;
   }
-  const long g0 = mesh::compute_topology_report(meshes[0].mesh).genus, g1 = mesh::compute_topology_report(meshes[1].mesh).genus;
+  const long g0 = genus[0], g1 = genus[1];
   if (g0 != g1) {
     report_input_error(target_file, "genus " + std::to_string(g1) + " differs from the source's genus " + std::to_string(g0));
     return kExitInvalidInput;
@@ -164,7 +154,7 @@ int run_map(const Arguments& args) {
   for (double t : morphs) outputs.push_back(morph_name(t));
   for (const std::string& name : outputs)
     for (const std::string& f : files)
-      if (fs::exists(dir / name, ec) && fs::equivalent(dir / name, f, ec)) {
+      if (same_file(dir / name, f)) {
         report_input_error(f, "writing " + (dir / name).string() + " would overwrite the input");
         return kExitInvalidInput;
       }
