@@ -6,6 +6,7 @@
 #include <CGAL/boost/graph/Euler_operations.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <numeric>
@@ -250,6 +251,8 @@ struct Route {
 // crossing no blocked edge and never leaving a start or end face through an edge at the base.
 // With a target, the crossings of the reference loops must add up to it.
 using Accept = std::function<bool(const std::vector<long>&)>;
+constexpr std::size_t kMaxReferences = 12;  // 2g for genus up to 6
+constexpr std::uint32_t kNone = 0xffffffffu;
 
 // by_face: one state per face (the class is carried along the first path that reaches a face
 // but does not tell states apart): cheap, for predicates that many classes satisfy.
@@ -258,14 +261,21 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
                 const Rotation& rot, Route& route, bool by_face = false, std::size_t max_states = 4000000) {
   const bool target = static_cast<bool>(accept);
   const std::size_t r = target ? reference.size() : 0;
-  // Per halfedge: how often each reference loop walks it.
-  std::unordered_map<std::size_t, std::vector<int>> walks;
+  if (r > kMaxReferences) throw std::invalid_argument("canonical_basis: supports genus up to 6");
+  using Counts = std::array<int, kMaxReferences>;
+  // Per halfedge that a reference loop walks (either way): the change of the partial
+  // intersection counts when a route crosses it, h -> opposite(h).
+  std::vector<std::uint32_t> change_of(target ? m.number_of_halfedges() : 0, kNone);
+  std::vector<Counts> changes;
   for (std::size_t j = 0; j < reference.size() && target; ++j)
-    for (Halfedge h : *reference[j]) {
-      auto& w = walks[h.idx()];
-      w.resize(r, 0);
-      ++w[j];
-    }
+    for (Halfedge h : *reference[j])
+      for (const auto [x, sign] : {std::pair{h, 1}, std::pair{m.opposite(h), -1}}) {
+        if (change_of[x.idx()] == kNone) {
+          change_of[x.idx()] = static_cast<std::uint32_t>(changes.size());
+          changes.push_back(Counts{});
+        }
+        changes[change_of[x.idx()]][j] += sign;
+      }
   std::vector<std::pair<std::size_t, std::size_t>> ref_ends;
   if (target) {
     std::unordered_map<std::size_t, std::size_t> pos;
@@ -274,64 +284,67 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
   }
   std::unordered_map<std::size_t, std::size_t> slot_pos;
   for (std::size_t i = 0; i < rot.out.size(); ++i) slot_pos[rot.out[i].idx()] = i;
-  std::set<std::size_t> end_ok;
-  for (Halfedge h : end_slots) end_ok.insert(h.idx());
+  std::vector<char> end_ok(m.number_of_halfedges(), 0);
+  for (Halfedge h : end_slots) end_ok[h.idx()] = 1;
+  auto as_vector = [&](const Counts& c) { return std::vector<long>(c.begin(), c.begin() + static_cast<long>(r)); };
 
   struct State {
     Face face;
-    std::vector<long> c;
-    std::size_t parent;
+    std::uint32_t parent;
     Halfedge via;        // crossed into this face
     Halfedge start;      // the start slot of this branch
+    Counts c;
   };
+  constexpr std::uint32_t kRoot = kNone;
   std::vector<State> states;
-  constexpr long kBound = 3;  // partial intersection counts stay within [-3, 3] (3 bits each)
-  auto key = [&](Face f, const std::vector<long>& c) {
+  constexpr int kBound = 3;  // partial intersection counts stay within [-3, 3] (3 bits each)
+  auto key = [&](Face f, const Counts& c) {
     std::uint64_t k = f.idx();
     if (by_face) return k;
-    for (long x : c) k = k << 3 | static_cast<std::uint64_t>(x + kBound);
+    for (std::size_t j = 0; j < r; ++j) k = k << 3 | static_cast<std::uint64_t>(c[j] + kBound);
     return k;
   };
   internal::FlatMap<std::uint64_t, internal::Mix64> seen;
-  std::vector<std::size_t> queue;
+  std::vector<std::uint32_t> queue;
   for (Halfedge s : start_slots) {
-    std::vector<long> c(r, 0);
+    Counts c{};
     if (target) {
       const auto sd = sides(rot, ref_ends, slot_pos.at(s.idx()));
       for (std::size_t j = 0; j < r; ++j) c[j] = -sd[j];
     }
     const Face f = m.face(s);
     if (seen.emplace(key(f, c), static_cast<std::uint32_t>(states.size())).second) {
-      states.push_back({f, c, SIZE_MAX, Halfedge(), s});
-      queue.push_back(states.size() - 1);
+      states.push_back({f, kRoot, Halfedge(), s, c});
+      queue.push_back(static_cast<std::uint32_t>(states.size() - 1));
     }
   }
   for (std::size_t qi = 0; qi < queue.size() && qi < max_states; ++qi) {
     const State st = states[queue[qi]];
-    const bool at_start = st.parent == SIZE_MAX;
+    const bool at_start = st.parent == kRoot;
     for (Halfedge h : m.halfedges_around_face(m.halfedge(st.face))) {
       if (h == st.via) continue;  // the edge we came in through
       if (at_start && (m.source(h) == base || m.target(h) == base)) continue;
       if (blocked[m.edge(h).idx()]) continue;
       const Halfedge g = m.opposite(h);  // now in the next face
       const Face nf = m.face(g);
-      std::vector<long> c = st.c;
-      bool inside = true;
-      if (target) {
-        auto it = walks.find(h.idx()), jt = walks.find(g.idx());
+      Counts c = st.c;
+      if (target && change_of[h.idx()] != kNone) {
+        const Counts& dc = changes[change_of[h.idx()]];
+        bool inside = true;
         for (std::size_t j = 0; j < r; ++j) {
-          c[j] += (it != walks.end() ? it->second[j] : 0) - (jt != walks.end() ? jt->second[j] : 0);
+          c[j] += dc[j];
           inside = inside && (by_face || std::abs(c[j]) <= kBound);
         }
+        if (!inside) continue;
       }
-      if (!inside) continue;
       // Arrived in nf through g: the base opposite g closes the loop there.
       const Halfedge slot = m.next(m.next(g));
-      if (m.target(m.next(g)) == base && end_ok.count(slot.idx()) && nf != m.face(st.start)) {
+      const bool closes = m.target(m.next(g)) == base && end_ok[slot.idx()];
+      if (closes && nf != m.face(st.start)) {
         bool hit = true;
         if (target) {
           const auto sd = sides(rot, ref_ends, slot_pos.at(slot.idx()));
-          std::vector<long> total = c;
+          std::vector<long> total = as_vector(c);
           for (std::size_t j = 0; j < r; ++j) total[j] += sd[j];
           hit = accept(total);
         }
@@ -339,9 +352,9 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
           // Reconstruct; accept only paths through distinct faces.
           std::vector<Halfedge> crossed{h};
           std::set<std::size_t> faces{nf.idx()};
-          std::size_t s = queue[qi];
+          std::uint32_t s = queue[qi];
           bool simple = true;
-          for (; states[s].parent != SIZE_MAX; s = states[s].parent) {
+          for (; states[s].parent != kRoot; s = states[s].parent) {
             crossed.push_back(m.opposite(states[s].via));
             simple = simple && faces.insert(states[s].face.idx()).second;
           }
@@ -353,10 +366,10 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
           }
         }
       }
-      if (m.target(m.next(g)) == base && !target && end_ok.count(slot.idx())) continue;
+      if (closes && !target) continue;
       if (seen.emplace(key(nf, c), static_cast<std::uint32_t>(states.size())).second) {
-        states.push_back({nf, c, queue[qi], g, st.start});
-        queue.push_back(states.size() - 1);
+        states.push_back({nf, queue[qi], g, st.start, c});
+        queue.push_back(static_cast<std::uint32_t>(states.size() - 1));
       }
     }
   }

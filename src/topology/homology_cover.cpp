@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <array>
+#include <limits>
 #include <queue>
 #include <stdexcept>
 #include <unordered_map>
@@ -50,19 +52,6 @@ std::vector<long> unpack(Packed p, std::size_t r) {
 }
 constexpr std::uint32_t kNoState = 0xffffffffu;
 
-long gcd_of(const std::vector<long>& c) {
-  long g = 0;
-  for (long x : c) g = std::gcd(g, std::abs(x));
-  return g;
-}
-
-// One of c and -c: the one whose first nonzero coordinate is positive.
-bool canonical_sign(const std::vector<long>& c) {
-  for (long x : c)
-    if (x != 0) return x > 0;
-  return false;
-}
-
 double edge_length(const Mesh& m, Halfedge h) {
   return std::sqrt(CGAL::squared_distance(m.point(m.source(h)), m.point(m.target(h))));
 }
@@ -94,39 +83,82 @@ CoverSearch shortest_loops_by_class(const Mesh& mesh, const TreeCotree& tc, cons
     }
     delta[x.idx()] = static_cast<Packed>(d);
   }
+  // Meet in the middle: Dijkstra from (base, 0) only to half the cutoff. A loop of length L in
+  // class c has an edge v -> w around its midpoint; its first part reaches (v, c1) and its last
+  // part, reversed, reaches (w, c2) from (base, 0), both within L / 2, with
+  // c = c1 + delta(v -> w) - c2. So when a state settles, pairing it with the states already
+  // settled at the other end of each of its edges gives every class's shortest loop, exactly,
+  // once the search radius reaches half its length. Paths through a preimage (base, c != 0)
+  // are not continued, as the loops should only meet the base at their ends.
   std::vector<State> states;
   StateTable index;
+  std::vector<std::vector<std::uint32_t>> settled_at(mesh.number_of_vertices());
   using Item = std::pair<double, std::uint32_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
   const std::vector<long> zero(r, 0);
   states.push_back({0, kNoState, Halfedge(), pack(zero)});
   index.emplace({static_cast<std::uint32_t>(tc.base.idx()), pack(zero)}, 0);
   queue.push({0, 0});
+  struct Best {
+    double length;
+    std::uint32_t first, second;  // the states (v, c1) and (w, c2)
+    Halfedge middle;              // v -> w
+    bool reversed;                // stored as -c: the loop is walked backwards
+  };
+  std::unordered_map<Packed, Best> best;  // canonical-sign primitive classes
+  auto vertex_of = [&](std::uint32_t si) { return si == 0 ? tc.base : mesh.target(states[si].via); };
+  // Every state nearer than `frontier` is settled, so every best loop shorter than twice it is
+  // final.
+  auto final_count = [&](double frontier) {
+    std::size_t n = 0;
+    for (const auto& [c, b] : best) n += b.length < 2 * frontier;
+    return n;
+  };
   CoverSearch out;
-  while (!queue.empty() && out.candidates.size() < options.max_candidates) {
+  double frontier = std::numeric_limits<double>::infinity();  // stays so if the queue runs out
+  for (std::size_t pops = 0; !queue.empty(); ++pops) {
     const auto [d, si] = queue.top();
+    if (d > cutoff / 2 || (pops % 512 == 0 && final_count(d) >= options.max_candidates)) {
+      frontier = d;
+      break;
+    }
     queue.pop();
     if (states[si].done || d > states[si].distance) continue;
-    if (d > cutoff) break;
     states[si].done = true;
     ++out.states_explored;
-    const Vertex v = si == 0 ? tc.base : mesh.target(states[si].via);
-    if (si != 0 && v == tc.base) {  // a preimage of the base: a loop, and the end of this branch
-      const std::vector<long> c = unpack(states[si].cls, r);
-      if (gcd_of(c) == 1 && canonical_sign(c)) {
-        CandidateLoop cand;
-        for (std::uint32_t s = si; states[s].previous != kNoState; s = states[s].previous) cand.loop.push_back(states[s].via);
-        std::reverse(cand.loop.begin(), cand.loop.end());
-        cand.homology = c;
-        cand.length = d;
-        for (long x : c) cand.layer = std::max<int>(cand.layer, static_cast<int>(std::abs(x)));
-        out.layers_used = std::max(out.layers_used, cand.layer);
-        out.candidates.push_back(std::move(cand));
-      }
-      continue;
-    }
+    const Vertex v = vertex_of(si);
+    const bool stop_here = si != 0 && v == tc.base;
+    if (!stop_here) settled_at[v.idx()].push_back(si);
+    const std::vector<long> c1 = unpack(states[si].cls, r);
     for (Halfedge in : mesh.halfedges_around_target(mesh.halfedge(v))) {
       const Halfedge step = mesh.opposite(in);  // v -> w
+      const Vertex w = mesh.target(step);
+      const double l = step_length[step.idx()];
+      // Pair with the states settled at w.
+      if (!stop_here)
+        for (std::uint32_t sj : settled_at[w.idx()]) {
+          const double total = d + l + states[sj].distance;
+          if (total > cutoff) continue;
+          const int* wt = h.weight(step);
+          const Packed p2 = states[sj].cls;
+          std::array<long, 12> c{};
+          bool ok = true;
+          long g = 0;
+          for (std::size_t i = 0; i < r && ok; ++i) {
+            c[i] = c1[i] + wt[i] - (static_cast<long>((p2 >> (kBits * i)) & 31u) - kOffset);
+            ok = std::abs(c[i]) <= options.layers;
+            g = std::gcd(g, std::abs(c[i]));
+          }
+          if (!ok || g != 1) continue;
+          std::size_t first = 0;
+          while (c[first] == 0) ++first;
+          const bool reversed = c[first] < 0;
+          Packed key = 0;
+          for (std::size_t i = 0; i < r; ++i) key |= static_cast<Packed>((reversed ? -c[i] : c[i]) + kOffset) << (kBits * i);
+          const auto [it, inserted] = best.try_emplace(key, Best{total, si, sj, step, reversed});
+          if (!inserted && total < it->second.length) it->second = Best{total, si, sj, step, reversed};
+        }
+      if (stop_here) continue;
       // Advance the packed class by the step's precomputed packed weights; fields stay in
       // [0, 30], so no field borrows from or carries into its neighbour.
       const Packed here = states[si].cls;
@@ -140,19 +172,19 @@ CoverSearch shortest_loops_by_class(const Mesh& mesh, const TreeCotree& tc, cons
         }
         if (!inside) continue;
       } else {
-        std::vector<long> c = unpack(here, r);
-        const int* w = h.weight(step);
+        std::vector<long> c = c1;
+        const int* wt = h.weight(step);
         bool inside = true;
         for (std::size_t i = 0; i < r; ++i) {
-          c[i] += w[i];
+          c[i] += wt[i];
           inside = inside && std::abs(c[i]) <= options.layers;
         }
         if (!inside) continue;
         next_cls = pack(c);
       }
-      const double nd = d + step_length[step.idx()];
-      if (nd > cutoff) continue;
-      const StateKey key{static_cast<std::uint32_t>(mesh.target(step).idx()), next_cls};
+      const double nd = d + l;
+      if (nd > cutoff / 2) continue;
+      const StateKey key{static_cast<std::uint32_t>(w.idx()), next_cls};
       const auto [id, inserted] = index.emplace(key, static_cast<std::uint32_t>(states.size()));
       if (inserted) {
         states.push_back({nd, si, step, key.cls});
@@ -165,6 +197,34 @@ CoverSearch shortest_loops_by_class(const Mesh& mesh, const TreeCotree& tc, cons
       }
     }
   }
+  auto path_to = [&](std::uint32_t s) {
+    Loop p;
+    for (; states[s].previous != kNoState; s = states[s].previous) p.push_back(states[s].via);
+    std::reverse(p.begin(), p.end());
+    return p;
+  };
+  for (const auto& [key, b] : best) {
+    if (!(b.length < 2 * frontier)) continue;
+    const std::vector<long> c = unpack(key, r);
+    CandidateLoop cand;
+    cand.loop = path_to(b.first);
+    cand.loop.push_back(b.middle);
+    const Loop back = path_to(b.second);
+    for (auto it = back.rbegin(); it != back.rend(); ++it) cand.loop.push_back(mesh.opposite(*it));
+    if (b.reversed) {
+      std::reverse(cand.loop.begin(), cand.loop.end());
+      for (Halfedge& x : cand.loop) x = mesh.opposite(x);
+    }
+    cand.homology = c;
+    cand.length = b.length;
+    for (long x : c) cand.layer = std::max<int>(cand.layer, static_cast<int>(std::abs(x)));
+    out.candidates.push_back(std::move(cand));
+  }
+  std::sort(out.candidates.begin(), out.candidates.end(), [](const CandidateLoop& a, const CandidateLoop& b) {
+    return a.length != b.length ? a.length < b.length : a.homology < b.homology;  // deterministic
+  });
+  if (out.candidates.size() > options.max_candidates) out.candidates.resize(options.max_candidates);
+  for (const auto& c : out.candidates) out.layers_used = std::max(out.layers_used, c.layer);
   return out;
 }
 

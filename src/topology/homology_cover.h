@@ -6,8 +6,10 @@
 // A state is a vertex together with the class of the path that reached it; walking halfedge h
 // adds the generator cocycles' value on h (HomologyCoordinates), so the preimages of the base
 // are the states (base, c), and the shortest path to (base, c) projects to the shortest loop
-// through the base in class c. Sheets are explored up to `layers` in every coordinate (the
-// paper finds 2-3 layers enough) and paths up to `length_factor` times the longest greedy
+// through the base in class c. The search meets in the middle: it runs only to half a loop's
+// length and joins two half paths across an edge, exactly. Sheets are explored up to `layers`
+// in every coordinate from either end (the paper finds 2-3 layers enough; the classes kept
+// are within `layers` too), and loops up to `length_factor` times the longest greedy
 // generator loop. Only primitive classes (gcd 1: the classes of simple non-separating curves)
 // are kept, one of c and -c.
 #include "topology/homology.h"
