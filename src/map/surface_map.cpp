@@ -1,5 +1,7 @@
 #include "map/surface_map.h"
 
+#include "mesh/build_mesh.h"
+
 #include "exact/meta_mesh.h"
 #include "mesh/load_mesh.h"
 #include "mesh/topology_report.h"
@@ -349,36 +351,21 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
       representative.push_back(v);
     }
   }
-  // Built face by face: Surface_mesh refuses a face that would make an edge or a vertex
-  // non-manifold or orient an edge twice the same way, which is the combinatorial check.
-  Mesh& mm_build = out.meta.mesh;
-  mm_build.reserve(static_cast<Mesh::size_type>(representative.size()), static_cast<Mesh::size_type>(3 * tri.triangles.size() / 2),
-                   static_cast<Mesh::size_type>(tri.triangles.size()));
-  for (std::uint32_t r : representative) mm_build.add_vertex(mesh::Point3(src[3 * r], src[3 * r + 1], src[3 * r + 2]));
-  for (std::size_t k = 0; k < tri.triangles.size(); ++k) {
-    const auto& t = tri.triangles[k];
-    const Vertex a(out.meta.glued_from[t[0]]), b(out.meta.glued_from[t[1]]), c(out.meta.glued_from[t[2]]);
-    if (a == b || b == c || a == c || mm_build.add_face(a, b, c) == Mesh::null_face()) {
-      out.certificate.problem = "meta-mesh: triangle " + std::to_string(k) + " cannot be glued in (degenerate or non-manifold)";
+  {
+    std::vector<mesh::Point3> points;
+    points.reserve(representative.size());
+    for (std::uint32_t r : representative) points.emplace_back(src[3 * r], src[3 * r + 1], src[3 * r + 2]);
+    std::vector<std::array<std::uint32_t, 3>> triangles;
+    triangles.reserve(tri.triangles.size());
+    for (const auto& t : tri.triangles)
+      triangles.push_back({out.meta.glued_from[t[0]], out.meta.glued_from[t[1]], out.meta.glued_from[t[2]]});
+    mesh::BuiltMesh built = mesh::build_manifold_mesh(points, triangles);
+    if (!built.ok()) {
+      out.certificate.problem = "meta-mesh: " + built.problem;
       out.timings.metamesh = seconds_since(t0);
       return out;
     }
-  }
-  for (Vertex v : mm_build.vertices())
-    if (mm_build.is_isolated(v)) {
-      out.certificate.problem = "meta-mesh: a glued vertex is in no triangle";
-      return out;
-    }
-  // One umbrella per vertex: the halfedges into it, counted directly, are the ones its
-  // circulator visits (a pinched vertex would have two disjoint fans).
-  {
-    std::vector<std::uint32_t> into(mm_build.number_of_vertices(), 0);
-    for (Halfedge h : mm_build.halfedges()) ++into[mm_build.target(h).idx()];
-    for (Vertex v : mm_build.vertices())
-      if (into[v.idx()] != mm_build.degree(v)) {
-        out.certificate.problem = "meta-mesh: vertex " + std::to_string(v.idx()) + " is not manifold";
-        return out;
-      }
+    out.meta.mesh = std::move(built.mesh);
   }
   const mesh::TopologyReport rm = mesh::compute_topology_report(out.meta.mesh);
   out.certificate.metamesh_closed_manifold = rm.boundary_loops.empty() && rm.components == 1 && rm.genus == out.genus &&

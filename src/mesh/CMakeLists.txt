@@ -5,6 +5,7 @@ add_library(topomap_mesh STATIC
   polygon_soup.cpp
   validate_soup.cpp
   load_mesh.cpp
+  build_mesh.cpp
   topology_report.cpp
   write_mesh.cpp)
 add_library(topomap::mesh ALIAS topomap_mesh)

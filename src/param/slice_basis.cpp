@@ -2,6 +2,7 @@
 
 #include "mesh/load_mesh.h"
 #include "mesh/topology_report.h"
+#include "mesh/build_mesh.h"
 #include "mesh/validate_soup.h"
 
 #include <algorithm>
@@ -87,9 +88,16 @@ Subdivided split_chords(const Mesh& m, const std::vector<InputLocation>& locatio
     std::rotate(poly.begin(), mid, poly.end());
     for (std::size_t i = 1; i + 1 < poly.size(); ++i) soup.polygons.push_back({poly[0], poly[i], poly[i + 1]});
   }
-  const mesh::ValidationResult valid = mesh::validate_soup(soup);
-  if (!valid.ok()) throw std::logic_error("slice_along_loops: splitting chords gave an invalid mesh: " + valid.errors.front().describe());
-  out.mesh = mesh::mesh_from_valid_soup(soup);
+  std::vector<mesh::Point3> points;
+  points.reserve(soup.points.size());
+  for (const auto& p : soup.points) points.emplace_back(p[0], p[1], p[2]);
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  triangles.reserve(soup.polygons.size());
+  for (const auto& t : soup.polygons)
+    triangles.push_back({static_cast<std::uint32_t>(t[0]), static_cast<std::uint32_t>(t[1]), static_cast<std::uint32_t>(t[2])});
+  mesh::BuiltMesh built = mesh::build_manifold_mesh(points, triangles);
+  if (!built.ok()) throw std::logic_error("slice_along_loops: splitting chords gave an invalid mesh: " + built.problem);
+  out.mesh = std::move(built.mesh);
   for (const Loop& l : loops) {
     Loop moved;
     for (Halfedge h : l) {

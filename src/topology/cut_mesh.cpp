@@ -1,7 +1,8 @@
 #include "topology/cut_mesh.h"
 
-#include "mesh/load_mesh.h"
+#include "mesh/build_mesh.h"
 
+#include <array>
 #include <stdexcept>
 
 namespace topomap::topology {
@@ -13,7 +14,8 @@ CutMesh cut_along_edges(const Mesh& mesh, const std::vector<char>& cut) {
   CutMesh out;
   // corner_copy[h]: the copy of target(h) used by face(h) (its corner at target(h)).
   std::vector<std::uint32_t> corner_copy(mesh.number_of_halfedges(), 0xffffffffu);
-  mesh::PolygonSoup soup;
+  std::vector<mesh::Point3> points;
+  std::vector<std::array<std::uint32_t, 3>> triangles;
   for (Vertex v : mesh.vertices()) {
     // Outgoing halfedges of v counter-clockwise, starting at a cut edge if there is one; a new
     // copy starts at every cut edge (a wedge runs counter-clockwise to the next cut).
@@ -31,9 +33,8 @@ CutMesh cut_along_edges(const Mesh& mesh, const std::vector<char>& cut) {
     for (std::size_t k = 0; k < around.size(); ++k) {
       const Halfedge h = around[(first + k) % around.size()];
       if (k == 0 || cut[mesh.edge(h).idx()]) {
-        copy = static_cast<std::uint32_t>(soup.points.size());
-        const auto& p = mesh.point(v);
-        soup.points.push_back({p.x(), p.y(), p.z()});
+        copy = static_cast<std::uint32_t>(points.size());
+        points.push_back(mesh.point(v));
         out.original_vertex.push_back(v);
       }
       // Face(h) has its corner at v between prev(h) (arriving) and h (leaving).
@@ -41,14 +42,18 @@ CutMesh cut_along_edges(const Mesh& mesh, const std::vector<char>& cut) {
     }
   }
   for (Face f : mesh.faces()) {
-    std::vector<std::size_t> poly;
-    for (Halfedge h : mesh.halfedges_around_face(mesh.halfedge(f))) poly.push_back(corner_copy[mesh.prev(h).idx()]);
     // Corner of face f at source(h) is corner_copy[prev(h)]; vertices in face order.
-    soup.polygons.push_back(poly);
+    std::array<std::uint32_t, 3> t{};
+    std::size_t k = 0;
+    for (Halfedge h : mesh.halfedges_around_face(mesh.halfedge(f))) {
+      if (k == 3) throw std::invalid_argument("cut_along_edges: the mesh has a face that is not a triangle");
+      t[k++] = corner_copy[mesh.prev(h).idx()];
+    }
+    triangles.push_back(t);
   }
-  const mesh::ValidationResult valid = mesh::validate_soup(soup);
-  if (!valid.ok()) throw std::logic_error("cut_along_edges: the cut mesh is invalid: " + valid.errors.front().describe());
-  out.mesh = mesh::mesh_from_valid_soup(soup);
+  mesh::BuiltMesh built = mesh::build_manifold_mesh(points, triangles);
+  if (!built.ok()) throw std::logic_error("cut_along_edges: the cut mesh is invalid: " + built.problem);
+  out.mesh = std::move(built.mesh);
   // The boundary counter-clockwise: border cycles of the cut mesh run clockwise around it.
   std::vector<Halfedge> border;
   for (Halfedge b : out.mesh.halfedges())
