@@ -173,3 +173,60 @@ BOOST_AUTO_TEST_CASE(every_status_has_a_distinct_message) {
 }
 
 BOOST_AUTO_TEST_SUITE_END()
+
+// build_manifold_mesh: the light builder for meshes topomap makes itself. Each defect the
+// soup validator would find combinatorially must be refused here too.
+#include "mesh/build_mesh.h"
+
+BOOST_AUTO_TEST_SUITE(build_manifold_mesh_checks)
+
+namespace {
+std::vector<Point3> tetra_points() { return {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}; }
+using Tris = std::vector<std::array<std::uint32_t, 3>>;
+const Tris kTetra{{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(closed_and_open_surfaces_are_built_with_their_numbering) {
+  const BuiltMesh b = build_manifold_mesh(tetra_points(), kTetra);
+  BOOST_TEST_REQUIRE(b.ok(), b.problem);
+  BOOST_TEST(b.mesh.number_of_faces() == 4u);
+  BOOST_TEST(b.mesh.is_valid(false));
+  for (std::size_t k = 0; k < kTetra.size(); ++k) {
+    std::vector<std::uint32_t> got;
+    for (Vertex v : b.mesh.vertices_around_face(b.mesh.halfedge(Face(static_cast<std::uint32_t>(k))))) got.push_back(v.idx());
+    std::rotate(got.begin(), std::min_element(got.begin(), got.end()), got.end());
+    std::vector<std::uint32_t> want(kTetra[k].begin(), kTetra[k].end());
+    std::rotate(want.begin(), std::min_element(want.begin(), want.end()), want.end());
+    BOOST_TEST(got == want);
+  }
+  const BuiltMesh open = build_manifold_mesh(tetra_points(), Tris(kTetra.begin(), kTetra.begin() + 3));
+  BOOST_TEST(open.ok(), open.problem);
+}
+
+BOOST_AUTO_TEST_CASE(defects_are_refused_with_a_reason) {
+  auto problem = [](std::vector<Point3> p, Tris t) { return build_manifold_mesh(p, t).problem; };
+  BOOST_TEST(problem(tetra_points(), {{0, 0, 1}}).find("repeated") != std::string::npos);
+  BOOST_TEST(problem(tetra_points(), {{0, 1, 7}}).find("missing") != std::string::npos);
+  // Same edge twice the same way (inconsistent orientation).
+  BOOST_TEST(problem(tetra_points(), {{0, 1, 2}, {0, 1, 3}}).find("non-manifold") != std::string::npos);
+  // Three faces on one edge.
+  std::vector<Point3> five = tetra_points();
+  five.push_back({1, 1, 1});
+  BOOST_TEST(!problem(five, {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}}).empty());
+  // Isolated vertex.
+  BOOST_TEST(problem(five, kTetra).find("in no triangle") != std::string::npos);
+  // Two tetrahedra sharing one vertex: a pinched vertex.
+  std::vector<Point3> pinched = tetra_points();
+  for (const Point3& q : tetra_points()) pinched.push_back({-q.x(), -q.y(), -q.z()});
+  Tris two = kTetra;
+  for (auto t : kTetra) {
+    for (auto& v : t) v = v == 0 ? 0 : v + 4;
+    two.push_back(t);
+  }
+  pinched.erase(pinched.begin() + 4);  // vertex 4 (a copy of 0) unused: renumber 5..7 -> 4..6
+  for (std::size_t k = 4; k < two.size(); ++k)
+    for (auto& v : two[k]) v = v == 0 ? 0 : v - 1;
+  BOOST_TEST(problem(pinched, two).find("manifold") != std::string::npos);  // refused by add_face or the fan count
+}
+
+BOOST_AUTO_TEST_SUITE_END()
