@@ -3,7 +3,7 @@
 // pairs refined by Loop subdivision to ~5k, ~25k and ~100k vertices each (the bundled double
 // torus and libcgal-demo's eight), plus both remeshed isotropically to ~25k vertices (the
 // issue's goal size). Prints a table and writes per-stage CSV.
-// Usage: map_bench [--csv FILE] [--max-vertices N]
+// Usage: map_bench [--csv FILE] [--max-vertices N] [--min-vertices N]
 #include "map/surface_map.h"
 #include "mesh/load_mesh.h"
 
@@ -21,11 +21,12 @@ using namespace topomap;
 
 int main(int argc, char** argv) {
   std::string csv = "map_bench.csv";
-  std::size_t max_vertices = 120000;
+  std::size_t max_vertices = 120000, min_vertices = 0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--csv") csv = argv[i + 1];
     else if (a == "--max-vertices") max_vertices = std::stoul(argv[i + 1]);
+    else if (a == "--min-vertices") min_vertices = std::stoul(argv[i + 1]);
   }
   auto load = [](const std::string& path, int levels) {
     mesh::LoadedMesh lm = mesh::load_mesh(path);
@@ -61,6 +62,7 @@ int main(int argc, char** argv) {
       t = remeshed(t, c.vertices);
     }
     if (s.number_of_vertices() > max_vertices || t.number_of_vertices() > max_vertices) continue;
+    if (s.number_of_vertices() < min_vertices || t.number_of_vertices() < min_vertices) continue;
     struct Result {
       map::MapTimings t;
       double total;
