@@ -331,10 +331,13 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
     if (is_vertex_of(mv, true) && out.source.border[mv.a].on_border()) p = &out.source.border[mv.a];
     else if (is_vertex_of(mv, false) && out.target.border[mv.b].on_border()) p = &out.target.border[mv.b];
     if (!p) return -1;
-    if (p->parameter == 0) return 0;  // every corner is the base vertex
+    const param::PolygonDomain& dom = out.source.domain;
+    const std::int64_t corners_from = static_cast<std::int64_t>(dom.sides()) * param::kParameterOne;
+    if (p->parameter == 0) return 1 + corners_from + static_cast<std::int64_t>(dom.corner_class[static_cast<std::size_t>(p->side)]);
     const std::int64_t here = static_cast<std::int64_t>(p->side) * param::kParameterOne + p->parameter;
-    const std::int64_t there = static_cast<std::int64_t>(out.source.domain.partner(static_cast<std::size_t>(p->side))) * param::kParameterOne +
-                               (param::kParameterOne - p->parameter);
+    const std::size_t partner = dom.partner(static_cast<std::size_t>(p->side));
+    if (partner == param::PolygonDomain::kNoPartner) return 1 + here;  // on a boundary of the surface
+    const std::int64_t there = static_cast<std::int64_t>(partner) * param::kParameterOne + (param::kParameterOne - p->parameter);
     return 1 + std::min(here, there);
   };
   out.meta.glued_from.assign(nm, UINT32_MAX);

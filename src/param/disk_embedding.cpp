@@ -60,7 +60,8 @@ std::vector<std::uint32_t> vertices_of(const exact::PlanarTriangulation& t, cons
 
 DiskEmbedding embed_disk(SlicedSurface s, const EmbedOptions& options) {
   DiskEmbedding e;
-  e.domain = polygon_domain(static_cast<int>(s.loops.size() / 2));
+  const int genus = static_cast<int>(s.loops.size() / 2);
+  e.domain = s.word == canonical_letters(genus) ? polygon_domain(genus) : word_domain(s.word);
   e.border = border_places(s);
   const mesh::Mesh& disk = s.disk.mesh;
   std::vector<char> fixed(disk.number_of_vertices(), 0);

@@ -1,5 +1,6 @@
 #include "param/polygon_domain.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -14,16 +15,72 @@ std::vector<int> canonical_letters(int genus) {
   return w;
 }
 
-PolygonDomain polygon_domain(int genus) {
-  if (genus < 1) throw std::invalid_argument("polygon_domain: genus " + std::to_string(genus) + " has no 4g-gon");
-  PolygonDomain d;
-  d.genus = genus;
-  d.letters = canonical_letters(genus);
-  if (genus == 1) {
-    d.corners = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-    return d;
+namespace {
+
+// Partners and corner classes from the letters; genus and boundaries from Euler's formula of the
+// gluing. Boundary sides (letters >= kBoundaryLetter) have no partner.
+void pair_sides(PolygonDomain& d) {
+  const std::size_t n = d.letters.size();
+  d.partners.assign(n, PolygonDomain::kNoPartner);
+  std::size_t paired = 0, unpaired = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const int l = d.letters[k];
+    if (l == 0 || l <= -kBoundaryLetter) throw std::invalid_argument("polygon_domain: bad letter " + std::to_string(l));
+    if (is_boundary_letter(l)) {
+      if (std::count(d.letters.begin(), d.letters.end(), l) != 1) throw std::invalid_argument("polygon_domain: a boundary letter occurs twice");
+      ++unpaired;
+      continue;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      if (d.letters[i] == -l) {
+        if (d.partners[k] != PolygonDomain::kNoPartner) throw std::invalid_argument("polygon_domain: a letter occurs twice");
+        d.partners[k] = i;
+      }
+    if (d.partners[k] == PolygonDomain::kNoPartner) throw std::invalid_argument("polygon_domain: a side has no partner");
+    ++paired;
   }
-  const int n = 4 * genus;
+  // Gluing side k to its partner p (reversed): corner k (start of k) meets corner p + 1 (end of p),
+  // corner k + 1 meets corner p.
+  std::vector<std::size_t> up(n);
+  for (std::size_t k = 0; k < n; ++k) up[k] = k;
+  auto find = [&](std::size_t x) {
+    while (up[x] != x) x = up[x] = up[up[x]];
+    return x;
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t p = d.partners[k];
+    if (p == PolygonDomain::kNoPartner) continue;
+    up[find(k)] = find((p + 1) % n);
+    up[find((k + 1) % n)] = find(p);
+  }
+  d.corner_class.assign(n, PolygonDomain::kNoPartner);
+  std::vector<std::size_t> class_of_root(n, PolygonDomain::kNoPartner);
+  std::size_t classes = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    std::size_t& c = class_of_root[find(k)];
+    if (c == PolygonDomain::kNoPartner) c = classes++;
+    d.corner_class[k] = c;
+  }
+  // Boundary cycles of the glued surface: each is a chain of boundary sides joined at corners.
+  std::vector<char> seen(n, 0);
+  d.boundaries = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!is_boundary_letter(d.letters[k]) || seen[k]) continue;
+    ++d.boundaries;
+    // Follow: the boundary side starting at the class of corner k + 1.
+    for (std::size_t s = k; !seen[s];) {
+      seen[s] = 1;
+      std::size_t next = s;
+      for (std::size_t i = 0; i < n; ++i)
+        if (is_boundary_letter(d.letters[i]) && d.corner_class[i] == d.corner_class[(s + 1) % n]) next = i;
+      s = next;
+    }
+  }
+  const long chi = static_cast<long>(classes) - static_cast<long>(paired / 2 + unpaired) + 1;
+  d.genus = static_cast<int>((2 - chi - static_cast<long>(d.boundaries)) / 2);
+}
+
+void regular_corners(PolygonDomain& d, int n) {
   const double scale = std::ldexp(1.0, kCornerBits);
   // Side 0 horizontal at the bottom: corner k at angle -pi/2 - pi/n + 2 pi k / n.
   for (int k = 0; k < n; ++k) {
@@ -33,12 +90,31 @@ PolygonDomain polygon_domain(int genus) {
   for (int k = 0; k < n; ++k)
     if (exact::orient2d(d.corner(k), d.corner(k + 1), d.corner(k + 2)) != exact::Sign::Positive)
       throw std::logic_error("polygon_domain: rounded corners are not strictly convex");
+}
+
+}  // namespace
+
+PolygonDomain polygon_domain(int genus) {
+  if (genus < 1) throw std::invalid_argument("polygon_domain: genus " + std::to_string(genus) + " has no 4g-gon");
+  PolygonDomain d;
+  d.letters = canonical_letters(genus);
+  pair_sides(d);
+  if (genus == 1) {
+    d.corners = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    return d;
+  }
+  regular_corners(d, 4 * genus);
   return d;
 }
 
-std::size_t PolygonDomain::partner(std::size_t k) const {
-  // Within each block x y x^-1 y^-1 the partner is two sides away.
-  return k % 4 < 2 ? k + 2 : k - 2;
+PolygonDomain word_domain(const std::vector<int>& letters) {
+  if (letters.size() < 3) throw std::invalid_argument("word_domain: a polygon needs at least 3 sides");
+  if (letters.size() > 512) throw std::invalid_argument("word_domain: more than 512 sides");
+  PolygonDomain d;
+  d.letters = letters;
+  pair_sides(d);
+  regular_corners(d, static_cast<int>(letters.size()));
+  return d;
 }
 
 exact::Point2 PolygonDomain::side_point(std::size_t k, std::int64_t j) const {

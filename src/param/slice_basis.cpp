@@ -218,6 +218,111 @@ SlicedSurface slice_along_loops(const Mesh& mesh, const std::vector<InputLocatio
     }
   }
   out.sides = std::move(sides);
+  out.word = word;
+  return out;
+}
+
+SlicedSurface slice_along_paths(const Mesh& mesh, const std::vector<InputLocation>& input_location, const std::vector<Loop>& paths,
+                                const std::vector<Loop>& boundaries) {
+  if (paths.empty()) throw std::invalid_argument("slice_along_paths: no paths");
+  if (input_location.size() != mesh.number_of_vertices()) throw std::invalid_argument("slice_along_paths: one input location per vertex");
+  std::size_t border_edges = 0, boundary_edges = 0;
+  for (Halfedge h : mesh.halfedges()) border_edges += mesh.is_border(h) ? 1 : 0;
+  auto check_walk = [&](const Loop& l, const std::string& what, bool closed) {
+    if (l.empty()) throw std::invalid_argument("slice_along_paths: " + what + " is empty");
+    for (std::size_t k = 0; k < l.size(); ++k) {
+      if (mesh.is_border(l[k]) || (!closed && mesh.is_border(mesh.edge(l[k]))))
+        throw std::invalid_argument("slice_along_paths: " + what + " runs along or outside the boundary");
+      if ((k + 1 < l.size() || closed) && mesh.target(l[k]) != mesh.source(l[(k + 1) % l.size()]))
+        throw std::invalid_argument("slice_along_paths: " + what + " is not a walk");
+    }
+  };
+  for (std::size_t i = 0; i < paths.size(); ++i) check_walk(paths[i], "path " + std::to_string(i + 1), false);
+  for (std::size_t i = 0; i < boundaries.size(); ++i) {
+    check_walk(boundaries[i], "boundary " + std::to_string(i + 1), true);
+    for (Halfedge h : boundaries[i])
+      if (!mesh.is_border(mesh.opposite(h))) throw std::invalid_argument("slice_along_paths: boundary " + std::to_string(i + 1) + " leaves the boundary");
+    boundary_edges += boundaries[i].size();
+  }
+  if (boundary_edges != border_edges) throw std::invalid_argument("slice_along_paths: the boundaries given are not all of the surface's boundary");
+  // Chords are split against the paths and the boundaries alike; they come back in that order.
+  std::vector<Loop> all = paths;
+  all.insert(all.end(), boundaries.begin(), boundaries.end());
+  Subdivided sub = split_chords(mesh, input_location, all);
+  SlicedSurface out;
+  out.split_chords = sub.chords;
+  out.surface = std::move(sub.mesh);
+  out.input_location = std::move(sub.input_location);
+  out.loops.assign(sub.loops.begin(), sub.loops.begin() + static_cast<std::ptrdiff_t>(paths.size()));
+  const std::vector<Loop> rims(sub.loops.begin() + static_cast<std::ptrdiff_t>(paths.size()), sub.loops.end());
+  const Mesh& m = out.surface;
+  out.base = m.source(out.loops.front().front());
+  std::vector<char> cut(m.number_of_edges(), 0);
+  std::map<std::size_t, int> letter;  // surface halfedge -> signed letter
+  for (std::size_t i = 0; i < out.loops.size(); ++i)
+    for (Halfedge h : out.loops[i]) {
+      if (cut[m.edge(h).idx()]) throw std::invalid_argument("slice_along_paths: paths share an edge or run twice along one");
+      cut[m.edge(h).idx()] = 1;
+      letter[h.idx()] = static_cast<int>(i + 1);
+      letter[m.opposite(h).idx()] = -static_cast<int>(i + 1);
+    }
+  for (std::size_t i = 0; i < rims.size(); ++i)
+    for (Halfedge h : rims[i]) letter[h.idx()] = kBoundaryLetter + static_cast<int>(i);
+  out.disk = topology::cut_along_edges(m, cut);
+  const topology::CutMesh& d = out.disk;
+  const mesh::TopologyReport report = mesh::compute_topology_report(d.mesh);
+  if (report.euler_characteristic != 1 || report.boundary_loops.size() != 1 || report.components != 1)
+    throw std::invalid_argument("slice_along_paths: cutting along the paths does not give one disk (chi = " +
+                                std::to_string(report.euler_characteristic) + ", " + std::to_string(report.boundary_loops.size()) +
+                                " boundary loops)");
+  // Corners: where the boundary passes from one path (or boundary) to another, or turns round at
+  // a leaf.
+  const std::size_t nb = d.boundary.size();
+  std::vector<std::size_t> corners;
+  for (std::size_t k = 0; k < nb; ++k)
+    if (letter.at(d.boundary[k].idx()) != letter.at(d.boundary[(k + nb - 1) % nb].idx())) corners.push_back(k);
+  if (corners.size() != 2 * out.loops.size() + rims.size())
+    throw std::invalid_argument("slice_along_paths: the disk has " + std::to_string(corners.size()) + " sides, not twice the " +
+                                std::to_string(out.loops.size()) + " paths and once the " + std::to_string(rims.size()) + " boundaries");
+  const std::size_t nc = corners.size();
+  std::vector<std::vector<std::int64_t>> params;
+  for (const Loop& l : out.loops) params.push_back(loop_parameters(m, l));
+  std::vector<DiskSide> sides;
+  for (std::size_t c = 0; c < nc; ++c) {
+    DiskSide s;
+    const std::size_t from = corners[c], to = c + 1 < nc ? corners[c + 1] : corners[0] + nb;
+    s.letter = letter.at(d.boundary[from].idx());
+    for (std::size_t k = from; k <= to; ++k) s.vertices.push_back(d.boundary_vertices[k % nb]);
+    if (is_boundary_letter(s.letter)) {
+      // A boundary of the surface: parameters by arc length along the disk's side.
+      const Loop& rim = rims[static_cast<std::size_t>(s.letter - kBoundaryLetter)];
+      if (to - from != rim.size()) throw std::invalid_argument("slice_along_paths: a boundary is not met at exactly one vertex");
+      Loop along;
+      for (std::size_t k = from; k < to; ++k) along.push_back(d.boundary[k % nb]);
+      s.loop = out.loops.size() + static_cast<std::size_t>(s.letter - kBoundaryLetter);
+      s.forward = true;
+      s.parameters = loop_parameters(m, along);
+      sides.push_back(std::move(s));
+      continue;
+    }
+    s.loop = static_cast<std::size_t>(std::abs(s.letter) - 1);
+    s.forward = s.letter > 0;
+    const Loop& l = out.loops[s.loop];
+    if (s.vertices.size() != l.size() + 1) throw std::invalid_argument("slice_along_paths: a side of the disk is not one whole path");
+    const std::vector<std::int64_t>& j = params[s.loop];
+    const std::size_t n = l.size();
+    for (std::size_t k = 0; k <= n; ++k) {
+      const std::size_t at = s.forward ? k : n - k;
+      const Vertex expected = at < n ? m.source(l[at]) : m.target(l[n - 1]);
+      if (d.original_vertex[s.vertices[k].idx()] != expected) throw std::logic_error("slice_along_paths: side and path disagree");
+      s.parameters.push_back(s.forward ? j[k] : kParameterOne - j[n - k]);
+    }
+    sides.push_back(std::move(s));
+  }
+  const auto first = std::find_if(sides.begin(), sides.end(), [](const DiskSide& s) { return s.letter == 1; });
+  std::rotate(sides.begin(), first, sides.end());
+  for (const DiskSide& s : sides) out.word.push_back(s.letter);
+  out.sides = std::move(sides);
   return out;
 }
 

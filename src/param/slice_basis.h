@@ -41,6 +41,7 @@ struct SlicedSurface {
   topology::CutMesh disk;                               // `surface` cut along the loops; faces keep their numbers
   std::vector<DiskSide> sides;                          // 4g, counter-clockwise from the corner where a1 starts
   std::size_t split_chords = 0;
+  std::vector<int> word;                                // the sides' letters (canonical for a basis)
 };
 
 // \pre the loops are a canonical basis through `base` on `mesh`, as canonical_bases returns
@@ -49,6 +50,18 @@ struct SlicedSurface {
 // the base has not 4g copies, or the boundary word is not a1 b1 a1^-1 b1^-1 ...
 SlicedSurface slice_along_loops(const Mesh& mesh, const std::vector<topology::InputLocation>& input_location, Vertex base,
                                 const std::vector<topology::Loop>& loops);
+
+// Slicing a surface along open edge paths that form a tree (each path a simple walk between two
+// vertices, paths meeting only at their ends, the tree meeting each boundary loop of the surface
+// at exactly one vertex): the disk's boundary runs round the tree, each path once forward (letter
+// +i) and once backward (-i), and round each boundary loop once (letter kBoundaryLetter + i, a
+// side without partner). `boundaries[i]` is boundary loop i as the walk of its interior halfedges
+// from and to the vertex the tree meets (all boundary loops must be given). The sides start at
+// the corner where path 1 runs forward; `loops` holds the paths (boundary sides refer to loop
+// index paths + i); `base` is the start of path 1. Throws std::invalid_argument naming what does
+// not hold (not a walk, paths sharing an edge, the cut not one disk, a side not one whole path).
+SlicedSurface slice_along_paths(const Mesh& mesh, const std::vector<topology::InputLocation>& input_location,
+                                const std::vector<topology::Loop>& paths, const std::vector<topology::Loop>& boundaries = {});
 
 // The basis `index` of a BasisSet. \pre index < set.bases.size()
 SlicedSurface slice_along_basis(const topology::BasisSet& set, std::size_t index);

@@ -9,8 +9,6 @@ namespace topomap::topology {
 
 CutMesh cut_along_edges(const Mesh& mesh, const std::vector<char>& cut) {
   if (cut.size() != mesh.number_of_edges()) throw std::invalid_argument("cut_along_edges: one flag per edge");
-  for (Halfedge h : mesh.halfedges())
-    if (mesh.is_border(h)) throw std::invalid_argument("cut_along_edges: the mesh has a boundary");
   CutMesh out;
   // corner_copy[h]: the copy of target(h) used by face(h) (its corner at target(h)).
   std::vector<std::uint32_t> corner_copy(mesh.number_of_halfedges(), 0xffffffffu);
@@ -26,16 +24,22 @@ CutMesh cut_along_edges(const Mesh& mesh, const std::vector<char>& cut) {
       h = mesh.opposite(mesh.prev(h));
       if (h == start) break;
     }
+    // The mesh's own boundary edges are cuts too; the outside (a border halfedge) has no corner.
+    auto is_cut = [&](Halfedge h) { return cut[mesh.edge(h).idx()] || mesh.is_border(mesh.edge(h)); };
     std::size_t first = 0;
-    while (first < around.size() && !cut[mesh.edge(around[first]).idx()]) ++first;
+    while (first < around.size() && !is_cut(around[first])) ++first;
     if (first == around.size()) first = 0;
     std::uint32_t copy = 0;
+    bool fresh = true;
     for (std::size_t k = 0; k < around.size(); ++k) {
       const Halfedge h = around[(first + k) % around.size()];
-      if (k == 0 || cut[mesh.edge(h).idx()]) {
+      if (is_cut(h)) fresh = true;
+      if (mesh.is_border(h)) continue;
+      if (fresh) {
         copy = static_cast<std::uint32_t>(points.size());
         points.push_back(mesh.point(v));
         out.original_vertex.push_back(v);
+        fresh = false;
       }
       // Face(h) has its corner at v between prev(h) (arriving) and h (leaving).
       corner_copy[mesh.prev(h).idx()] = copy;

@@ -21,7 +21,9 @@ struct CutMesh {
   std::vector<Vertex> boundary_vertices;
 };
 
-// \pre cut[e] for each edge of mesh; mesh closed and oriented.
+// \pre cut[e] for each edge of mesh; mesh oriented. The mesh's own boundary edges are cut
+// edges whether flagged or not (a surface with boundary cut along a tree that meets each
+// boundary loop once is a disk too); `boundary` then holds the first border cycle found.
 CutMesh cut_along_edges(const Mesh& mesh, const std::vector<char>& cut);
 
 }  // namespace topomap::topology

@@ -4,6 +4,7 @@
 #include "param/polygon_domain.h"
 #include "support/test_cases.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -104,6 +105,65 @@ BOOST_AUTO_TEST_CASE(bad_arguments_throw) {
   const PolygonDomain d = polygon_domain(2);
   BOOST_CHECK_THROW(d.side_point(0, -1), std::invalid_argument);
   BOOST_CHECK_THROW(d.side_point(0, kParameterOne + 1), std::invalid_argument);
+}
+
+BOOST_AUTO_TEST_CASE(canonical_domains_pair_sides_and_glue_all_corners_to_one_point) {
+  for (int g = 1; g <= 5; ++g) {
+    const PolygonDomain d = polygon_domain(g);
+    BOOST_TEST(d.genus == g);
+    BOOST_TEST(d.boundaries == 0u);
+    for (std::size_t k = 0; k < d.sides(); ++k) {
+      BOOST_TEST(d.letters[d.partner(k)] == -d.letters[k]);
+      BOOST_TEST(d.partner(d.partner(k)) == k);
+      BOOST_TEST(d.corner_class[k] == 0u);  // every corner is the base vertex
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(word_domains_of_cut_trees) {
+  // A sphere cut along a path of m edges-paths 1..m: the word 1 2 .. m -m .. -1, genus 0, and
+  // m + 1 points (the tree's vertices) as corner classes.
+  for (int m = 2; m <= 15; ++m) {
+    std::vector<int> w;
+    for (int i = 1; i <= m; ++i) w.push_back(i);
+    for (int i = m; i >= 1; --i) w.push_back(-i);
+    const PolygonDomain d = word_domain(w);
+    BOOST_TEST(d.sides() == 2u * static_cast<std::size_t>(m));
+    BOOST_TEST(d.genus == 0);
+    BOOST_TEST(d.boundaries == 0u);
+    std::size_t classes = 0;
+    for (std::size_t c : d.corner_class) classes = std::max(classes, c + 1);
+    BOOST_TEST(classes == static_cast<std::size_t>(m + 1));
+    // The leaf at the far end (corner m) is alone; an inner tree vertex joins two corners.
+    BOOST_TEST(std::count(d.corner_class.begin(), d.corner_class.end(), d.corner_class[static_cast<std::size_t>(m)]) == 1);
+    BOOST_TEST(d.corner_class[1] == d.corner_class[2u * static_cast<std::size_t>(m) - 1]);
+    for (std::size_t k = 0; k < d.sides(); ++k)
+      BOOST_TEST((exact::orient2d(d.corner(k), d.corner(k + 1), d.corner(k + 2)) == exact::Sign::Positive));
+  }
+  // The canonical word through word_domain gives the same pairing as polygon_domain.
+  const PolygonDomain c = word_domain(canonical_letters(3)), p = polygon_domain(3);
+  BOOST_TEST(c.genus == 3);
+  BOOST_TEST(c.partners == p.partners);
+  BOOST_TEST(c.corner_class == p.corner_class);
+  // A tree attached to one boundary: B 1 2 -2 -1 is a disk (genus 0, one boundary).
+  const PolygonDomain b = word_domain({kBoundaryLetter, 1, 2, -2, -1});
+  BOOST_TEST(b.genus == 0);
+  BOOST_TEST(b.boundaries == 1u);
+  BOOST_TEST(b.partner(0) == PolygonDomain::kNoPartner);
+  BOOST_TEST(b.corner_class[0] == b.corner_class[1]);  // the boundary side starts and ends where the tree meets it
+  // A torus with a boundary: a b a^-1 b^-1 B.
+  const PolygonDomain t = word_domain({1, 2, -1, -2, kBoundaryLetter});
+  BOOST_TEST(t.genus == 1);
+  BOOST_TEST(t.boundaries == 1u);
+}
+
+BOOST_AUTO_TEST_CASE(bad_words_throw) {
+  BOOST_CHECK_THROW(word_domain({1, -1}), std::invalid_argument);               // two sides
+  BOOST_CHECK_THROW(word_domain({1, 2, -1}), std::invalid_argument);            // 2 has no partner
+  BOOST_CHECK_THROW(word_domain({1, 1, -1, -1}), std::invalid_argument);        // a letter twice
+  BOOST_CHECK_THROW(word_domain({1, 0, -1}), std::invalid_argument);            // letter 0
+  BOOST_CHECK_THROW(word_domain({kBoundaryLetter, kBoundaryLetter, 1, -1}), std::invalid_argument);
+  BOOST_CHECK_THROW(word_domain(std::vector<int>(600, 1)), std::invalid_argument);
 }
 
 BOOST_AUTO_TEST_SUITE_END()
