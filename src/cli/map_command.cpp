@@ -230,7 +230,7 @@ int run_map(const Arguments& args) {
   j["certificate"] = {{"source_embedding_injective", c.source_embedding_injective},
                       {"target_embedding_injective", c.target_embedding_injective},
                       {"overlay_valid", c.overlay_valid},
-                      {"metamesh_closed_manifold", c.metamesh_closed_manifold},
+                      {"metamesh_closed_manifold", c.metamesh_manifold},
                       {"contains_every_vertex", c.contains_every_vertex},
                       {"homology_matches_request", c.homology_matches_prediction && (!wanted || m.predicted == *wanted)},
                       {"valid", c.valid()},
@@ -239,7 +239,7 @@ int run_map(const Arguments& args) {
                     {"metamesh", m.timings.metamesh}, {"homology", m.timings.homology}, {"total", total}};
   const Coding coding(m.source.sliced.surface);
   bool ok = true;
-  if (!options.preview && c.metamesh_closed_manifold) {
+  if (!options.preview && c.metamesh_manifold) {
     const mesh::Mesh& mm = m.meta.mesh;
     const auto faces = mesh::triangle_indices(mm);
     std::vector<PlyVertex> v;

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
+#include <memory>
 #include <stdexcept>
 
 namespace topomap::map {
@@ -258,53 +259,16 @@ std::optional<Choice> realize_homology(const topology::BasisSet& ss, const topol
   return std::nullopt;
 }
 
-SurfaceMap map_surfaces(const Mesh& source, const Mesh& target, const MapOptions& options) {
-  const mesh::TopologyReport rs = mesh::compute_topology_report(source), rt = mesh::compute_topology_report(target);
-  if (!rs.boundary_loops.empty() || !rt.boundary_loops.empty())
-    throw std::invalid_argument("surfaces with boundary are mapped through their features");
-  if (rs.genus != rt.genus)
-    throw std::invalid_argument("genus differs: source " + std::to_string(rs.genus) + ", target " + std::to_string(rt.genus));
-  if (rs.genus < 1) throw std::invalid_argument("genus-0 meshes need feature curves");
-  check_rotation(static_cast<int>(rs.genus), options.rotate);
-  const auto t0 = std::chrono::steady_clock::now();
-  const topology::BasisSet ss = default_bases(source, options.source_basis + 1);
-  const topology::BasisSet ts = default_bases(target, options.target_basis + 1);
-  const double bases = seconds_since(t0);
-  SurfaceMap out = map_surfaces(ss, ts, options);
-  out.timings.bases = bases;
-  return out;
-}
-
-SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& ts, const MapOptions& options) {
-  SurfaceMap out;
-  out.genus = static_cast<int>(ss.bases.at(0).loops.size() / 2);
-  if (static_cast<int>(ts.bases.at(0).loops.size() / 2) != out.genus) throw std::invalid_argument("genus differs");
-  out.rotate = options.rotate;
-  out.source_basis = options.source_basis;
-  out.target_basis = options.target_basis;
-  check_rotation(out.genus, options.rotate);
-  if (options.source_basis >= ss.bases.size() || options.target_basis >= ts.bases.size())
-    throw std::invalid_argument("map_surfaces: the bases asked for were not computed");
-  auto t0 = std::chrono::steady_clock::now();
-
-  // 2. Embeddings; tau relabels the target's loops.
-  t0 = std::chrono::steady_clock::now();
-  out.source = param::embed_disk(param::slice_along_basis(ss, options.source_basis), options.embed);
-  const std::vector<Loop> rotated = rotate_loops(ts.mesh, ts.bases[options.target_basis].loops, options.rotate);
-  out.target = param::embed_disk(param::slice_along_loops(ts.mesh, ts.input_location, ts.base, rotated), options.embed);
-  out.source_input = out.source.sliced.input_location;
-  out.target_input = out.target.sliced.input_location;
-  out.certificate.source_embedding_injective = out.source.certificate.valid();
-  out.certificate.target_embedding_injective = out.target.certificate.valid();
-  out.timings.embeddings = seconds_since(t0);
-
-  out.predicted = predicted_homology(ss, ts, options.source_basis, options.target_basis, options.rotate);
-  if (options.preview) return out;
-
+bool overlay_and_glue(SurfaceMap& out, GluedOverlay& g, std::size_t boundaries) {
+  const int genus = out.genus;
   // 3. Exact overlay of the two embeddings.
-  t0 = std::chrono::steady_clock::now();
-  const exact::PlanarTriangulation pa = out.source.planar(), pb = out.target.planar();
-  const exact::TriangulationTopology ta(pa), tb(pb);
+  auto t0 = std::chrono::steady_clock::now();
+  g.pa = out.source.planar();
+  g.pb = out.target.planar();
+  g.ta = std::make_unique<exact::TriangulationTopology>(g.pa);
+  g.tb = std::make_unique<exact::TriangulationTopology>(g.pb);
+  const exact::PlanarTriangulation &pa = g.pa, &pb = g.pb;
+  const exact::TriangulationTopology &ta = *g.ta, &tb = *g.tb;
   out.overlay = exact::overlay(pa, pb);
   const exact::OverlayCertificate oc = exact::certify_overlay(out.overlay, pa, pb);
   out.certificate.overlay_valid = oc.valid();
@@ -366,14 +330,15 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
     if (!built.ok()) {
       out.certificate.problem = "meta-mesh: " + built.problem;
       out.timings.metamesh = seconds_since(t0);
-      return out;
+      return false;
     }
     out.meta.mesh = std::move(built.mesh);
   }
   const mesh::TopologyReport rm = mesh::compute_topology_report(out.meta.mesh);
-  out.certificate.metamesh_closed_manifold = rm.boundary_loops.empty() && rm.components == 1 && rm.genus == out.genus &&
-                                             rm.euler_characteristic == 2 - 2 * out.genus;
-  if (!out.certificate.metamesh_closed_manifold) out.certificate.problem = "meta-mesh: not a closed surface of genus " + std::to_string(out.genus);
+  out.certificate.metamesh_manifold = rm.boundary_loops.size() == boundaries && rm.components == 1 && rm.genus == genus &&
+                                      rm.euler_characteristic == 2 - 2 * genus - static_cast<long>(boundaries);
+  if (!out.certificate.metamesh_manifold)
+    out.certificate.problem = "meta-mesh: not a connected surface of genus " + std::to_string(genus) + " with " + std::to_string(boundaries) + " boundary loops";
   for (std::uint32_t r : representative) {
     out.meta.target_position.emplace_back(dst[3 * r], dst[3 * r + 1], dst[3 * r + 2]);
     out.meta.kind.push_back(out.overlay.vertices[r].kind);
@@ -381,8 +346,9 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
     out.meta.source_bary.push_back(at[r].a_bary);
   }
   // Every surface vertex is one meta-vertex: all its disk copies glue to the same one.
-  const std::vector<std::uint32_t> meta_of_a = meta_vertex_of_inputs(out.overlay, true, out.source.uv.size());
-  const std::vector<std::uint32_t> meta_of_b = meta_vertex_of_inputs(out.overlay, false, out.target.uv.size());
+  g.meta_of_a = meta_vertex_of_inputs(out.overlay, true, out.source.uv.size());
+  g.meta_of_b = meta_vertex_of_inputs(out.overlay, false, out.target.uv.size());
+  const std::vector<std::uint32_t> &meta_of_a = g.meta_of_a, &meta_of_b = g.meta_of_b;
   auto vertex_map = [&](const param::DiskEmbedding& e, bool of_a) {
     std::vector<Vertex> m(e.sliced.surface.number_of_vertices(), Mesh::null_vertex());
     const std::vector<std::uint32_t>& meta_of_disk = of_a ? meta_of_a : meta_of_b;
@@ -408,7 +374,57 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
   if (!out.certificate.contains_every_vertex && out.certificate.problem.empty())
     out.certificate.problem = "meta-mesh: a surface vertex is missing or split";
   out.timings.metamesh = seconds_since(t0);
-  if (!out.certificate.metamesh_closed_manifold || !out.certificate.contains_every_vertex) return out;
+  return out.certificate.overlay_valid && out.certificate.metamesh_manifold && out.certificate.contains_every_vertex;
+}
+
+
+SurfaceMap map_surfaces(const Mesh& source, const Mesh& target, const MapOptions& options) {
+  const mesh::TopologyReport rs = mesh::compute_topology_report(source), rt = mesh::compute_topology_report(target);
+  if (!rs.boundary_loops.empty() || !rt.boundary_loops.empty())
+    throw std::invalid_argument("surfaces with boundary are mapped through their features");
+  if (rs.genus != rt.genus)
+    throw std::invalid_argument("genus differs: source " + std::to_string(rs.genus) + ", target " + std::to_string(rt.genus));
+  if (rs.genus < 1) throw std::invalid_argument("genus-0 meshes need feature curves");
+  check_rotation(static_cast<int>(rs.genus), options.rotate);
+  const auto t0 = std::chrono::steady_clock::now();
+  const topology::BasisSet ss = default_bases(source, options.source_basis + 1);
+  const topology::BasisSet ts = default_bases(target, options.target_basis + 1);
+  const double bases = seconds_since(t0);
+  SurfaceMap out = map_surfaces(ss, ts, options);
+  out.timings.bases = bases;
+  return out;
+}
+
+SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& ts, const MapOptions& options) {
+  SurfaceMap out;
+  out.genus = static_cast<int>(ss.bases.at(0).loops.size() / 2);
+  if (static_cast<int>(ts.bases.at(0).loops.size() / 2) != out.genus) throw std::invalid_argument("genus differs");
+  out.rotate = options.rotate;
+  out.source_basis = options.source_basis;
+  out.target_basis = options.target_basis;
+  check_rotation(out.genus, options.rotate);
+  if (options.source_basis >= ss.bases.size() || options.target_basis >= ts.bases.size())
+    throw std::invalid_argument("map_surfaces: the bases asked for were not computed");
+  auto t0 = std::chrono::steady_clock::now();
+
+  // 2. Embeddings; tau relabels the target's loops.
+  t0 = std::chrono::steady_clock::now();
+  out.source = param::embed_disk(param::slice_along_basis(ss, options.source_basis), options.embed);
+  const std::vector<Loop> rotated = rotate_loops(ts.mesh, ts.bases[options.target_basis].loops, options.rotate);
+  out.target = param::embed_disk(param::slice_along_loops(ts.mesh, ts.input_location, ts.base, rotated), options.embed);
+  out.source_input = out.source.sliced.input_location;
+  out.target_input = out.target.sliced.input_location;
+  out.certificate.source_embedding_injective = out.source.certificate.valid();
+  out.certificate.target_embedding_injective = out.target.certificate.valid();
+  out.timings.embeddings = seconds_since(t0);
+
+  out.predicted = predicted_homology(ss, ts, options.source_basis, options.target_basis, options.rotate);
+  if (options.preview) return out;
+
+  GluedOverlay glued_overlay;
+  if (!overlay_and_glue(out, glued_overlay, 0)) return out;
+  const exact::TriangulationTopology &ta = *glued_overlay.ta, &tb = *glued_overlay.tb;
+  const std::vector<std::uint32_t> &meta_of_a = glued_overlay.meta_of_a, &meta_of_b = glued_overlay.meta_of_b;
 
   // 5. f* measured on the meta-mesh: the source's own tree-cotree generator loops (not the
   //    loops the map was built from) and target basis 0, as meta-edge walks.

@@ -18,6 +18,7 @@
 #include "param/disk_embedding.h"
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,12 +48,12 @@ struct MetaMesh {
 struct MapCertificate {
   bool source_embedding_injective = false, target_embedding_injective = false;
   bool overlay_valid = false;
-  bool metamesh_closed_manifold = false;  // validated as a closed, oriented, connected surface of genus g
+  bool metamesh_manifold = false;  // validated as an oriented, connected surface of genus g with the inputs' boundary loops
   bool contains_every_vertex = false;     // every vertex of both (subdivided) surfaces is one meta-vertex
   bool homology_matches_prediction = false;
   std::string problem;
   bool valid() const {
-    return source_embedding_injective && target_embedding_injective && overlay_valid && metamesh_closed_manifold &&
+    return source_embedding_injective && target_embedding_injective && overlay_valid && metamesh_manifold &&
            contains_every_vertex && homology_matches_prediction;
   }
 };
@@ -87,6 +88,21 @@ SurfaceMap map_surfaces(const mesh::Mesh& source, const mesh::Mesh& target, cons
 // The same from bases computed beforehand. \pre source has basis options.source_basis and
 // basis 0, target has basis 0 and options.target_basis.
 SurfaceMap map_surfaces(const topology::BasisSet& source, const topology::BasisSet& target, const MapOptions& options);
+
+// Stages 3 and 4 for two embeddings on one domain (out.source, out.target, out.genus set): the
+// exact overlay and its certificate, the meta-mesh triangulated, lifted to both surfaces and
+// glued along partner sides, certified as a connected oriented surface of out.genus with
+// `boundaries` boundary loops containing every vertex of both surfaces. Fills out.overlay,
+// out.meta and those certificate fields; false (with certificate.problem) when one fails.
+struct GluedOverlay {
+  exact::PlanarTriangulation pa, pb;                        // the two embeddings
+  std::unique_ptr<exact::TriangulationTopology> ta, tb;     // over pa, pb (so GluedOverlay stays put)
+  std::vector<std::uint32_t> meta_of_a, meta_of_b;          // per disk vertex: its overlay meta-vertex
+  GluedOverlay() = default;
+  GluedOverlay(const GluedOverlay&) = delete;
+  GluedOverlay& operator=(const GluedOverlay&) = delete;
+};
+bool overlay_and_glue(SurfaceMap& out, GluedOverlay& glued, std::size_t boundaries);
 
 // The bases both meshes get by default: through a vertex of highest valence, `count` of them.
 topology::BasisSet default_bases(const mesh::Mesh& m, std::size_t count);
