@@ -1,6 +1,7 @@
 #include "cli/closed_input.h"
 #include "cli/commands.h"
 #include "cli/sha256.h"
+#include "features/feature_map.h"
 #include "map/point_locator.h"
 #include "map/surface_map.h"
 #include "mesh/load_mesh.h"
@@ -122,21 +123,44 @@ int run_map(const Arguments& args) {
   const std::vector<double> morphs = parse_times(args.value("--morph").value_or("0.25,0.5,0.75"));
   options.preview = args.flag("--preview");
 
+  const std::optional<std::string> feature_file = args.value("--features");
+  if (feature_file) {
+    if (args.value("--rotate") || args.value("--source-basis") || args.value("--target-basis") || args.value("--homology"))
+      throw UsageError("--features maps genus-0 surfaces, which have no rotations, bases or homology to choose");
+  }
+
   mesh::LoadedMesh meshes[2];
   const std::string files[2] = {source_file, target_file};
   long genus[2] = {0, 0};
+  std::size_t boundaries[2] = {0, 0};
   for (int i = 0; i < 2; ++i) {
+    if (feature_file) {
+      meshes[i] = mesh::load_mesh(files[i]);
+      for (const std::string& w : meshes[i].warnings) std::cerr << "topomap: warning: " << files[i] << ": " << w << '\n';
+      if (!meshes[i].ok()) {
+        report_input_error(files[i], meshes[i].errors.front().describe());
+        return kExitInvalidInput;
+      }
+      const mesh::TopologyReport r = mesh::compute_topology_report(meshes[i].mesh);
+      genus[i] = r.genus;
+      boundaries[i] = r.boundary_loops.size();
+      continue;
+    }
     std::optional<ClosedMesh> closed = read_closed_mesh(files[i]);
     if (!closed) return kExitInvalidInput;
     meshes[i] = std::move(closed->loaded);
     genus[i] = closed->report.genus;
   }
   const long g0 = genus[0], g1 = genus[1];
+  if (feature_file && boundaries[0] != boundaries[1]) {
+    report_input_error(target_file, std::to_string(boundaries[1]) + " boundary loops differ from the source's " + std::to_string(boundaries[0]));
+    return kExitInvalidInput;
+  }
   if (g0 != g1) {
     report_input_error(target_file, "genus " + std::to_string(g1) + " differs from the source's genus " + std::to_string(g0));
     return kExitInvalidInput;
   }
-  const int limit = g0 == 1 ? 4 : static_cast<int>(g0);
+  const int limit = g0 == 1 ? 4 : std::max(1, static_cast<int>(g0));
   if (options.rotate >= limit) {
     report_input_error(target_file, "--rotate " + std::to_string(options.rotate) + " is out of range 0.." + std::to_string(limit - 1) +
                                         " for genus " + std::to_string(g0));
@@ -183,8 +207,45 @@ int run_map(const Arguments& args) {
 
   const auto t0 = std::chrono::steady_clock::now();
   map::SurfaceMap m;
+  std::optional<features::FeatureMap> fm;
+  if (feature_file) {
+    std::vector<features::FeatureSpec> specs;
+    try {
+      specs = features::read_feature_file(*feature_file);
+    } catch (const features::FeatureError& e) {
+      std::cerr << "topomap: error: " << e.what() << '\n';
+      return kExitInvalidInput;
+    }
+    std::vector<features::FeatureCurve> curves[2];
+    for (int i = 0; i < 2; ++i) {
+      try {
+        curves[i] = features::resolve_curves(meshes[i].mesh, specs, i == 0, meshes[i].input_vertex);
+      } catch (const features::FeatureError& e) {
+        report_input_error(*feature_file, e.what());
+        return kExitInvalidInput;
+      }
+    }
+    features::FeatureMapOptions fo;
+    fo.embed = options.embed;
+    fo.preview = options.preview;
+    try {
+      fm = features::map_with_features(meshes[0].mesh, meshes[1].mesh, curves[0], curves[1], fo);
+    } catch (const features::FeatureError& e) {
+      report_input_error(*feature_file, e.what());
+      return kExitInvalidInput;
+    } catch (const std::runtime_error& e) {
+      report_input_error(source_file, e.what());
+      return kExitInvalidInput;
+    } catch (const std::invalid_argument& e) {
+      report_input_error(source_file, e.what());
+      return kExitInvalidInput;
+    }
+    m = std::move(fm->map);
+  }
   try {
-    if (wanted) {
+    if (feature_file) {
+      // mapped above
+    } else if (wanted) {
       constexpr std::size_t kSearchBases = 3;
       const topology::BasisSet ss = map::default_bases(meshes[0].mesh, kSearchBases);
       const topology::BasisSet ts = map::default_bases(meshes[1].mesh, kSearchBases);
@@ -227,19 +288,46 @@ int run_map(const Arguments& args) {
   if (wanted) j["homology_requested"] = *wanted;
   j["preview"] = options.preview;
   const map::MapCertificate& c = m.certificate;
+  const bool closed = boundaries[0] == 0;
   j["certificate"] = {{"source_embedding_injective", c.source_embedding_injective},
                       {"target_embedding_injective", c.target_embedding_injective},
                       {"overlay_valid", c.overlay_valid},
-                      {"metamesh_closed_manifold", c.metamesh_manifold},
+                      {closed ? "metamesh_closed_manifold" : "metamesh_manifold_with_boundary", c.metamesh_manifold},
                       {"contains_every_vertex", c.contains_every_vertex},
                       {"homology_matches_request", c.homology_matches_prediction && (!wanted || m.predicted == *wanted)},
                       {"valid", c.valid()},
                       {"problem", c.problem}};
-  j["timings_s"] = {{"bases", m.timings.bases}, {"embeddings", m.timings.embeddings}, {"overlay", m.timings.overlay},
+  j["boundary_loops"] = boundaries[0];
+  if (fm) {
+    const features::FeatureAlignment& fa = fm->features;
+    j["features"] = fa.curves + fa.points;
+    j["feature_curves"] = fa.curves;
+    j["point_features"] = fa.points;
+    j["genus_after_features"] = fa.expected_doubled_genus;
+    j["genus_after_features_measured"] = {{"source", fa.doubled_genus_source ? json(*fa.doubled_genus_source) : json(nullptr)},
+                                          {"target", fa.doubled_genus_target ? json(*fa.doubled_genus_target) : json(nullptr)}};
+    j["tethers"] = {{"count", fa.tethers}, {"source_edges", fa.source_tether_edges}, {"target_edges", fa.target_tether_edges}};
+    j["polygon_sides"] = fa.word.size();
+    json list = json::array();
+    for (std::size_t i = 0; i < fm->source_curves.size(); ++i) {
+      auto file_indices = [&](int side, const features::FeatureCurve& fc) {
+        std::vector<std::size_t> v;
+        for (mesh::Vertex x : fc.vertices) v.push_back(meshes[side].input_vertex.empty() ? x.idx() : meshes[side].input_vertex[x.idx()]);
+        return v;
+      };
+      list.push_back({{"name", fm->source_curves[i].name},
+                      {"source_vertices", file_indices(0, fm->source_curves[i])},
+                      {"target_vertices", file_indices(1, fm->target_curves[i])},
+                      {"aligned", i < fa.aligned.size() ? json(static_cast<bool>(fa.aligned[i])) : json(nullptr)}});
+    }
+    j["feature_curves_list"] = list;
+    j["certificate"]["features_aligned"] = c.features_aligned;
+  }
+  j["timings_s"] = {{"features", m.timings.features}, {"bases", m.timings.bases}, {"embeddings", m.timings.embeddings}, {"overlay", m.timings.overlay},
                     {"metamesh", m.timings.metamesh}, {"homology", m.timings.homology}, {"total", total}};
   const Coding coding(m.source.sliced.surface);
   bool ok = true;
-  if (!options.preview && c.metamesh_manifold) {
+  if (!options.preview && c.metamesh_manifold && c.contains_every_vertex) {
     const mesh::Mesh& mm = m.meta.mesh;
     const auto faces = mesh::triangle_indices(mm);
     std::vector<PlyVertex> v;
@@ -348,9 +436,13 @@ int run_map(const Arguments& args) {
     report_input_error(source_file, "the map failed its certificate: " + c.problem);
     return kExitInvalidInput;
   }
-  std::cout << "topomap map: genus " << m.genus << ", rotate " << m.rotate << ", bases " << m.source_basis << "/" << m.target_basis;
+  if (fm)
+    std::cout << "topomap map: genus 0, " << fm->features.curves << " feature curves, " << fm->features.points << " point features, "
+              << boundaries[0] << " boundary loops (g' = " << fm->features.expected_doubled_genus << ")";
+  else
+    std::cout << "topomap map: genus " << m.genus << ", rotate " << m.rotate << ", bases " << m.source_basis << "/" << m.target_basis;
   if (options.preview) std::cout << " (preview: vertex correspondence and colours, no meta-mesh)";
-  else std::cout << ": meta-mesh of " << m.meta.mesh.number_of_vertices() << " vertices, " << m.meta.mesh.number_of_faces() << " faces; certified";
+  else std::cout << ": meta-mesh of " << m.meta.mesh.number_of_vertices() << " vertices, " << m.meta.mesh.number_of_faces() << " faces; certified" << (fm ? ", every feature aligned" : "");
   std::cout << "; " << total << " s; written to " << dir.string() << '\n';
   return kExitOk;
 }

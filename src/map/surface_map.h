@@ -51,15 +51,18 @@ struct MapCertificate {
   bool metamesh_manifold = false;  // validated as an oriented, connected surface of genus g with the inputs' boundary loops
   bool contains_every_vertex = false;     // every vertex of both (subdivided) surfaces is one meta-vertex
   bool homology_matches_prediction = false;
+  bool features_requested = false;  // a feature map: then features_aligned is part of validity
+  bool features_aligned = false;    // every source feature's meta-edges are exactly its target curve's
   std::string problem;
   bool valid() const {
     return source_embedding_injective && target_embedding_injective && overlay_valid && metamesh_manifold &&
-           contains_every_vertex && homology_matches_prediction;
+           contains_every_vertex && homology_matches_prediction && (!features_requested || features_aligned);
   }
 };
 
 struct MapTimings {
   double bases = 0, embeddings = 0, overlay = 0, metamesh = 0, homology = 0;
+  double features = 0;  // resolving feature curves, cut trees, double covers (feature maps)
 };
 
 struct SurfaceMap {

@@ -1,0 +1,353 @@
+#include "features/feature_curves.h"
+
+#include "mesh/build_mesh.h"
+#include "mesh/topology_report.h"
+#include "topology/cut_mesh.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <queue>
+#include <sstream>
+
+namespace topomap::features {
+namespace {
+
+using nlohmann::json;
+
+std::string describe(std::size_t index, const std::string& name) {
+  return "feature " + std::to_string(index + 1) + (name.empty() ? std::string() : " ('" + name + "')");
+}
+
+CurveSpec parse_curve(const json& c, const std::string& where) {
+  CurveSpec s;
+  if (!c.is_object()) throw FeatureError(where + " must be {\"vertices\": [...]} or {\"points\": [[x, y, z], ...]}");
+  const bool has_v = c.contains("vertices"), has_p = c.contains("points");
+  if (has_v == has_p) throw FeatureError(where + " must have exactly one of \"vertices\" and \"points\"");
+  const json& list = has_v ? c["vertices"] : c["points"];
+  if (!list.is_array() || list.empty()) throw FeatureError(where + ": \"" + (has_v ? "vertices" : "points") + "\" must be a non-empty list");
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const json& x = list[k];
+    if (has_v) {
+      if (!x.is_number_integer() || x.get<long long>() < 0)
+        throw FeatureError(where + ": vertex " + std::to_string(k + 1) + " of the list is not a non-negative integer");
+      s.vertices.push_back(x.get<std::size_t>());
+    } else {
+      if (!x.is_array() || x.size() != 3 || !x[0].is_number() || !x[1].is_number() || !x[2].is_number())
+        throw FeatureError(where + ": point " + std::to_string(k + 1) + " is not [x, y, z]");
+      const std::array<double, 3> p{x[0].get<double>(), x[1].get<double>(), x[2].get<double>()};
+      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+        throw FeatureError(where + ": point " + std::to_string(k + 1) + " is not finite");
+      s.points.push_back(p);
+    }
+  }
+  return s;
+}
+
+double edge_length(const Mesh& m, Halfedge h) {
+  return std::sqrt(CGAL::squared_distance(m.point(m.source(h)), m.point(m.target(h))));
+}
+
+bool on_boundary(const Mesh& m, Vertex v) { return m.is_border(v, false); }
+
+double bbox_diagonal(const Mesh& m) {
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (Vertex v : m.vertices())
+    for (int i = 0; i < 3; ++i) {
+      lo[i] = std::min(lo[i], m.point(v)[i]);
+      hi[i] = std::max(hi[i], m.point(v)[i]);
+    }
+  double s = 0;
+  for (int i = 0; i < 3; ++i) s += (hi[i] - lo[i]) * (hi[i] - lo[i]);
+  return std::sqrt(s);
+}
+
+// Distance from p to the surface (every triangle; feature files hold few points).
+double distance_to_surface(const Mesh& m, const mesh::Point3& p) {
+  double best = 1e300;
+  for (mesh::Face f : m.faces()) {
+    const Halfedge h = m.halfedge(f);
+    const mesh::Kernel::Triangle_3 t(m.point(m.source(h)), m.point(m.target(h)), m.point(m.target(m.next(h))));
+    best = std::min(best, CGAL::squared_distance(p, t));
+  }
+  return std::sqrt(best);
+}
+
+Vertex nearest_vertex(const Mesh& m, const mesh::Point3& p) {
+  Vertex best(0);
+  double d = 1e300;
+  for (Vertex v : m.vertices()) {
+    const double e = CGAL::squared_distance(p, m.point(v));
+    if (e < d) {
+      d = e;
+      best = v;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+std::vector<FeatureSpec> parse_features(const std::string& text, const std::string& file) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw FeatureError(file + ": not valid JSON (" + std::string(e.what()) + ")");
+  }
+  if (!j.is_object() || !j.contains("features") || !j["features"].is_array())
+    throw FeatureError(file + ": expected {\"features\": [{\"name\": ..., \"source\": ..., \"target\": ...}, ...]}");
+  std::vector<FeatureSpec> out;
+  std::size_t sources = 0, targets = 0;
+  for (std::size_t i = 0; i < j["features"].size(); ++i) {
+    const json& f = j["features"][i];
+    if (!f.is_object()) throw FeatureError(file + ": " + describe(i, "") + " is not an object");
+    sources += f.contains("source") ? 1 : 0;
+    targets += f.contains("target") ? 1 : 0;
+  }
+  if (sources != targets || sources != j["features"].size())
+    throw FeatureError(file + ": unequal numbers of curves on the two sides (" + std::to_string(sources) + " source, " +
+                       std::to_string(targets) + " target curves in " + std::to_string(j["features"].size()) +
+                       " features): every feature needs a \"source\" and a \"target\" curve");
+  for (std::size_t i = 0; i < j["features"].size(); ++i) {
+    const json& f = j["features"][i];
+    FeatureSpec s;
+    if (f.contains("name")) {
+      if (!f["name"].is_string()) throw FeatureError(file + ": " + describe(i, "") + ": \"name\" must be a string");
+      s.name = f["name"].get<std::string>();
+    }
+    const std::string where = file + ": " + describe(i, s.name);
+    s.source = parse_curve(f["source"], where + " source");
+    s.target = parse_curve(f["target"], where + " target");
+    out.push_back(std::move(s));
+  }
+  if (out.empty()) throw FeatureError(file + ": the feature list is empty");
+  return out;
+}
+
+std::vector<FeatureSpec> read_feature_file(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw FeatureError(file.string() + ": cannot read the feature file");
+  std::stringstream s;
+  s << in.rdbuf();
+  return parse_features(s.str(), file.string());
+}
+
+std::optional<topology::Loop> shortest_path(const Mesh& m, const std::vector<Vertex>& from, Vertex to, const std::vector<char>& blocked) {
+  const std::size_t n = m.number_of_vertices();
+  std::vector<double> dist(n, 1e300);
+  std::vector<Halfedge> via(n, Mesh::null_halfedge());
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  for (Vertex s : from) {
+    dist[s.idx()] = 0;
+    queue.emplace(0.0, s.idx());
+  }
+  while (!queue.empty()) {
+    const auto [d, u] = queue.top();
+    queue.pop();
+    if (d > dist[u]) continue;
+    if (u == to.idx()) break;
+    const Vertex uv(u);
+    if (blocked[u] && d > 0) continue;  // a blocked vertex is only ever a start
+    for (Halfedge in : m.halfedges_around_target(m.halfedge(uv))) {
+      const Halfedge h = m.opposite(in);  // u -> w
+      const Vertex w = m.target(h);
+      if (blocked[w.idx()] && w != to) continue;
+      const double e = d + edge_length(m, h);
+      if (e < dist[w.idx()]) {
+        dist[w.idx()] = e;
+        via[w.idx()] = h;
+        queue.emplace(e, w.idx());
+      }
+    }
+  }
+  if (dist[to.idx()] >= 1e300) return std::nullopt;
+  topology::Loop path;
+  for (Vertex v = to; via[v.idx()] != Mesh::null_halfedge(); v = m.source(via[v.idx()])) path.push_back(via[v.idx()]);
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+std::vector<FeatureCurve> resolve_curves(const Mesh& m, const std::vector<FeatureSpec>& specs, bool source,
+                                         const std::vector<std::size_t>& file_vertex, const SnapOptions& options) {
+  const std::string side = source ? "source" : "target";
+  std::map<std::size_t, Vertex> by_file;
+  for (Vertex v : m.vertices()) by_file[file_vertex.empty() ? v.idx() : file_vertex[v.idx()]] = v;
+  const double diagonal = bbox_diagonal(m);
+  std::vector<FeatureCurve> curves;
+  std::vector<int> owner(m.number_of_vertices(), -1);  // feature using each vertex
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const CurveSpec& spec = source ? specs[i].source : specs[i].target;
+    const std::string where = describe(i, specs[i].name) + " (" + side + ")";
+    FeatureCurve c;
+    c.name = specs[i].name;
+    std::vector<char> used(m.number_of_vertices(), 0);
+    auto append = [&](Vertex v) {
+      if (used[v.idx()]) throw FeatureError(where + " is self-intersecting: it passes vertex " + std::to_string(file_vertex.empty() ? v.idx() : file_vertex[v.idx()]) + " twice" +
+                                            (v == c.vertices.front() ? " (closed curves are not supported: cut one into two features)" : ""));
+      used[v.idx()] = 1;
+      c.vertices.push_back(v);
+    };
+    if (!spec.by_points()) {
+      for (std::size_t k = 0; k < spec.vertices.size(); ++k) {
+        const auto it = by_file.find(spec.vertices[k]);
+        if (it == by_file.end())
+          throw FeatureError(where + ": vertex " + std::to_string(spec.vertices[k]) + " is not a vertex of the mesh");
+        if (!c.vertices.empty()) {
+          const Halfedge h = m.halfedge(c.vertices.back(), it->second);
+          if (h == Mesh::null_halfedge())
+            throw FeatureError(where + " is not an edge path: vertices " + std::to_string(spec.vertices[k - 1]) + " and " +
+                               std::to_string(spec.vertices[k]) + " are not joined by an edge");
+          c.path.push_back(h);
+        }
+        append(it->second);
+      }
+    } else {
+      for (std::size_t k = 0; k < spec.points.size(); ++k) {
+        const mesh::Point3 p(spec.points[k][0], spec.points[k][1], spec.points[k][2]);
+        const double d = distance_to_surface(m, p);
+        if (d > options.max_distance * diagonal) {
+          std::ostringstream o;
+          o << where << ": point " << (k + 1) << " is " << d << " from the surface (more than " << options.max_distance * 100
+            << "% of the bounding-box diagonal " << diagonal << ")";
+          throw FeatureError(o.str());
+        }
+        const Vertex v = nearest_vertex(m, p);
+        if (c.vertices.empty()) {
+          append(v);
+          continue;
+        }
+        if (v == c.vertices.back()) continue;  // two points snapped to one vertex
+        if (used[v.idx()]) append(v);          // reports the self-intersection
+        std::vector<char> blocked = used;
+        const std::optional<topology::Loop> p2 = shortest_path(m, {c.vertices.back()}, v, blocked);
+        if (!p2) throw FeatureError(where + ": points " + std::to_string(k) + " and " + std::to_string(k + 1) + " cannot be joined without crossing the curve");
+        for (Halfedge h : *p2) {
+          c.path.push_back(h);
+          append(m.target(h));
+        }
+      }
+    }
+    for (Vertex v : c.vertices) {
+      if (on_boundary(m, v))
+        throw FeatureError(where + " is on a boundary of the surface (vertex " + std::to_string(file_vertex.empty() ? v.idx() : file_vertex[v.idx()]) +
+                           "): boundaries are features already");
+      if (owner[v.idx()] >= 0)
+        throw FeatureError(where + " touches or crosses " + describe(static_cast<std::size_t>(owner[v.idx()]), specs[static_cast<std::size_t>(owner[v.idx()])].name) +
+                           " at vertex " + std::to_string(file_vertex.empty() ? v.idx() : file_vertex[v.idx()]));
+    }
+    for (Vertex v : c.vertices) owner[v.idx()] = static_cast<int>(i);
+    curves.push_back(std::move(c));
+  }
+  return curves;
+}
+
+CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves) {
+  if (curves.empty()) throw FeatureError("no feature curves");
+  const mesh::TopologyReport report = mesh::compute_topology_report(m);
+  if (report.boundary_loops.size() > 1)
+    throw FeatureError("the surface has " + std::to_string(report.boundary_loops.size()) +
+                       " boundary loops: feature maps handle at most one boundary so far");
+  const bool closed = report.boundary_loops.empty();
+  if (closed && report.genus == 0 && curves.size() < 2)
+    throw FeatureError("a closed genus-0 surface needs at least two features (got " + std::to_string(curves.size()) +
+                       "): with fewer the cut tree does not open it into a polygon");
+  std::vector<char> blocked(m.number_of_vertices(), 0);
+  for (const FeatureCurve& c : curves)
+    for (Vertex v : c.vertices) blocked[v.idx()] = 1;
+  std::vector<Vertex> rim;
+  for (Vertex v : m.vertices())
+    if (on_boundary(m, v)) {
+      blocked[v.idx()] = 1;
+      rim.push_back(v);
+    }
+  CutTree t;
+  auto add_tether = [&](const std::vector<Vertex>& from, Vertex to, const std::string& what) {
+    const std::optional<topology::Loop> p = shortest_path(m, from, to, blocked);
+    if (!p || p->empty()) throw FeatureError("cannot join " + what + " by an edge path that avoids the other features");
+    for (Halfedge h : *p) blocked[m.target(h).idx()] = 1;
+    blocked[m.source(p->front()).idx()] = 1;
+    t.tether_edges += p->size();
+    t.paths.push_back(*p);
+    t.role.push_back(-1);
+  };
+  auto name = [&](std::size_t i) { return describe(i, curves[i].name); };
+  if (!closed) {
+    add_tether(rim, curves[0].vertices.front(), "the boundary and " + name(0));
+    // The boundary walked from where T0 leaves it, interior on the left.
+    const Vertex x = m.source(t.paths.front().front());
+    Halfedge b = Mesh::null_halfedge();
+    for (Halfedge h : m.halfedges_around_target(m.halfedge(x)))
+      if (m.is_border(h)) b = h;  // border halfedge arriving at x; its opposite leaves x inside
+    if (b == Mesh::null_halfedge()) throw std::logic_error("cut_tree: the tether does not start on the boundary");
+    topology::Loop loop;
+    for (Halfedge c = b;;) {
+      loop.push_back(m.opposite(c));
+      c = m.prev(c);
+      if (c == b) break;
+    }
+    t.boundaries.push_back(loop);
+  }
+  for (std::size_t i = 0; i < curves.size(); ++i) {
+    if (i > 0) add_tether({curves[i - 1].vertices.back()}, curves[i].vertices.front(), name(i - 1) + " and " + name(i));
+    if (!curves[i].is_point()) {
+      t.paths.push_back(curves[i].path);
+      t.role.push_back(static_cast<int>(i));
+    }
+  }
+  if (closed && t.paths.size() == 1) {
+    // Two sides cannot make a polygon: split the lone path at its middle vertex.
+    const topology::Loop whole = t.paths.front();
+    if (whole.size() < 2) throw FeatureError("the two features are neighbouring vertices: too close to cut the surface open between them");
+    const auto mid = whole.begin() + static_cast<std::ptrdiff_t>(whole.size() / 2);
+    t.paths = {topology::Loop(whole.begin(), mid), topology::Loop(mid, whole.end())};
+    t.role = {t.role.front(), t.role.front()};
+  }
+  return t;
+}
+
+std::optional<long> doubled_genus(const Mesh& m, const std::vector<FeatureCurve>& curves) {
+  std::vector<char> cut(m.number_of_edges(), 0);
+  bool any = false;
+  for (const FeatureCurve& c : curves)
+    for (Halfedge h : c.path) {
+      cut[m.edge(h).idx()] = 1;
+      any = true;
+    }
+  for (Halfedge h : m.halfedges()) any = any || m.is_border(h);
+  if (!any) return std::nullopt;
+  const topology::CutMesh open = topology::cut_along_edges(m, cut);
+  const Mesh& o = open.mesh;
+  // Copy 2 is the mirror image: its interior vertices are new, its boundary vertices shared.
+  std::vector<mesh::Point3> points;
+  for (Vertex v : o.vertices()) points.push_back(o.point(v));
+  std::vector<std::uint32_t> mirror(o.number_of_vertices());
+  for (Vertex v : o.vertices()) {
+    if (o.is_border(v, false)) {
+      mirror[v.idx()] = v.idx();
+    } else {
+      mirror[v.idx()] = static_cast<std::uint32_t>(points.size());
+      points.push_back(o.point(v));
+    }
+  }
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  for (mesh::Face f : o.faces()) {
+    std::array<std::uint32_t, 3> t{};
+    int k = 0;
+    for (Vertex v : o.vertices_around_face(o.halfedge(f))) t[static_cast<std::size_t>(k++)] = v.idx();
+    triangles.push_back(t);
+    triangles.push_back({mirror[t[0]], mirror[t[2]], mirror[t[1]]});
+  }
+  const mesh::BuiltMesh doubled = mesh::build_manifold_mesh(points, triangles);
+  if (!doubled.ok()) throw std::logic_error("doubled_genus: the double cover is not a surface: " + doubled.problem);
+  const mesh::TopologyReport r = mesh::compute_topology_report(doubled.mesh);
+  if (!r.boundary_loops.empty() || r.components != 1) throw std::logic_error("doubled_genus: the double cover is not closed and connected");
+  return r.genus;
+}
+
+}  // namespace topomap::features

@@ -1,0 +1,102 @@
+#pragma once
+// Feature curves (the paper's section 3.4): matched edge paths on the source and the target that
+// the map must carry exactly onto each other, read from a JSON file, resolved on a mesh and
+// validated, and joined into one cut tree.
+//
+// File format (README, "Feature curves"):
+//   {"features": [{"name": "left ear", "source": C, "target": C}, ...]}
+// with C either {"vertices": [i, j, ...]} (an edge path, vertex indices as numbered in the mesh
+// file) or {"points": [[x, y, z], ...]} (each point snapped to its nearest vertex, consecutive
+// ones joined by shortest edge paths). A curve of one vertex or one point is a point feature: the
+// map sends that vertex exactly onto its partner.
+//
+// Everything here is combinatorial except snapping (nearest vertex, distance to the surface) and
+// the choice of shortest paths (edge lengths); neither decides topology.
+#include "mesh/mesh_types.h"
+#include "topology/tree_cotree.h"
+
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace topomap::features {
+
+using mesh::Halfedge;
+using mesh::Mesh;
+using mesh::Vertex;
+
+// A feature file or a curve that cannot be used; what() is one line naming the curve.
+class FeatureError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct CurveSpec {
+  std::vector<std::size_t> vertices;                 // file vertex indices, when given so
+  std::vector<std::array<double, 3>> points;         // else points to snap
+  bool by_points() const { return vertices.empty(); }
+};
+
+struct FeatureSpec {
+  std::string name;
+  CurveSpec source, target;
+};
+
+// Parses a feature file. Throws FeatureError ("FILE: feature 2 ('nose'): ...") for unreadable
+// JSON, a missing or malformed curve, or an entry with a source curve but no target curve.
+std::vector<FeatureSpec> read_feature_file(const std::filesystem::path& file);
+std::vector<FeatureSpec> parse_features(const std::string& json_text, const std::string& file_name = "features");
+
+struct SnapOptions {
+  double max_distance = 0.01;  // of the bounding-box diagonal: points farther from the surface are refused
+};
+
+// A feature curve on one mesh: its vertices in order (one for a point feature) and its edges.
+struct FeatureCurve {
+  std::string name;
+  std::vector<Vertex> vertices;
+  topology::Loop path;  // vertices.size() - 1 halfedges
+  bool is_point() const { return vertices.size() == 1; }
+};
+
+// Resolves the `side` ("source" or "target") curves of `specs` on `mesh` and validates them
+// together. `file_vertex` is mesh vertex -> file vertex index (LoadedMesh::input_vertex; empty:
+// the identity). Throws FeatureError naming the curve: a vertex index not in the mesh, not an
+// edge path, self-intersecting (a vertex twice, or closed), touching or crossing another feature
+// (sharing a vertex), on a boundary of the surface, a point too far from the surface.
+std::vector<FeatureCurve> resolve_curves(const Mesh& mesh, const std::vector<FeatureSpec>& specs, bool source,
+                                         const std::vector<std::size_t>& file_vertex = {}, const SnapOptions& options = {});
+
+// The shortest edge path (by edge length) from any vertex of `from` to `to` through vertices not
+// `blocked` (the ends may be blocked); nullopt if there is none.
+std::optional<topology::Loop> shortest_path(const Mesh& mesh, const std::vector<Vertex>& from, Vertex to,
+                                            const std::vector<char>& blocked);
+
+// One cut tree through all feature curves: C1, tether T1 (end of C1 to start of C2), C2, ..., Cn,
+// and for a surface with one boundary a first tether T0 from its nearest boundary vertex to the
+// start of C1, so that cutting along the tree leaves one disk (param::slice_along_paths). The
+// tethers are shortest paths that avoid every other feature and tether vertex and the boundary.
+struct CutTree {
+  std::vector<topology::Loop> paths;    // in order, each a simple edge path; point features are no path
+  std::vector<int> role;                // per path: feature index (0-based) or -1 for a tether
+  std::vector<topology::Loop> boundaries;  // the boundary loop, walked from where T0 starts (at most one)
+  std::size_t tether_edges = 0;
+};
+
+// \pre curves validated by resolve_curves on `mesh`; mesh connected, at most one boundary loop.
+// Throws FeatureError when two consecutive curves cannot be joined, when the surface has more
+// than one boundary loop, or when the tree would not cut a closed surface into a polygon (fewer
+// than two features on a closed genus-0 surface).
+CutTree cut_tree(const Mesh& mesh, const std::vector<FeatureCurve>& curves);
+
+// The genus of the double cover the paper builds (section 3.4): the surface cut along every
+// feature curve (point features excepted), glued to its mirror image along all boundaries. For a
+// genus-g surface with n curves and b boundary loops it is 2g + n + b - 1; measured here by
+// building that surface and counting, not by the formula. nullopt when n + b = 0 (point features
+// on a closed surface: nothing to double along).
+std::optional<long> doubled_genus(const Mesh& mesh, const std::vector<FeatureCurve>& curves);
+
+}  // namespace topomap::features

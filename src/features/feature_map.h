@@ -1,0 +1,56 @@
+#pragma once
+// Surface maps with exact feature alignment (the paper's section 3.4 and the feature part of
+// section 4), for genus-0 surfaces, closed or with one boundary loop.
+//
+// The paper turns each feature curve into a handle (cut along the curves, glue a mirrored copy:
+// genus g' = 2g + n - 1) and maps the doubled surfaces with canonical bases whose loops run round
+// the feature handles. A one-base canonical system on the doubled surface cannot contain the
+// seams themselves (its loops meet only at the base, while the seams are disjoint and separate
+// the two copies), so feature alignment there is up to homotopy. topomap aligns exactly by taking
+// what that construction does on one copy directly: every surface is cut along one tree made of
+// the feature curves joined in the user's order by tethers (shortest paths avoiding the other
+// features; a first tether to the boundary loop, which is itself a feature), which opens it into
+// a disk whose boundary reads C1 T1 C2 ... Cn Cn^-1 ... T1^-1 C1^-1 (plus one unpaired boundary
+// side). Both surfaces go onto the same regular polygon for that word (param::word_domain) with
+// matching letters, are overlaid exactly and glued back along partner sides, which sews every
+// cut closed again. Each feature curve then lies on the same two polygon sides in both
+// embeddings, so the meta-mesh edges along the source curve are exactly those along the target
+// curve: checked combinatorially, not assumed. g' is still reported, measured on the double cover
+// (features::doubled_genus) of each surface.
+#include "features/feature_curves.h"
+#include "map/surface_map.h"
+
+#include <optional>
+#include <vector>
+
+namespace topomap::features {
+
+struct FeatureMapOptions {
+  param::EmbedOptions embed;
+  bool preview = false;  // stop after the embeddings
+};
+
+struct FeatureAlignment {
+  std::size_t curves = 0, points = 0;      // feature curves and point features
+  std::size_t boundaries = 0;              // boundary loops of each surface (features too)
+  long expected_doubled_genus = 0;         // 2g + n + b - 1 (n curves, b boundaries)
+  std::optional<long> doubled_genus_source, doubled_genus_target;  // measured on each double cover
+  std::size_t tethers = 0, source_tether_edges = 0, target_tether_edges = 0;
+  std::vector<int> word;                   // the polygon's side letters
+  std::vector<bool> aligned;               // per feature
+};
+
+struct FeatureMap {
+  map::SurfaceMap map;  // genus 0; certificate.features_requested set
+  FeatureAlignment features;
+  std::vector<FeatureCurve> source_curves, target_curves;
+};
+
+// \pre both meshes valid and connected; curves from resolve_curves on each (same specs). Throws
+// FeatureError for a topology it cannot map (genus other than 0, unequal boundaries, more than
+// one boundary, a feature that is a point on one side and a curve on the other, too few
+// features) and std::runtime_error when a stage fails.
+FeatureMap map_with_features(const mesh::Mesh& source, const mesh::Mesh& target, const std::vector<FeatureCurve>& source_curves,
+                             const std::vector<FeatureCurve>& target_curves, const FeatureMapOptions& options = {});
+
+}  // namespace topomap::features
