@@ -52,7 +52,7 @@ double edge_length(const Mesh& m, Halfedge h) {
   return std::sqrt(CGAL::squared_distance(m.point(m.source(h)), m.point(m.target(h))));
 }
 
-bool on_boundary(const Mesh& m, Vertex v) { return m.is_border(v, false); }
+bool on_boundary(const Mesh& m, Vertex v) { return m.is_border(v); }
 
 double bbox_diagonal(const Mesh& m) {
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
@@ -311,43 +311,71 @@ CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves) {
   return t;
 }
 
-std::optional<long> doubled_genus(const Mesh& m, const std::vector<FeatureCurve>& curves) {
-  std::vector<char> cut(m.number_of_edges(), 0);
+std::optional<long> doubled_genus(const Mesh& input, const std::vector<FeatureCurve>& curves) {
   bool any = false;
-  for (const FeatureCurve& c : curves)
-    for (Halfedge h : c.path) {
-      cut[m.edge(h).idx()] = 1;
-      any = true;
-    }
-  for (Halfedge h : m.halfedges()) any = any || m.is_border(h);
+  for (Halfedge h : input.halfedges()) any = any || input.is_border(h);
+  for (const FeatureCurve& c : curves) any = any || !c.path.empty();
   if (!any) return std::nullopt;
-  const topology::CutMesh open = topology::cut_along_edges(m, cut);
-  const Mesh& o = open.mesh;
-  // Copy 2 is the mirror image: its interior vertices are new, its boundary vertices shared.
+  // A curve of one edge has no inner vertex to split, so cutting would not open it: such edges
+  // get a midpoint first (the two faces beside each split in two).
   std::vector<mesh::Point3> points;
-  for (Vertex v : o.vertices()) points.push_back(o.point(v));
-  std::vector<std::uint32_t> mirror(o.number_of_vertices());
-  for (Vertex v : o.vertices()) {
-    if (o.is_border(v, false)) {
-      mirror[v.idx()] = v.idx();
-    } else {
-      mirror[v.idx()] = static_cast<std::uint32_t>(points.size());
-      points.push_back(o.point(v));
+  for (Vertex v : input.vertices()) points.push_back(input.point(v));
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> midpoint;  // directed edge -> midpoint
+  for (const FeatureCurve& c : curves)
+    if (c.path.size() == 1) {
+      const std::uint32_t u = input.source(c.path[0]).idx(), w = input.target(c.path[0]).idx();
+      const auto& p = points[u];
+      const auto& q = points[w];
+      midpoint[{u, w}] = midpoint[{w, u}] = static_cast<std::uint32_t>(points.size());
+      points.emplace_back(0.5 * (p.x() + q.x()), 0.5 * (p.y() + q.y()), 0.5 * (p.z() + q.z()));
     }
-  }
   std::vector<std::array<std::uint32_t, 3>> triangles;
-  for (mesh::Face f : o.faces()) {
+  for (mesh::Face f : input.faces()) {
     std::array<std::uint32_t, 3> t{};
     int k = 0;
-    for (Vertex v : o.vertices_around_face(o.halfedge(f))) t[static_cast<std::size_t>(k++)] = v.idx();
-    triangles.push_back(t);
-    triangles.push_back({mirror[t[0]], mirror[t[2]], mirror[t[1]]});
+    for (Vertex v : input.vertices_around_face(input.halfedge(f))) t[static_cast<std::size_t>(k++)] = v.idx();
+    bool split = false;
+    for (std::size_t i = 0; i < 3 && !split; ++i) {
+      const auto it = midpoint.find({t[i], t[(i + 1) % 3]});
+      if (it == midpoint.end()) continue;
+      triangles.push_back({t[i], it->second, t[(i + 2) % 3]});
+      triangles.push_back({it->second, t[(i + 1) % 3], t[(i + 2) % 3]});
+      split = true;
+    }
+    if (!split) triangles.push_back(t);
   }
-  const mesh::BuiltMesh doubled = mesh::build_manifold_mesh(points, triangles);
-  if (!doubled.ok()) throw std::logic_error("doubled_genus: the double cover is not a surface: " + doubled.problem);
-  const mesh::TopologyReport r = mesh::compute_topology_report(doubled.mesh);
-  if (!r.boundary_loops.empty() || r.components != 1) throw std::logic_error("doubled_genus: the double cover is not closed and connected");
-  return r.genus;
+  const mesh::BuiltMesh refined = mesh::build_manifold_mesh(points, triangles);
+  if (!refined.ok()) throw std::logic_error("doubled_genus: splitting one-edge curves failed: " + refined.problem);
+  const Mesh& m = refined.mesh;
+  std::vector<char> cut(m.number_of_edges(), 0);
+  auto mark = [&](std::uint32_t u, std::uint32_t w) {
+    const Halfedge h = m.halfedge(Vertex(u), Vertex(w));
+    if (h == Mesh::null_halfedge()) throw std::logic_error("doubled_genus: a curve edge is missing");
+    cut[m.edge(h).idx()] = 1;
+  };
+  for (const FeatureCurve& c : curves)
+    for (Halfedge h : c.path) {
+      const std::uint32_t u = input.source(h).idx(), w = input.target(h).idx();
+      const auto it = midpoint.find({u, w});
+      if (it == midpoint.end()) {
+        mark(u, w);
+      } else {
+        mark(u, it->second);
+        mark(it->second, w);
+      }
+    }
+  const topology::CutMesh open = topology::cut_along_edges(m, cut);
+  // The double cover glues the cut surface to its mirror image along every boundary edge: its
+  // V, E, F are 2V - V_boundary, 2E - E_boundary, 2F, and on boundary loops V = E, so its Euler
+  // characteristic is twice the cut surface's. The cut surface is counted, not predicted.
+  const mesh::TopologyReport r = mesh::compute_topology_report(open.mesh);
+  if (r.components != 1) throw std::logic_error("doubled_genus: the feature curves disconnect the surface");
+  std::size_t rim_vertices = 0, rim_edges = 0;
+  for (Vertex v : open.mesh.vertices()) rim_vertices += open.mesh.is_border(v) ? 1 : 0;
+  for (Halfedge h : open.mesh.halfedges()) rim_edges += open.mesh.is_border(h) ? 1 : 0;
+  const long chi = 2 * static_cast<long>(r.vertices) - static_cast<long>(rim_vertices) -
+                   (2 * static_cast<long>(r.edges) - static_cast<long>(rim_edges)) + 2 * static_cast<long>(r.faces);
+  return (2 - chi) / 2;
 }
 
 }  // namespace topomap::features

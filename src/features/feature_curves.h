@@ -95,7 +95,8 @@ CutTree cut_tree(const Mesh& mesh, const std::vector<FeatureCurve>& curves);
 // The genus of the double cover the paper builds (section 3.4): the surface cut along every
 // feature curve (point features excepted), glued to its mirror image along all boundaries. For a
 // genus-g surface with n curves and b boundary loops it is 2g + n + b - 1; measured here by
-// building that surface and counting, not by the formula. nullopt when n + b = 0 (point features
+// cutting the surface and counting the double cover's vertices, edges and faces, not by the
+// formula. nullopt when n + b = 0 (point features
 // on a closed surface: nothing to double along).
 std::optional<long> doubled_genus(const Mesh& mesh, const std::vector<FeatureCurve>& curves);
 

@@ -1,0 +1,233 @@
+#define BOOST_TEST_MODULE feature_curves
+#include <boost/test/unit_test.hpp>
+
+#include "features/feature_curves.h"
+#include "mesh/topology_report.h"
+#include "param/slice_basis.h"
+#include "support/mesh_fixtures.h"
+
+#include <functional>
+#include <map>
+#include <set>
+
+using namespace topomap;
+using namespace topomap::features;
+using fixtures::MeshFixture;
+
+namespace {
+
+const MeshFixture kCow{"cow.off", true, 0}, kNefertiti{"nefertiti.off", true, 0};
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const FeatureError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+// One feature per entry of `vertex_lists`, the same curve on both sides.
+std::vector<FeatureSpec> specs_of(const std::vector<std::vector<std::size_t>>& vertex_lists) {
+  std::vector<FeatureSpec> s;
+  for (std::size_t i = 0; i < vertex_lists.size(); ++i) {
+    FeatureSpec f;
+    f.name = "f" + std::to_string(i + 1);
+    f.source.vertices = f.target.vertices = vertex_lists[i];
+    s.push_back(f);
+  }
+  return s;
+}
+
+// An edge path of `edges` edges from v, walking to unvisited neighbours away from `avoid`.
+std::vector<std::size_t> walk_from(const mesh::Mesh& m, std::size_t v, std::size_t edges, std::set<std::size_t>& avoid) {
+  std::vector<std::size_t> out{v};
+  avoid.insert(v);
+  for (std::size_t k = 0; k < edges; ++k) {
+    bool moved = false;
+    for (mesh::Vertex w : m.vertices_around_target(m.halfedge(mesh::Vertex(static_cast<mesh::Mesh::size_type>(out.back()))))) {
+      bool clear = !avoid.count(w.idx());
+      for (mesh::Vertex x : m.vertices_around_target(m.halfedge(w))) clear = clear && (x.idx() == out.back() || !avoid.count(x.idx()));
+      if (clear) {
+        out.push_back(w.idx());
+        avoid.insert(w.idx());
+        moved = true;
+        break;
+      }
+    }
+    BOOST_TEST_REQUIRE(moved);
+  }
+  return out;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_SUITE(feature_curves_suite)
+
+BOOST_AUTO_TEST_CASE(parsing_accepts_both_forms_and_names_what_is_wrong) {
+  const auto ok = parse_features(R"({"features": [{"name": "ear", "source": {"vertices": [1, 2, 3]}, "target": {"points": [[0, 0, 1]]}}]})");
+  BOOST_TEST(ok.size() == 1u);
+  BOOST_TEST(ok[0].name == "ear");
+  BOOST_TEST(ok[0].source.vertices == (std::vector<std::size_t>{1, 2, 3}));
+  BOOST_TEST(ok[0].target.by_points());
+  BOOST_TEST(ok[0].target.points.size() == 1u);
+  auto err = [](const std::string& text) { return error_of([&] { parse_features(text, "f.json"); }); };
+  BOOST_TEST(contains(err("{"), "f.json: not valid JSON"));
+  BOOST_TEST(contains(err(R"({"curves": []})"), "expected {\"features\""));
+  BOOST_TEST(contains(err(R"({"features": []})"), "empty"));
+  BOOST_TEST(contains(err(R"({"features": [{"name": "a", "source": {"vertices": [1]}}]})"), "unequal numbers of curves"));
+  BOOST_TEST(contains(err(R"({"features": [{"name": "a", "source": {"vertices": [1]}, "target": {"vertices": [-1]}}]})"),
+                      "feature 1 ('a') target: vertex 1 of the list is not a non-negative integer"));
+  BOOST_TEST(contains(err(R"({"features": [{"source": {"points": [[1, 2]]}, "target": {"vertices": [1]}}]})"), "point 1 is not [x, y, z]"));
+  BOOST_TEST(contains(err(R"({"features": [{"source": {"vertices": [1], "points": [[1, 2, 3]]}, "target": {"vertices": [1]}}]})"),
+                      "exactly one of"));
+  BOOST_TEST(contains(error_of([] { read_feature_file("/nonexistent/features.json"); }), "cannot read"));
+}
+
+BOOST_AUTO_TEST_CASE(each_invalid_curve_is_refused_naming_it) {
+  const mesh::Mesh cow = fixtures::load_fixture(kCow);
+  std::set<std::size_t> avoid;
+  const std::vector<std::size_t> a = walk_from(cow, 100, 4, avoid), b = walk_from(cow, 1500, 4, avoid);
+  BOOST_TEST(resolve_curves(cow, specs_of({a, b}), true).size() == 2u);
+  auto err = [&](const std::vector<std::vector<std::size_t>>& lists) { return error_of([&] { resolve_curves(cow, specs_of(lists), true); }); };
+  BOOST_TEST(contains(err({a, {999999}}), "feature 2 ('f2') (source): vertex 999999 is not a vertex of the mesh"));
+  BOOST_TEST(contains(err({a, {b[0], b[2]}}), "is not an edge path"));
+  std::vector<std::size_t> back = a;
+  back.push_back(a[a.size() - 2]);
+  BOOST_TEST(contains(err({back}), "self-intersecting"));
+  std::vector<std::size_t> closed = {a[0], a[1]};
+  for (mesh::Vertex w : cow.vertices_around_target(cow.halfedge(mesh::Vertex(static_cast<mesh::Mesh::size_type>(a[1])))))
+    if (cow.halfedge(w, mesh::Vertex(static_cast<mesh::Mesh::size_type>(a[0]))) != mesh::Mesh::null_halfedge() && w.idx() != a[0]) {
+      closed.push_back(w.idx());
+      break;
+    }
+  closed.push_back(a[0]);
+  BOOST_TEST(contains(err({closed}), "closed curves are not supported"));
+  BOOST_TEST(contains(err({a, {a[2]}}), "touches or crosses feature 1 ('f1')"));
+  // Points: snapped, joined by shortest paths; too far from the surface is refused.
+  FeatureSpec p;
+  p.name = "snapped";
+  const mesh::Point3 q0 = cow.point(mesh::Vertex(static_cast<mesh::Mesh::size_type>(a[0])));
+  const mesh::Point3 q1 = cow.point(mesh::Vertex(static_cast<mesh::Mesh::size_type>(b[4])));
+  p.source.points = {{q0.x() + 1e-4, q0.y(), q0.z()}, {q1.x(), q1.y(), q1.z()}};
+  const std::vector<FeatureCurve> snapped = resolve_curves(cow, {p}, true);
+  BOOST_TEST(snapped[0].vertices.front().idx() == a[0]);
+  BOOST_TEST(snapped[0].vertices.back().idx() == b[4]);
+  BOOST_TEST(snapped[0].path.size() + 1 == snapped[0].vertices.size());
+  for (std::size_t k = 0; k < snapped[0].path.size(); ++k) {
+    BOOST_TEST((cow.source(snapped[0].path[k]) == snapped[0].vertices[k]));
+    BOOST_TEST((cow.target(snapped[0].path[k]) == snapped[0].vertices[k + 1]));
+  }
+  p.source.points[1] = {q1.x() + 10, q1.y(), q1.z()};
+  BOOST_TEST(contains(error_of([&] { resolve_curves(cow, {p}, true); }), "point 2 is"));
+  BOOST_TEST(contains(error_of([&] { resolve_curves(cow, {p}, true); }), "from the surface"));
+  // Numbering as in the file: with a file_vertex map, indices are looked up through it.
+  std::vector<std::size_t> file_vertex(cow.number_of_vertices());
+  for (std::size_t v = 0; v < file_vertex.size(); ++v) file_vertex[v] = v + 7;
+  std::vector<std::size_t> shifted;
+  for (std::size_t v : a) shifted.push_back(v + 7);
+  BOOST_TEST(resolve_curves(cow, specs_of({shifted}), true, file_vertex)[0].vertices.front().idx() == a[0]);
+}
+
+BOOST_AUTO_TEST_CASE(curves_on_a_boundary_are_refused) {
+  const mesh::Mesh face = fixtures::load_fixture(kNefertiti);
+  std::size_t rim = 0;
+  for (mesh::Vertex v : face.vertices())
+    if (face.is_border(v)) rim = v.idx();
+  const std::string e = error_of([&] { resolve_curves(face, specs_of({{rim}}), false); });
+  BOOST_TEST(contains(e, "(target) is on a boundary of the surface"));
+}
+
+BOOST_AUTO_TEST_CASE(cut_trees_open_the_surface_into_one_polygon) {
+  const mesh::Mesh cow = fixtures::load_fixture(kCow);
+  std::set<std::size_t> avoid;
+  std::vector<std::vector<std::size_t>> lists;
+  for (std::size_t start : {10u, 600u, 1200u, 1800u, 2400u}) lists.push_back(walk_from(cow, start, 3, avoid));
+  lists.push_back({2800});  // a point feature
+  const std::vector<FeatureCurve> curves = resolve_curves(cow, specs_of(lists), true);
+  const CutTree t = cut_tree(cow, curves);
+  // Five curves, one point: 5 curve paths + 5 tethers, in order C1 T1 C2 T2 ... C5 T5 (to the point).
+  BOOST_TEST(t.paths.size() == 10u);
+  BOOST_TEST(t.boundaries.empty());
+  std::vector<int> expected;
+  for (int i = 0; i < 5; ++i) expected.insert(expected.end(), {i, -1});
+  BOOST_TEST(t.role == expected);
+  // Paths are simple, joined end to start, and disjoint except where they meet.
+  std::map<std::size_t, int> uses;
+  for (std::size_t k = 0; k < t.paths.size(); ++k) {
+    if (k > 0) BOOST_TEST((cow.target(t.paths[k - 1].back()) == cow.source(t.paths[k].front())));
+    for (mesh::Halfedge h : t.paths[k]) ++uses[cow.source(h).idx()];
+  }
+  ++uses[cow.target(t.paths.back().back()).idx()];
+  BOOST_TEST(cow.target(t.paths.back().back()).idx() == 2800u);
+  for (const auto& [v, n] : uses) BOOST_TEST(n == 1, "vertex " << v << " used " << n << " times");
+  // The slice is one disk with the word 1 .. 10 -10 .. -1, genus 0 when glued.
+  std::vector<topology::InputLocation> at;
+  for (mesh::Vertex v : cow.vertices()) at.push_back({{v, 1.0}});
+  const param::SlicedSurface s = param::slice_along_paths(cow, at, t.paths);
+  std::vector<int> word;
+  for (int i = 1; i <= 10; ++i) word.push_back(i);
+  for (int i = 10; i >= 1; --i) word.push_back(-i);
+  BOOST_TEST(s.word == word);
+  const mesh::TopologyReport r = mesh::compute_topology_report(s.disk.mesh);
+  BOOST_TEST(r.euler_characteristic == 1);
+  BOOST_TEST(r.boundary_loops.size() == 1u);
+  // Too few features on a closed sphere.
+  const std::string e = error_of([&] { cut_tree(cow, {curves[0]}); });
+  BOOST_TEST(contains(e, "at least two features"));
+}
+
+BOOST_AUTO_TEST_CASE(a_boundary_joins_the_tree_as_one_unpaired_side) {
+  const mesh::Mesh face = fixtures::load_fixture(kNefertiti);
+  // Two interior vertices far from the rim and from each other.
+  std::vector<std::size_t> interior;
+  for (mesh::Vertex v : face.vertices()) {
+    bool deep = !face.is_border(v);
+    for (mesh::Vertex w : face.vertices_around_target(face.halfedge(v))) deep = deep && !face.is_border(w);
+    if (deep) interior.push_back(v.idx());
+  }
+  BOOST_TEST_REQUIRE(interior.size() > 10u);
+  const std::vector<FeatureCurve> curves = resolve_curves(face, specs_of({{interior[0]}, {interior[interior.size() / 2]}}), true);
+  const CutTree t = cut_tree(face, curves);
+  BOOST_TEST(t.role == (std::vector<int>{-1, -1}));  // T0 from the rim, T1 between the points
+  BOOST_TEST_REQUIRE(t.boundaries.size() == 1u);
+  BOOST_TEST((face.source(t.boundaries[0].front()) == face.source(t.paths[0].front())));
+  std::vector<topology::InputLocation> at;
+  for (mesh::Vertex v : face.vertices()) at.push_back({{v, 1.0}});
+  const param::SlicedSurface s = param::slice_along_paths(face, at, t.paths, t.boundaries);
+  BOOST_TEST(s.word == (std::vector<int>{1, 2, -2, -1, param::kBoundaryLetter}));
+}
+
+BOOST_AUTO_TEST_CASE(double_covers_have_genus_2g_plus_n_minus_1) {
+  const mesh::Mesh cow = fixtures::load_fixture(kCow);
+  std::set<std::size_t> avoid;
+  std::vector<std::vector<std::size_t>> lists;
+  for (std::size_t start : {10u, 600u, 1200u, 1800u, 2400u, 2000u, 300u, 900u}) lists.push_back(walk_from(cow, start, 2, avoid));
+  for (std::size_t n = 1; n <= lists.size(); ++n) {
+    const std::vector<std::vector<std::size_t>> some(lists.begin(), lists.begin() + static_cast<std::ptrdiff_t>(n));
+    const std::optional<long> g = doubled_genus(cow, resolve_curves(cow, specs_of(some), true));
+    BOOST_TEST_REQUIRE(g.has_value());
+    BOOST_TEST(*g == static_cast<long>(n) - 1);  // Table 1: g' = 2g + n - 1, g = 0
+  }
+  BOOST_TEST(!doubled_genus(cow, resolve_curves(cow, specs_of({{5}, {900}}), true)).has_value());  // points only
+  // A face: its boundary is a feature too (n = 2 curves + 1 boundary: g' = 2).
+  const mesh::Mesh face = fixtures::load_fixture(kNefertiti);
+  std::vector<std::size_t> deep;
+  for (mesh::Vertex v : face.vertices()) {
+    bool ok = !face.is_border(v);
+    for (mesh::Vertex w : face.vertices_around_target(face.halfedge(v))) ok = ok && !face.is_border(w);
+    if (ok) deep.push_back(v.idx());
+  }
+  std::set<std::size_t> face_avoid;
+  for (mesh::Vertex v : face.vertices())
+    if (face.is_border(v)) face_avoid.insert(v.idx());
+  std::vector<std::vector<std::size_t>> two;
+  for (std::size_t k : {deep[0], deep[deep.size() - 1]}) two.push_back(walk_from(face, k, 1, face_avoid));
+  const std::optional<long> gf = doubled_genus(face, resolve_curves(face, specs_of(two), true));
+  BOOST_TEST_REQUIRE(gf.has_value());
+  BOOST_TEST(*gf == 2);
+}
+
+BOOST_AUTO_TEST_SUITE_END()

@@ -1,0 +1,180 @@
+#define BOOST_TEST_MODULE feature_map
+#include <boost/test/unit_test.hpp>
+
+#include "features/feature_map.h"
+#include "mesh/topology_report.h"
+#include "support/mesh_fixtures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+using namespace topomap;
+using namespace topomap::features;
+using fixtures::MeshFixture;
+
+namespace {
+
+struct Pair {
+  MeshFixture source, target;
+  const char* features;  // under data/features/
+  std::size_t boundaries;
+};
+
+const Pair kCowBull{{"cow.off", true, 0}, {"bull.off", true, 0}, "cow_bull.json", 0};
+const Pair kDevilNefertiti{{"mannequin-devil.off", true, 0}, {"nefertiti.off", true, 0}, "devil_nefertiti.json", 1};
+
+struct Mapped {
+  mesh::Mesh source, target;
+  FeatureMap map;
+};
+
+Mapped map_pair(const Pair& p) {
+  Mapped m;
+  m.source = fixtures::load_fixture(p.source);
+  m.target = fixtures::load_fixture(p.target);
+  const std::vector<FeatureSpec> specs = read_feature_file(std::filesystem::path(TOPOMAP_DATA_DIR) / "features" / p.features);
+  m.map = map_with_features(m.source, m.target, resolve_curves(m.source, specs, true), resolve_curves(m.target, specs, false));
+  return m;
+}
+
+double distance_to_segment(const mesh::Point3& p, const mesh::Point3& a, const mesh::Point3& b) {
+  return std::sqrt(CGAL::squared_distance(p, mesh::Kernel::Segment_3(a, b)));
+}
+
+// Distance of p to the polyline of `curve` on m, and the arc-length position of the nearest point.
+std::pair<double, double> on_polyline(const mesh::Mesh& m, const FeatureCurve& curve, const mesh::Point3& p) {
+  double best = 1e300, at = 0, run = 0;
+  for (std::size_t k = 0; k + 1 < curve.vertices.size(); ++k) {
+    const mesh::Point3 &a = m.point(curve.vertices[k]), &b = m.point(curve.vertices[k + 1]);
+    const double d = distance_to_segment(p, a, b), len = std::sqrt(CGAL::squared_distance(a, b));
+    if (d < best) {
+      best = d;
+      const double t = std::clamp(((p - a) * (b - a)) / std::max(len * len, 1e-300), 0.0, 1.0);
+      at = run + t * len;
+    }
+    run += len;
+  }
+  return {best, at};
+}
+
+double diagonal(const mesh::Mesh& m) { return mesh::compute_topology_report(m).bbox_diagonal; }
+
+// Independent of the combinatorial check: each source curve vertex sits, in the target
+// geometry of the meta-mesh, on the target curve, in the same order; and the other way round.
+void check_curves_geometrically(const Mapped& m) {
+  const map::MetaMesh& meta = m.map.map.meta;
+  const double tol_s = 1e-9 * diagonal(m.source), tol_t = 1e-9 * diagonal(m.target);
+  for (std::size_t i = 0; i < m.map.source_curves.size(); ++i) {
+    const FeatureCurve &sc = m.map.source_curves[i], &tc = m.map.target_curves[i];
+    if (sc.is_point()) {
+      const mesh::Vertex mv = meta.source_vertex_at[sc.vertices[0].idx()];
+      BOOST_TEST((mv == meta.target_vertex_at[tc.vertices[0].idx()]), "point feature " << sc.name);
+      BOOST_TEST(std::sqrt(CGAL::squared_distance(meta.target_position[mv.idx()], m.target.point(tc.vertices[0]))) <= tol_t);
+      continue;
+    }
+    double last = -1;
+    for (mesh::Vertex v : sc.vertices) {
+      const auto [d, at] = on_polyline(m.target, tc, meta.target_position[meta.source_vertex_at[v.idx()].idx()]);
+      BOOST_TEST(d <= tol_t, sc.name << ": source vertex " << v.idx() << " lands " << d << " off the target curve");
+      BOOST_TEST(at >= last, sc.name << ": out of order along the target curve");
+      last = at;
+    }
+    last = -1;
+    for (mesh::Vertex w : tc.vertices) {
+      const auto [d, at] = on_polyline(m.source, sc, meta.mesh.point(meta.target_vertex_at[w.idx()]));
+      BOOST_TEST(d <= tol_s, sc.name << ": target vertex " << w.idx() << " lands " << d << " off the source curve");
+      BOOST_TEST(at >= last, sc.name << ": out of order along the source curve");
+      last = at;
+    }
+  }
+}
+
+void check_map(const Pair& p) {
+  const Mapped m = map_pair(p);
+  const map::MapCertificate& c = m.map.map.certificate;
+  BOOST_TEST(c.valid(), c.problem);
+  BOOST_TEST(c.features_requested);
+  BOOST_TEST(c.features_aligned);
+  for (bool a : m.map.features.aligned) BOOST_TEST(a);
+  // Sewn back: the meta-mesh has the inputs' topology (chi, boundaries) and every input vertex.
+  const mesh::TopologyReport rm = mesh::compute_topology_report(m.map.map.meta.mesh);
+  const mesh::TopologyReport rs = mesh::compute_topology_report(m.source);
+  BOOST_TEST(rm.euler_characteristic == rs.euler_characteristic);
+  BOOST_TEST(rm.boundary_loops.size() == p.boundaries);
+  BOOST_TEST(rm.components == 1u);
+  BOOST_TEST(m.map.map.meta.mesh.number_of_vertices() >= m.source.number_of_vertices() + m.target.number_of_vertices() / 2);
+  // g' as in Table 1, measured on both double covers.
+  const FeatureAlignment& fa = m.map.features;
+  BOOST_TEST(fa.expected_doubled_genus == static_cast<long>(fa.curves + fa.boundaries) - 1);
+  BOOST_TEST((fa.doubled_genus_source == fa.expected_doubled_genus));
+  BOOST_TEST((fa.doubled_genus_target == fa.expected_doubled_genus));
+  check_curves_geometrically(m);
+  // The meta-mesh's boundary lies on both inputs' boundaries.
+  if (p.boundaries > 0) {
+    auto rim_distance = [](const mesh::Mesh& s, const mesh::Point3& q) {
+      double best = 1e300;
+      for (mesh::Halfedge h : s.halfedges())
+        if (s.is_border(h)) best = std::min(best, distance_to_segment(q, s.point(s.source(h)), s.point(s.target(h))));
+      return best;
+    };
+    const map::MetaMesh& meta = m.map.map.meta;
+    double worst_s = 0, worst_t = 0;
+    for (mesh::Vertex v : meta.mesh.vertices())
+      if (meta.mesh.is_border(v)) {
+        worst_s = std::max(worst_s, rim_distance(m.source, meta.mesh.point(v)));
+        worst_t = std::max(worst_t, rim_distance(m.target, meta.target_position[v.idx()]));
+      }
+    BOOST_TEST(worst_s <= 1e-9 * diagonal(m.source));
+    BOOST_TEST(worst_t <= 1e-9 * diagonal(m.target));
+  }
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_SUITE(feature_map_suite)
+
+BOOST_AUTO_TEST_CASE(closed_genus_0_animals_with_six_features) { check_map(kCowBull); }
+
+BOOST_AUTO_TEST_CASE(open_faces_with_one_boundary_and_four_features) { check_map(kDevilNefertiti); }
+
+BOOST_AUTO_TEST_CASE(reversed_curves_are_mapped_reversed) {
+  // Reversing one target curve changes which end goes where; the map must follow.
+  Mapped m;
+  m.source = fixtures::load_fixture(kCowBull.source);
+  m.target = fixtures::load_fixture(kCowBull.target);
+  std::vector<FeatureSpec> specs = read_feature_file(std::filesystem::path(TOPOMAP_DATA_DIR) / "features" / kCowBull.features);
+  std::reverse(specs[0].target.points.begin(), specs[0].target.points.end());
+  const std::vector<FeatureCurve> sc = resolve_curves(m.source, specs, true), tc = resolve_curves(m.target, specs, false);
+  m.map = map_with_features(m.source, m.target, sc, tc);
+  BOOST_TEST(m.map.map.certificate.valid(), m.map.map.certificate.problem);
+  BOOST_TEST((m.map.map.meta.source_vertex_at[sc[0].vertices.front().idx()] == m.map.map.meta.target_vertex_at[tc[0].vertices.front().idx()]));
+  check_curves_geometrically(m);
+}
+
+BOOST_AUTO_TEST_CASE(topologies_it_cannot_map_are_refused) {
+  const mesh::Mesh cow = fixtures::load_fixture(kCowBull.source), bull = fixtures::load_fixture(kCowBull.target);
+  const mesh::Mesh torus = fixtures::load_fixture({"torus.off", false, 1});
+  const mesh::Mesh face = fixtures::load_fixture(kDevilNefertiti.target);
+  const std::vector<FeatureSpec> specs = read_feature_file(std::filesystem::path(TOPOMAP_DATA_DIR) / "features" / kCowBull.features);
+  const std::vector<FeatureCurve> sc = resolve_curves(cow, specs, true), tc = resolve_curves(bull, specs, false);
+  auto message = [](const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const FeatureError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  BOOST_TEST(message([&] { map_with_features(cow, torus, sc, tc); }).find("genus differs") != std::string::npos);
+  BOOST_TEST(message([&] { map_with_features(cow, face, sc, tc); }).find("boundary loops differ") != std::string::npos);
+  std::vector<FeatureCurve> fewer = tc;
+  fewer.pop_back();
+  BOOST_TEST(message([&] { map_with_features(cow, bull, sc, fewer); }).find("unequal numbers") != std::string::npos);
+  std::vector<FeatureCurve> point = tc;
+  point[0].vertices.resize(1);
+  point[0].path.clear();
+  BOOST_TEST(message([&] { map_with_features(cow, bull, sc, point); }).find("is a curve on the source but a point on the target") != std::string::npos);
+}
+
+BOOST_AUTO_TEST_SUITE_END()
