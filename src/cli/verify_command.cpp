@@ -15,6 +15,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <optional>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -149,8 +151,14 @@ int run_verify(const Arguments& args) {
   const mesh::Mesh meta = mesh::mesh_from_valid_soup(ply.source);
   const mesh::TopologyReport r = mesh::compute_topology_report(meta);
   const long genus = report.at("genus").get<long>();
-  check(r.boundary_loops.empty() && r.components == 1 && r.euler_characteristic == 2 - 2 * genus,
-        "closed and connected with chi = " + std::to_string(r.euler_characteristic) + " = 2 - 2g for g = " + std::to_string(genus));
+  const long boundaries = report.value("boundary_loops", 0L);
+  if (boundaries == 0)
+    check(r.boundary_loops.empty() && r.components == 1 && r.euler_characteristic == 2 - 2 * genus,
+          "closed and connected with chi = " + std::to_string(r.euler_characteristic) + " = 2 - 2g for g = " + std::to_string(genus));
+  else
+    check(static_cast<long>(r.boundary_loops.size()) == boundaries && r.components == 1 && r.euler_characteristic == 2 - 2 * genus - boundaries,
+          "connected with " + std::to_string(r.boundary_loops.size()) + " boundary loops and chi = " + std::to_string(r.euler_characteristic) +
+              " = 2 - 2g - b for g = " + std::to_string(genus) + ", b = " + std::to_string(boundaries));
   check(report["metamesh"]["vertices"].get<std::size_t>() == r.vertices && report["metamesh"]["faces"].get<std::size_t>() == r.faces,
         "counts as reported");
   const char* sides[2] = {"source", "target"};
@@ -167,6 +175,55 @@ int run_verify(const Arguments& args) {
     w << worst;
     check(worst <= 1e-9, std::string("every meta-vertex on the ") + sides[i] + " (max distance " + w.str() + " of the diagonal)");
     check(all, std::string("every ") + sides[i] + " vertex is a meta-vertex");
+  }
+  // Feature curves: each source curve vertex is a meta-vertex whose target position lies on the
+  // target curve (as a polyline of the target file's vertices), and the other way round.
+  if (report.contains("feature_curves_list")) {
+    mesh::LoadedMesh in[2] = {mesh::load_mesh(report["source"].value("absolute_path", report["source"]["path"].get<std::string>())),
+                              mesh::load_mesh(report["target"].value("absolute_path", report["target"]["path"].get<std::string>()))};
+    if (in[0].ok() && in[1].ok()) {
+      auto position_of = [&](int side, std::size_t file_index) -> std::optional<mesh::Point3> {
+        const auto& iv = in[side].input_vertex;
+        for (std::size_t v = 0; v < iv.size(); ++v)
+          if (iv[v] == file_index) return in[side].mesh.point(mesh::Vertex(static_cast<mesh::Mesh::size_type>(v)));
+        if (iv.empty() && file_index < in[side].mesh.number_of_vertices())
+          return in[side].mesh.point(mesh::Vertex(static_cast<mesh::Mesh::size_type>(file_index)));
+        return std::nullopt;
+      };
+      std::map<exact::Point3, std::size_t> meta_at[2];
+      for (std::size_t v = 0; v < ply.source.points.size(); ++v) {
+        meta_at[0].emplace(ply.source.points[v], v);
+        meta_at[1].emplace(ply.target.points[v], v);
+      }
+      const double diag[2] = {diagonal(in[0].mesh), diagonal(in[1].mesh)};
+      std::size_t checked = 0, off = 0;
+      for (const auto& f : report["feature_curves_list"]) {
+        const std::vector<std::size_t> ids[2] = {f["source_vertices"].get<std::vector<std::size_t>>(), f["target_vertices"].get<std::vector<std::size_t>>()};
+        std::vector<mesh::Point3> line[2];
+        for (int side = 0; side < 2; ++side)
+          for (std::size_t id : ids[side])
+            if (auto p = position_of(side, id)) line[side].push_back(*p);
+        for (int side = 0; side < 2; ++side) {
+          const int other = 1 - side;
+          for (const mesh::Point3& p : line[side]) {
+            ++checked;
+            const auto it = meta_at[side].find({p.x(), p.y(), p.z()});
+            if (it == meta_at[side].end()) {
+              ++off;
+              continue;
+            }
+            const exact::Point3& q = (other == 0 ? ply.source : ply.target).points[it->second];
+            const mesh::Point3 image(q[0], q[1], q[2]);
+            double d = line[other].size() == 1 ? std::sqrt(CGAL::squared_distance(image, line[other][0])) : 1e300;
+            for (std::size_t k = 0; k + 1 < line[other].size(); ++k)
+              d = std::min(d, std::sqrt(CGAL::squared_distance(image, mesh::Kernel::Segment_3(line[other][k], line[other][k + 1]))));
+            if (d > 1e-9 * diag[other]) ++off;
+          }
+        }
+      }
+      check(off == 0, "every feature curve vertex lands on its partner curve (" + std::to_string(checked) + " vertices, " +
+                          std::to_string(off) + " off)");
+    }
   }
   const bool certified = report["certificate"]["valid"].get<bool>();
   check(certified, "the report's certificate holds");

@@ -393,4 +393,88 @@ BOOST_AUTO_TEST_CASE(map_refuses_with_one_line) {
   BOOST_TEST(topomap("map " + data("torus.off") + " " + data("torus.off")).code == 2);
 }
 
+namespace {
+std::string external(const std::string& rel) { return "'" + (fs::path(TOPOMAP_EXTERNAL_DATA_DIR) / rel).string() + "'"; }
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(map_with_features_aligns_them_and_verifies) {
+  const fs::path dir = fs::temp_directory_path() / ("topomap_features_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const Run r = topomap("map " + external("cow.off") + " " + external("bull.off") + " --features " + data("features/cow_bull.json") +
+                        " --morph 0,1 -o '" + dir.string() + "'");
+  BOOST_TEST_REQUIRE(r.code == 0, r.err);
+  BOOST_TEST(r.out.find("every feature aligned") != std::string::npos);
+  const auto j = nlohmann::json::parse(slurp(dir / "report.json"));
+  BOOST_TEST(j["features"].get<int>() == 6);
+  BOOST_TEST(j["feature_curves"].get<int>() == 5);
+  BOOST_TEST(j["point_features"].get<int>() == 1);
+  BOOST_TEST(j["genus_after_features"].get<int>() == 4);  // g' = 2g + n - 1 with n = 5 curves
+  BOOST_TEST(j["genus_after_features_measured"]["source"].get<int>() == 4);
+  BOOST_TEST(j["genus_after_features_measured"]["target"].get<int>() == 4);
+  BOOST_TEST(j["certificate"]["features_aligned"].get<bool>());
+  BOOST_TEST(j["certificate"]["valid"].get<bool>());
+  BOOST_TEST(j["metamesh"]["euler_characteristic"].get<int>() == 2);
+  for (const auto& f : j["feature_curves_list"]) BOOST_TEST(f["aligned"].get<bool>());
+  const Run v = topomap("verify '" + dir.string() + "'");
+  BOOST_TEST(v.code == 0, v.out << v.err);
+  BOOST_TEST(v.out.find("every feature curve vertex lands on its partner curve") != std::string::npos);
+  // An open pair (one boundary each): the meta-mesh keeps one boundary loop.
+  const fs::path open_dir = dir / "faces";
+  const Run o = topomap("map " + external("mannequin-devil.off") + " " + external("nefertiti.off") + " --features " +
+                        data("features/devil_nefertiti.json") + " -o '" + open_dir.string() + "'");
+  BOOST_TEST_REQUIRE(o.code == 0, o.err);
+  const auto jo = nlohmann::json::parse(slurp(open_dir / "report.json"));
+  BOOST_TEST(jo["boundary_loops"].get<int>() == 1);
+  BOOST_TEST(jo["genus_after_features"].get<int>() == 3);  // 3 curves + 1 boundary - 1
+  BOOST_TEST(jo["certificate"]["metamesh_manifold_with_boundary"].get<bool>());
+  BOOST_TEST(jo["metamesh"]["euler_characteristic"].get<int>() == 1);
+  const Run ov = topomap("verify '" + open_dir.string() + "'");
+  BOOST_TEST(ov.code == 0, ov.out << ov.err);
+  fs::remove_all(dir);
+}
+
+BOOST_AUTO_TEST_CASE(bad_feature_files_exit_1_naming_the_curve) {
+  const fs::path dir = fs::temp_directory_path() / ("topomap_badfeatures_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  auto run_with = [&](const std::string& json, const std::string& source = "cow.off", const std::string& target = "bull.off") {
+    const fs::path f = dir / "f.json";
+    std::ofstream(f) << json;
+    return topomap("map " + external(source) + " " + external(target) + " --features '" + f.string() + "' -o '" + (dir / "out").string() + "'");
+  };
+  struct Case {
+    const char* json;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"{", "not valid JSON"},
+      {R"({"features": [{"name": "a", "source": {"vertices": [1, 2]}}]})", "unequal numbers of curves"},
+      {R"({"features": [{"name": "gap", "source": {"vertices": [0, 2000]}, "target": {"vertices": [0]}}]})", "feature 1 ('gap') (source) is not an edge path"},
+      {R"({"features": [{"name": "far", "source": {"points": [[5, 5, 5]]}, "target": {"vertices": [0]}}]})", "from the surface"},
+      {R"({"features": [{"name": "big", "source": {"vertices": [99999]}, "target": {"vertices": [0]}}]})", "vertex 99999 is not a vertex of the mesh"},
+      {R"({"features": [{"name": "one", "source": {"vertices": [5]}, "target": {"vertices": [5]}}]})", "at least two features"},
+      {R"({"features": [{"name": "p", "source": {"vertices": [5]}, "target": {"vertices": [5]}}, {"name": "q", "source": {"vertices": [5]}, "target": {"vertices": [9]}}]})",
+       "touches or crosses feature 1 ('p')"},
+  };
+  for (const Case& c : cases) {
+    const Run r = run_with(c.json);
+    BOOST_TEST(r.code == 1, c.json);
+    BOOST_TEST(lines(r.err) == 1u, c.json << ": " << r.err);
+    BOOST_TEST(r.err.find(c.message) != std::string::npos, c.json << ": " << r.err);
+  }
+  // A curve on the boundary of an open mesh; a genus-1 pair; options that do not apply.
+  const Run rim = run_with(R"({"features": [{"name": "edge", "source": {"vertices": [571]}, "target": {"vertices": [0]}}]})",
+                           "mannequin-devil.off", "nefertiti.off");
+  BOOST_TEST(rim.code == 1);
+  BOOST_TEST(rim.err.find("feature 1 ('edge') (target) is on a boundary of the surface") != std::string::npos, rim.err);
+  const Run g1 = topomap("map " + data("torus.off") + " " + data("torus.off") + " --features " + data("features/cow_bull.json") + " -o '" +
+                         (dir / "out").string() + "'");
+  BOOST_TEST(g1.code == 1);
+  BOOST_TEST(lines(g1.err) == 1u, g1.err);
+  const Run rot = topomap("map " + external("cow.off") + " " + external("bull.off") + " --features " + data("features/cow_bull.json") +
+                          " --rotate 1 -o '" + (dir / "out").string() + "'");
+  BOOST_TEST(rot.code == 2);
+  fs::remove_all(dir);
+}
+
 BOOST_AUTO_TEST_SUITE_END()

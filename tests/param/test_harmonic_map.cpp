@@ -117,7 +117,10 @@ BOOST_AUTO_TEST_CASE(uniform_and_cotangent_agree_with_cgal) {
 // A flat mesh with its own border reproduces itself with cotangent weights (linear precision)
 // and, on the regular grid, with every weight.
 BOOST_AUTO_TEST_CASE(linear_precision) {
-  const mesh::Mesh flat = grid(12, nullptr, 0.3, fixtures::run_seed());
+  // Jitter 0.2 of the spacing keeps every triangle counter-clockwise (a vertex moves at most
+  // 0.28 h, its opposite diagonal at most as much, and it lies 0.71 h away); at 0.3 some seeds
+  // fold a triangle and the cotangent system loses the definiteness the identity relies on.
+  const mesh::Mesh flat = grid(12, nullptr, 0.2, fixtures::run_seed());
   const HarmonicSolver cot(flat, border_flags(flat), {.weights = Weights::Cotangent});
   BOOST_TEST(max_distance(cot.solve(planar_positions(flat)), planar_positions(flat)) < 1e-12);
   const mesh::Mesh regular = grid(12);
