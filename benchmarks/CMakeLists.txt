@@ -15,6 +15,6 @@ target_link_libraries(param_bench PRIVATE topomap::param CGAL::CGAL Eigen3::Eige
 target_compile_definitions(param_bench PRIVATE TOPOMAP_DATA_DIR="${PROJECT_SOURCE_DIR}/data" CGAL_EIGEN3_ENABLED)
 
 add_executable(map_bench map_bench.cpp)
-target_link_libraries(map_bench PRIVATE topomap::map CGAL::CGAL topomap_warnings)
+target_link_libraries(map_bench PRIVATE topomap::map topomap::features CGAL::CGAL topomap_warnings)
 target_compile_definitions(map_bench PRIVATE TOPOMAP_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
                            TOPOMAP_EXTERNAL_DATA_DIR="${TOPOMAP_EXTERNAL_DATA_DIR}")
