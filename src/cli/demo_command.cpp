@@ -16,7 +16,8 @@ namespace topomap::cli {
 // The demo validates the bundled meshes, computes a canonical homology basis of each and maps it
 // onto its canonical fundamental domain (written like `topomap basis` and `topomap param` do),
 // then runs `topomap map` on two bundled pairs: the torus onto itself a quarter turn round
-// ((a, b) -> (b, a^-1)) and the double torus onto itself with its handles exchanged.
+// ((a, b) -> (b, a^-1)) and the double torus onto itself with its handles exchanged; then, when
+// the libcgal-demo meshes are unpacked, the cow onto the bull with legs, tail and nose aligned.
 int run_demo(const Arguments& args) {
   const std::filesystem::path data = args.value("--data").value_or(TOPOMAP_DATA_DIR);
   const std::filesystem::path out = args.value("--out").value_or("out/demo");
@@ -70,9 +71,18 @@ int run_demo(const Arguments& args) {
     const int code = map->run(Arguments(map->spec, {(data / p.source).string(), (data / p.target).string(), "--rotate", p.rotate, "-o", dir}));
     if (code != kExitOk) return code;
   }
-  std::cout << "\nEach map folder holds report.json (certificate, induced map on homology, timings),\n"
-               "metamesh.ply (both geometries per vertex), source_colored.ply, target_colored.ply,\n"
-               "transfer.ply and morph_0.25/0.5/0.75.ply.\n";
+  // A feature map of two real genus-0 meshes when setup.sh has unpacked the libcgal-demo data.
+  const std::filesystem::path external = data / "external";
+  if (std::filesystem::exists(external / "cow.off") && std::filesystem::exists(external / "bull.off") &&
+      std::filesystem::exists(data / "features" / "cow_bull.json")) {
+    const std::string dir = (out / "map_cow_bull_features").string();
+    const int code = map->run(Arguments(map->spec, {(external / "cow.off").string(), (external / "bull.off").string(), "--features",
+                                                    (data / "features" / "cow_bull.json").string(), "-o", dir}));
+    if (code != kExitOk) return code;
+  }
+  std::cout << "\nEach map folder holds report.json (certificate, induced map on homology or feature\n"
+               "alignment, timings), metamesh.ply (both geometries per vertex), source_colored.ply,\n"
+               "target_colored.ply, transfer.ply and morph_0.25/0.5/0.75.ply.\n";
   return status;
 }
 
