@@ -52,8 +52,8 @@ const std::vector<Command>& commands() {
         "4g-gon, tau a rotation, an exact overlay glued into one closed meta-mesh carrying both\n"
         "geometries; the induced map on homology is predicted and measured on the meta-mesh.\n"
         "Writes report.json, metamesh.ply, source_colored.ply, target_colored.ply, transfer.ply\n"
-        "and morph_T.ply. With --features, genus-0 meshes (closed, or with one boundary)\n"
-        "map with every feature curve sent exactly onto its partner.",
+        "and morph_T.ply. With --features (genus 0 closed or with one boundary, or closed)\n"
+        "every feature curve is sent exactly onto its partner.",
         {"SOURCE", "TARGET"},
         {{"-o", "DIR", "output directory (created if needed)"},
          {"--rotate", "K", "tau: handle i -> i+K (genus g >= 2, K < g) or K quarter turns (torus, K < 4)"},
@@ -61,7 +61,7 @@ const std::vector<Command>& commands() {
          {"--target-basis", "J", "which canonical basis of the target (default 0)"},
          {"--homology", "MATRIX", "the induced map on H1 wanted, JSON rows in source/target basis 0 coordinates"},
          {"--morph", "T1,T2,...", "morph times in [0, 1] (default 0.25,0.5,0.75)"},
-         {"--features", "FILE", "feature curves to align exactly (JSON, see the README); genus-0 surfaces, closed or with one boundary"},
+         {"--features", "FILE", "feature curves to align exactly (JSON, see the README): genus 0 closed or with one boundary, or closed genus >= 1"},
          {"--preview", "", "quick look: vertex correspondence (correspondence.csv) and colours, no meta-mesh"}}},
        run_map},
       {{"verify",

@@ -126,7 +126,7 @@ int run_map(const Arguments& args) {
   const std::optional<std::string> feature_file = args.value("--features");
   if (feature_file) {
     if (args.value("--rotate") || args.value("--source-basis") || args.value("--target-basis") || args.value("--homology"))
-      throw UsageError("--features maps genus-0 surfaces, which have no rotations, bases or homology to choose");
+      throw UsageError("--features maps with rotation 0 and basis 0 (the feature tree fixes the corner it hangs from); --rotate, --source-basis, --target-basis and --homology do not combine with it yet");
   }
 
   mesh::LoadedMesh meshes[2];
@@ -437,7 +437,7 @@ int run_map(const Arguments& args) {
     return kExitInvalidInput;
   }
   if (fm)
-    std::cout << "topomap map: genus 0, " << fm->features.curves << " feature curves, " << fm->features.points << " point features, "
+    std::cout << "topomap map: genus " << m.genus << ", " << fm->features.curves << " feature curves, " << fm->features.points << " point features, "
               << boundaries[0] << " boundary loops (g' = " << fm->features.expected_doubled_genus << ")";
   else
     std::cout << "topomap map: genus " << m.genus << ", rotate " << m.rotate << ", bases " << m.source_basis << "/" << m.target_basis;

@@ -300,7 +300,7 @@ CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves) {
       t.role.push_back(static_cast<int>(i));
     }
   }
-  if (closed && t.paths.size() == 1) {
+  if (closed && report.genus == 0 && t.paths.size() == 1) {
     // Two sides cannot make a polygon: split the lone path at its middle vertex.
     const topology::Loop whole = t.paths.front();
     if (whole.size() < 2) throw FeatureError("the two features are neighbouring vertices: too close to cut the surface open between them");

@@ -1,7 +1,9 @@
 #include "features/feature_map.h"
 
+#include "mesh/build_mesh.h"
 #include "mesh/topology_report.h"
 #include "param/slice_basis.h"
+#include "topology/canonical_basis.h"
 
 #include <chrono>
 #include <map>
@@ -45,6 +47,179 @@ std::vector<std::set<EdgeKey>> meta_edges_along(const map::SurfaceMap& m, const 
   return along;
 }
 
+
+// A canonical basis whose loops keep clear of the feature tree, and the cut graph made of it, a
+// tether T0 from the base into one corner of the polygon, and the tree (genus >= 1).
+struct BasisCut {
+  topology::BasisSet set;
+  std::vector<topology::Loop> tree_paths;        // on set.mesh
+  std::vector<char> blocked;                     // loop and feature vertices of set.mesh
+  std::vector<std::vector<Vertex>> first_steps;  // per polygon corner: T0's possible first vertices
+  std::vector<topology::Loop> paths;             // a1 b1 ... ag bg, T0, then the tree's paths
+};
+
+BasisCut basis_clear_of(const Mesh& m, const CutTree& tree, const std::vector<FeatureCurve>& curves) {
+  Vertex base = Mesh::null_vertex();
+  std::vector<char> on_tree(m.number_of_vertices(), 0);
+  for (const topology::Loop& p : tree.paths)
+    for (Halfedge h : p) on_tree[m.source(h).idx()] = on_tree[m.target(h).idx()] = 1;
+  for (const FeatureCurve& c : curves)
+    for (Vertex v : c.vertices) on_tree[v.idx()] = 1;
+  for (Vertex v : m.vertices()) {
+    bool clear = !on_tree[v.idx()];
+    for (Vertex w : m.vertices_around_target(m.halfedge(v))) clear = clear && !on_tree[w.idx()];
+    if (clear && (base == Mesh::null_vertex() || m.degree(v) > m.degree(base))) base = v;
+  }
+  if (base == Mesh::null_vertex()) throw FeatureError("the features leave no vertex clear of them for the basis");
+  // The routing treats the tree's edges as already cut: loops cross faces and edges only, never
+  // vertices but the base, so they keep clear of the whole tree.
+  topology::BasisOptions options;
+  for (const topology::Loop& p : tree.paths)
+    for (Halfedge h : p) options.keep_clear.emplace_back(m.source(h), m.target(h));
+  BasisCut out;
+  topology::BasisSet set;
+  try {
+    set = topology::canonical_bases(m, base, options);
+  } catch (const std::exception& e) {
+    // With edges kept clear the routing has less room; where it runs out (or its cut-and-paste
+    // moves no longer fit) the pair cannot be mapped this way.
+    throw FeatureError(std::string("the canonical basis cannot be routed clear of the features (") + e.what() + ")");
+  }
+  // The basis' own slice splits the chords between loop vertices: T0 then has room to leave the
+  // base, and the cut graph lives on that surface (its loops are the same curves).
+  const param::SlicedSurface plain = param::slice_along_basis(set, 0);
+  out.set.mesh = plain.surface;
+  out.set.input_location = plain.input_location;
+  out.set.base = plain.base;
+  out.set.ucs_layers = set.ucs_layers;
+  topology::HomologyBasis b = set.bases.at(0);
+  b.loops = plain.loops;
+  out.set.bases = {b};
+  const Mesh& s = out.set.mesh;
+  out.blocked.assign(s.number_of_vertices(), 0);
+  for (const topology::Loop& l : out.set.bases.at(0).loops)
+    for (Halfedge h : l) {
+      const std::size_t v = s.source(h).idx();
+      if (v < on_tree.size() && on_tree[v]) throw FeatureError("the canonical basis could not be routed clear of the features");
+      out.blocked[v] = 1;
+    }
+  for (const topology::Loop& p : tree.paths) {
+    topology::Loop q;
+    for (Halfedge h : p) {
+      const Halfedge g = s.halfedge(m.source(h), m.target(h));
+      if (g == Mesh::null_halfedge()) throw FeatureError("the canonical basis could not be routed clear of the features");
+      q.push_back(g);
+    }
+    out.tree_paths.push_back(q);
+  }
+  for (const FeatureCurve& c : curves)
+    for (Vertex v : c.vertices) out.blocked[v.idx()] = 1;
+  for (Vertex v : m.vertices())
+    if (on_tree[v.idx()]) out.blocked[v.idx()] = 1;
+  // Per corner of the polygon (a copy of the base in the cut disk): the free vertices one edge
+  // from the base inside that corner.
+  const Mesh& disk = plain.disk.mesh;
+  for (const param::DiskSide& side : plain.sides) {
+    const Vertex corner = side.vertices.front();
+    std::vector<Vertex> steps;
+    for (Halfedge in : disk.halfedges_around_target(disk.halfedge(corner))) {
+      if (disk.is_border(disk.edge(in))) continue;
+      const Vertex w = plain.disk.original_vertex[disk.source(in).idx()];
+      if (w.idx() < s.number_of_vertices() && !out.blocked[w.idx()] && s.halfedge(out.set.base, w) != Mesh::null_halfedge())
+        steps.push_back(w);
+    }
+    out.first_steps.push_back(steps);
+  }
+  return out;
+}
+
+// T0 from the base, leaving it inside `corner`, to the start of the first feature; false if the
+// loops and features wall that corner off.
+bool attach_tree(BasisCut& c, std::size_t corner, Vertex first_feature) {
+  const Mesh& s = c.set.mesh;
+  const std::optional<topology::Loop> rest = shortest_path(s, c.first_steps.at(corner), first_feature, c.blocked);
+  if (!rest || rest->empty()) return false;
+  topology::Loop t0{s.halfedge(c.set.base, s.source(rest->front()))};
+  t0.insert(t0.end(), rest->begin(), rest->end());
+  c.paths = c.set.bases.at(0).loops;
+  c.paths.push_back(t0);
+  c.paths.insert(c.paths.end(), c.tree_paths.begin(), c.tree_paths.end());
+  return true;
+}
+
+
+// Midpoint subdivision (every edge split, every triangle in four; geometry unchanged), for
+// surfaces too coarse for the basis loops, the tether and the features to pass each other.
+// Vertices keep their numbers; the midpoint of edge e is vertex V + e.
+struct Refined {
+  Mesh mesh;
+  std::vector<topology::InputLocation> location;  // per vertex, over the unrefined mesh's vertices
+};
+
+Refined refine_midpoints(const Mesh& m) {
+  const std::uint32_t n = static_cast<std::uint32_t>(m.number_of_vertices());
+  std::vector<mesh::Point3> points;
+  Refined r;
+  for (Vertex v : m.vertices()) {
+    points.push_back(m.point(v));
+    r.location.push_back({{v, 1.0}});
+  }
+  for (mesh::Edge e : m.edges()) {
+    const Halfedge h = m.halfedge(e);
+    const mesh::Point3 &a = m.point(m.source(h)), &b = m.point(m.target(h));
+    points.emplace_back(0.5 * (a.x() + b.x()), 0.5 * (a.y() + b.y()), 0.5 * (a.z() + b.z()));
+    r.location.push_back({{m.source(h), 0.5}, {m.target(h), 0.5}});
+  }
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  for (mesh::Face f : m.faces()) {
+    std::array<std::uint32_t, 3> c{}, mid{};
+    int k = 0;
+    for (Halfedge h : m.halfedges_around_face(m.halfedge(f))) {
+      c[static_cast<std::size_t>(k)] = m.source(h).idx();
+      mid[static_cast<std::size_t>(k)] = n + m.edge(h).idx();
+      ++k;
+    }
+    triangles.push_back({c[0], mid[0], mid[2]});
+    triangles.push_back({mid[0], c[1], mid[1]});
+    triangles.push_back({mid[2], mid[1], c[2]});
+    triangles.push_back({mid[0], mid[1], mid[2]});
+  }
+  mesh::BuiltMesh built = mesh::build_manifold_mesh(points, triangles);
+  if (!built.ok()) throw std::logic_error("refine_midpoints: " + built.problem);
+  r.mesh = std::move(built.mesh);
+  return r;
+}
+
+std::vector<FeatureCurve> refine_curves(const Mesh& m, const Refined& r, const std::vector<FeatureCurve>& curves) {
+  const std::uint32_t n = static_cast<std::uint32_t>(m.number_of_vertices());
+  std::vector<FeatureCurve> out;
+  for (const FeatureCurve& c : curves) {
+    FeatureCurve d;
+    d.name = c.name;
+    d.vertices.push_back(c.vertices.front());
+    for (Halfedge h : c.path) {
+      const Vertex mid(n + m.edge(h).idx());
+      d.vertices.push_back(mid);
+      d.vertices.push_back(m.target(h));
+      d.path.push_back(r.mesh.halfedge(m.source(h), mid));
+      d.path.push_back(r.mesh.halfedge(mid, m.target(h)));
+    }
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+// Locations over a mesh's vertices rewritten over the vertices it was refined from.
+void compose(std::vector<topology::InputLocation>& at, const std::vector<topology::InputLocation>& through) {
+  for (topology::InputLocation& loc : at) {
+    std::map<std::size_t, double> w;
+    for (const auto& [v, x] : loc)
+      for (const auto& [u, y] : through[v.idx()]) w[u.idx()] += x * y;
+    loc.clear();
+    for (const auto& [u, x] : w) loc.emplace_back(Vertex(static_cast<Mesh::size_type>(u)), x);
+  }
+}
+
 }  // namespace
 
 FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::vector<FeatureCurve>& sc,
@@ -53,9 +228,9 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
   const mesh::TopologyReport rs = mesh::compute_topology_report(source), rt = mesh::compute_topology_report(target);
   if (rs.genus != rt.genus)
     throw FeatureError("genus differs: source " + std::to_string(rs.genus) + ", target " + std::to_string(rt.genus));
-  if (rs.genus != 0)
+  if (rs.genus != 0 && !rs.boundary_loops.empty())
     throw FeatureError("feature maps of genus-" + std::to_string(rs.genus) +
-                       " surfaces are not supported yet (genus 0, closed or with one boundary, is)");
+                       " surfaces with boundary are not supported yet (genus 0 with one boundary, and closed surfaces, are)");
   if (rs.boundary_loops.size() != rt.boundary_loops.size())
     throw FeatureError("boundary loops differ: source " + std::to_string(rs.boundary_loops.size()) + ", target " +
                        std::to_string(rt.boundary_loops.size()));
@@ -81,15 +256,69 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
   fa.source_tether_edges = ts.tether_edges;
   fa.target_tether_edges = tt.tether_edges;
 
+  std::vector<FeatureCurve> align_s = sc, align_t = tc;  // the curves on the surfaces actually cut
   map::SurfaceMap& m = out.map;
-  m.genus = 0;
+  m.genus = static_cast<int>(rs.genus);
   m.certificate.features_requested = true;
   m.timings.features = seconds_since(t_start);
 
   auto t0 = std::chrono::steady_clock::now();
-  m.source = param::embed_disk(param::slice_along_paths(source, identity_locations(source), ts.paths, ts.boundaries), options.embed);
-  m.target = param::embed_disk(param::slice_along_paths(target, identity_locations(target), tt.paths, tt.boundaries), options.embed);
-  if (m.source.sliced.word != m.target.sliced.word) throw std::logic_error("map_with_features: the two polygons' words differ");
+  std::optional<BasisCut> bs, bt;
+  if (rs.genus == 0) {
+    m.source = param::embed_disk(param::slice_along_paths(source, identity_locations(source), ts.paths, ts.boundaries), options.embed);
+    m.target = param::embed_disk(param::slice_along_paths(target, identity_locations(target), tt.paths, tt.boundaries), options.embed);
+  } else {
+    // Genus >= 1: the canonical basis (clear of the features) joined to the feature tree by T0;
+    // on meshes too coarse for that, both are refined at edge midpoints first (up to twice).
+    Mesh surf[2] = {source, target};
+    std::vector<topology::InputLocation> loc[2];
+    for (int i = 0; i < 2; ++i)
+      for (Vertex v : surf[i].vertices()) loc[i].push_back({{v, 1.0}});
+    for (int level = 0;; ++level) {
+      const CutTree ta = cut_tree(surf[0], align_s), tb = cut_tree(surf[1], align_t);
+      bool attached = false;
+      std::string why = "no corner of the basis' polygon reaches the first feature on both surfaces clear of the basis loops";
+      try {
+        bs = basis_clear_of(surf[0], ta, align_s);
+        bt = basis_clear_of(surf[1], tb, align_t);
+      } catch (const FeatureError& e) {
+        if (level == 2) throw;
+        bs.reset();
+        why = e.what();
+      }
+      // The tree hangs from the same corner of both polygons: the first one from which T0
+      // reaches the first feature on both surfaces.
+      for (std::size_t corner = 0; bs && bt && corner < bs->first_steps.size() && !attached; ++corner) {
+        if (bs->first_steps[corner].empty() || bt->first_steps[corner].empty()) continue;
+        attached = attach_tree(*bs, corner, align_s.front().vertices.front()) && attach_tree(*bt, corner, align_t.front().vertices.front());
+      }
+      if (attached) {
+        fa.source_tether_edges = ta.tether_edges + bs->paths[2 * rs.genus].size();
+        fa.target_tether_edges = tb.tether_edges + bt->paths[2 * rs.genus].size();
+        fa.refinements = static_cast<std::size_t>(level);
+        break;
+      }
+      if (level == 2) throw FeatureError(why + " (also after refining both meshes twice)");
+      std::vector<FeatureCurve>* curves[2] = {&align_s, &align_t};
+      for (int i = 0; i < 2; ++i) {
+        Refined r = refine_midpoints(surf[i]);
+        *curves[i] = refine_curves(surf[i], r, *curves[i]);
+        compose(r.location, loc[i]);
+        loc[i] = std::move(r.location);
+        surf[i] = std::move(r.mesh);
+      }
+    }
+    m.timings.bases = seconds_since(t0);
+    t0 = std::chrono::steady_clock::now();
+    m.source = param::embed_disk(param::slice_along_paths(bs->set.mesh, bs->set.input_location, bs->paths), options.embed);
+    m.target = param::embed_disk(param::slice_along_paths(bt->set.mesh, bt->set.input_location, bt->paths), options.embed);
+    compose(m.source.sliced.input_location, loc[0]);
+    compose(m.target.sliced.input_location, loc[1]);
+    fa.tethers += 1;
+    m.predicted = map::predicted_homology(bs->set, bt->set, 0, 0, 0);
+  }
+  if (m.source.sliced.word != m.target.sliced.word)
+    throw FeatureError("the feature tree meets the two polygons at different corners; not supported for this pair yet");
   fa.word = m.source.sliced.word;
   m.source_input = m.source.sliced.input_location;
   m.target_input = m.target.sliced.input_location;
@@ -100,12 +329,16 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
 
   map::GluedOverlay glued;
   if (!map::overlay_and_glue(m, glued, fa.boundaries)) return out;
-  // H1 of a genus-0 surface is trivial: the induced map is the empty matrix, and the meta-mesh
-  // just certified as genus 0 is what makes that so.
-  m.certificate.homology_matches_prediction = m.certificate.metamesh_manifold;
+  if (rs.genus == 0) {
+    // H1 of a genus-0 surface is trivial: the induced map is the empty matrix, and the meta-mesh
+    // just certified as genus 0 is what makes that so.
+    m.certificate.homology_matches_prediction = m.certificate.metamesh_manifold;
+  } else {
+    map::measure_homology(m, glued, bs->set, bt->set);
+  }
 
   t0 = std::chrono::steady_clock::now();
-  const std::vector<std::set<EdgeKey>> a = meta_edges_along(m, glued, true, sc), b = meta_edges_along(m, glued, false, tc);
+  const std::vector<std::set<EdgeKey>> a = meta_edges_along(m, glued, true, align_s), b = meta_edges_along(m, glued, false, align_t);
   bool all = true;
   for (std::size_t i = 0; i < sc.size(); ++i) {
     auto meta = [&](const std::vector<Vertex>& at, Vertex v) { return at[v.idx()]; };
@@ -117,7 +350,7 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
   }
   m.certificate.features_aligned = all;
   if (!all && m.certificate.problem.empty()) m.certificate.problem = "a feature curve is not mapped onto its partner";
-  m.timings.homology = seconds_since(t0);
+  m.timings.homology += seconds_since(t0);
   return out;
 }
 

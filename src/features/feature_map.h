@@ -1,6 +1,7 @@
 #pragma once
 // Surface maps with exact feature alignment (the paper's section 3.4 and the feature part of
-// section 4), for genus-0 surfaces, closed or with one boundary loop.
+// section 4): genus-0 surfaces closed or with one boundary loop, and closed surfaces of genus
+// g >= 1.
 //
 // The paper turns each feature curve into a handle (cut along the curves, glue a mirrored copy:
 // genus g' = 2g + n - 1) and maps the doubled surfaces with canonical bases whose loops run round
@@ -17,6 +18,15 @@
 // embeddings, so the meta-mesh edges along the source curve are exactly those along the target
 // curve: checked combinatorially, not assumed. g' is still reported, measured on the double cover
 // (features::doubled_genus) of each surface.
+//
+// For g >= 1 the cut graph is a canonical basis a1 b1 ... ag bg whose loops keep clear of the
+// feature tree (the routing treats the tree's edges as cut), a tether T0 from the base into one
+// corner of the 4g-gon (the same corner on both surfaces) to the first feature, and the tree:
+// the polygon reads the canonical word with the tree's word inserted at that corner. f* is
+// predicted from the bases and measured on the meta-mesh as for topomap map (rotation 0, basis
+// 0). Meshes too coarse for loops, tether and features to pass each other are refined at edge
+// midpoints (geometry unchanged) up to twice; where the routing still finds no room the pair is
+// refused with FeatureError.
 #include "features/feature_curves.h"
 #include "map/surface_map.h"
 
@@ -37,6 +47,7 @@ struct FeatureAlignment {
   std::optional<long> doubled_genus_source, doubled_genus_target;  // measured on each double cover
   std::size_t tethers = 0, source_tether_edges = 0, target_tether_edges = 0;
   std::vector<int> word;                   // the polygon's side letters
+  std::size_t refinements = 0;             // midpoint refinements the genus >= 1 cut needed
   std::vector<bool> aligned;               // per feature
 };
 
@@ -47,9 +58,10 @@ struct FeatureMap {
 };
 
 // \pre both meshes valid and connected; curves from resolve_curves on each (same specs). Throws
-// FeatureError for a topology it cannot map (genus other than 0, unequal boundaries, more than
-// one boundary, a feature that is a point on one side and a curve on the other, too few
-// features) and std::runtime_error when a stage fails.
+// FeatureError for what it cannot map (unequal genus or boundaries, more than one boundary,
+// genus >= 1 with a boundary, a feature that is a point on one side and a curve on the other,
+// too few features, no room to route the basis clear of the features) and std::runtime_error
+// when a stage fails.
 FeatureMap map_with_features(const mesh::Mesh& source, const mesh::Mesh& target, const std::vector<FeatureCurve>& source_curves,
                              const std::vector<FeatureCurve>& target_curves, const FeatureMapOptions& options = {});
 

@@ -423,12 +423,17 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
 
   GluedOverlay glued_overlay;
   if (!overlay_and_glue(out, glued_overlay, 0)) return out;
+  measure_homology(out, glued_overlay, ss, ts);
+  return out;
+}
+
+void measure_homology(SurfaceMap& out, const GluedOverlay& glued_overlay, const topology::BasisSet& ss, const topology::BasisSet& ts) {
   const exact::TriangulationTopology &ta = *glued_overlay.ta, &tb = *glued_overlay.tb;
   const std::vector<std::uint32_t> &meta_of_a = glued_overlay.meta_of_a, &meta_of_b = glued_overlay.meta_of_b;
 
   // 5. f* measured on the meta-mesh: the source's own tree-cotree generator loops (not the
   //    loops the map was built from) and target basis 0, as meta-edge walks.
-  t0 = std::chrono::steady_clock::now();
+  const auto t0 = std::chrono::steady_clock::now();
   const Mesh& mm = out.meta.mesh;
   // Meta-vertices along each input edge, in order: from the supports of the meta-edges.
   auto edges_by_support = [&](bool of_a) {
@@ -501,7 +506,6 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
   if (!out.certificate.homology_matches_prediction && out.certificate.problem.empty())
     out.certificate.problem = "the induced map on homology measured on the meta-mesh differs from the prediction";
   out.timings.homology = seconds_since(t0);
-  return out;
 }
 
 }  // namespace topomap::map

@@ -107,6 +107,13 @@ struct GluedOverlay {
 };
 bool overlay_and_glue(SurfaceMap& out, GluedOverlay& glued, std::size_t boundaries);
 
+// Stage 5: f* measured on the glued meta-mesh (out.computed, the certificate's
+// homology_matches_prediction against out.predicted). `source` and `target` are the basis sets
+// out.source and out.target were sliced from (their meshes are the sliced surfaces' before
+// chord splitting): the source's tree-cotree generator loops and target basis 0 are pushed
+// onto the meta-mesh and intersected there.
+void measure_homology(SurfaceMap& out, const GluedOverlay& glued, const topology::BasisSet& source, const topology::BasisSet& target);
+
 // The bases both meshes get by default: through a vertex of highest valence, `count` of them.
 topology::BasisSet default_bases(const mesh::Mesh& m, std::size_t count);
 

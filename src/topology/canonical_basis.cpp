@@ -468,8 +468,17 @@ bool extends_to_basis(const std::vector<std::vector<long>>& rows) {
 // date. ref_ids: the input's generator loops, tracked.
 HomologyBasis build(Surgery& s, Vertex base, const std::vector<std::vector<long>>& targets,
                     const std::vector<std::size_t>& ref_ids, const std::vector<std::vector<int>>& q,
-                    std::vector<std::size_t>& kept) {
+                    std::vector<std::size_t>& kept, const std::vector<std::pair<Vertex, Vertex>>& keep_clear) {
   const std::size_t n = targets.size();
+  // Edges of the loops so far, and the edges the caller wants no loop to cross.
+  auto blocked_edges = [&](const std::map<int, Loop>& sys) {
+    std::vector<char> b = edges_of(s.mesh(), sys);
+    for (const auto& [u, w] : keep_clear) {
+      const Halfedge h = s.mesh().halfedge(u, w);
+      if (h != Mesh::null_halfedge()) b[s.mesh().edge(h).idx()] = 1;
+    }
+    return b;
+  };
   std::map<int, std::size_t> system_ids;  // letter -> tracked loop
   auto system = [&] {
     std::map<int, Loop> sys;
@@ -509,7 +518,7 @@ HomologyBasis build(Surgery& s, Vertex base, const std::vector<std::vector<long>
       if (attempt == 4) s.subdivide();
       const auto sys = system();
       const Rotation rot = rotation(s.mesh(), base, sys);
-      const auto blocked = edges_of(s.mesh(), sys);
+      const auto blocked = blocked_edges(sys);
       switch (attempt % 4) {
         case 0:
           // Bounded: where the class is not available the search would otherwise exhaust itself.
@@ -565,7 +574,7 @@ HomologyBasis build(Surgery& s, Vertex base, const std::vector<std::vector<long>
       }
       const auto sys = system();
       const Rotation rot = rotation(s.mesh(), base, sys);
-      found = find_route(s.mesh(), base, bw.corner_slots[mv.from], bw.corner_slots[mv.to], edges_of(s.mesh(), sys), {},
+      found = find_route(s.mesh(), base, bw.corner_slots[mv.from], bw.corner_slots[mv.to], blocked_edges(sys), {},
                          Accept(), rot, route);
     }
     if (!found) throw std::runtime_error("canonical_basis: no route for a normalization move");
@@ -737,7 +746,7 @@ BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& opti
     for (std::size_t i : pick) sq.push_back(pool[i]);
     if (std::abs(determinant(sq)) != 1) return;
     std::vector<std::size_t> kept;
-    HomologyBasis b = build(s, base, sq, ref_ids, q, kept);
+    HomologyBasis b = build(s, base, sq, ref_ids, q, kept, options.keep_clear);
     std::set<std::vector<long>> key;
     for (const auto& c : b.classes) {
       std::vector<long> neg = c;

@@ -46,6 +46,10 @@ struct BasisOptions {
   // only the shortest classes are explored.
   CoverOptions cover{.layers = 2, .length_factor = 1.5, .max_candidates = 16};
   std::size_t count = 1;    // how many bases to return (distinct sets of classes)
+  // Edges (vertex pairs of the input) no loop may cross or run along, e.g. feature curves: the
+  // routing treats them like loops already cut. They stay intact unless the routing has to
+  // subdivide the whole mesh (callers check).
+  std::vector<std::pair<Vertex, Vertex>> keep_clear;
 };
 
 // \pre mesh closed, connected, oriented, genus >= 1. Throws std::invalid_argument otherwise,

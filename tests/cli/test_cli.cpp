@@ -433,6 +433,18 @@ BOOST_AUTO_TEST_CASE(map_with_features_aligns_them_and_verifies) {
   BOOST_TEST(jo["metamesh"]["euler_characteristic"].get<int>() == 1);
   const Run ov = topomap("verify '" + open_dir.string() + "'");
   BOOST_TEST(ov.code == 0, ov.out << ov.err);
+  // A genus-1 pair with two features: the basis kept clear of them, f* measured as predicted.
+  const fs::path torus_dir = dir / "torus";
+  const Run t = topomap("map " + data("torus.off") + " " + external("elk.off") + " --features " + data("features/torus_elk.json") +
+                        " -o '" + torus_dir.string() + "'");
+  BOOST_TEST_REQUIRE(t.code == 0, t.err);
+  const auto jt = nlohmann::json::parse(slurp(torus_dir / "report.json"));
+  BOOST_TEST(jt["genus"].get<int>() == 1);
+  BOOST_TEST(jt["genus_after_features"].get<int>() == 3);
+  BOOST_TEST((jt["homology_matrix_measured"] == jt["homology_matrix"]));
+  BOOST_TEST(jt["metamesh"]["euler_characteristic"].get<int>() == 0);
+  BOOST_TEST(jt["certificate"]["valid"].get<bool>());
+  BOOST_TEST(topomap("verify '" + torus_dir.string() + "'").code == 0);
   fs::remove_all(dir);
 }
 
@@ -465,7 +477,7 @@ BOOST_AUTO_TEST_CASE(bad_feature_files_exit_1_naming_the_curve) {
     BOOST_TEST(lines(r.err) == 1u, c.json << ": " << r.err);
     BOOST_TEST(r.err.find(c.message) != std::string::npos, c.json << ": " << r.err);
   }
-  // A curve on the boundary of an open mesh; a genus-1 pair; options that do not apply.
+  // A curve on the boundary of an open mesh; points far from the torus; options that do not apply.
   const Run rim = run_with(R"({"features": [{"name": "edge", "source": {"vertices": [571]}, "target": {"vertices": [0]}}]})",
                            "mannequin-devil.off", "nefertiti.off");
   BOOST_TEST(rim.code == 1);

@@ -23,6 +23,7 @@ struct Pair {
 
 const Pair kCowBull{{"cow.off", true, 0}, {"bull.off", true, 0}, "cow_bull.json", 0};
 const Pair kDevilNefertiti{{"mannequin-devil.off", true, 0}, {"nefertiti.off", true, 0}, "devil_nefertiti.json", 1};
+const Pair kTorusElk{{"torus.off", false, 1}, {"elk.off", true, 1}, "torus_elk.json", 0};
 
 struct Mapped {
   mesh::Mesh source, target;
@@ -106,7 +107,11 @@ void check_map(const Pair& p) {
   BOOST_TEST(m.map.map.meta.mesh.number_of_vertices() >= m.source.number_of_vertices() + m.target.number_of_vertices() / 2);
   // g' as in Table 1, measured on both double covers.
   const FeatureAlignment& fa = m.map.features;
-  BOOST_TEST(fa.expected_doubled_genus == static_cast<long>(fa.curves + fa.boundaries) - 1);
+  const long g = mesh::compute_topology_report(m.source).genus;
+  BOOST_TEST(fa.expected_doubled_genus == 2 * g + static_cast<long>(fa.curves + fa.boundaries) - 1);
+  BOOST_TEST(m.map.map.genus == g);
+  BOOST_TEST(m.map.map.predicted.size() == static_cast<std::size_t>(2 * g));
+  BOOST_TEST((m.map.map.computed == m.map.map.predicted));  // f* measured on the meta-mesh
   BOOST_TEST((fa.doubled_genus_source == fa.expected_doubled_genus));
   BOOST_TEST((fa.doubled_genus_target == fa.expected_doubled_genus));
   check_curves_geometrically(m);
@@ -137,6 +142,8 @@ BOOST_AUTO_TEST_SUITE(feature_map_suite)
 BOOST_AUTO_TEST_CASE(closed_genus_0_animals_with_six_features) { check_map(kCowBull); }
 
 BOOST_AUTO_TEST_CASE(open_faces_with_one_boundary_and_four_features) { check_map(kDevilNefertiti); }
+
+BOOST_AUTO_TEST_CASE(a_genus_1_pair_with_two_features) { check_map(kTorusElk); }
 
 BOOST_AUTO_TEST_CASE(reversed_curves_are_mapped_reversed) {
   // Reversing one target curve changes which end goes where; the map must follow.
