@@ -266,4 +266,28 @@ BOOST_AUTO_TEST_CASE(refuses_genus_zero) {
   BOOST_CHECK_THROW(canonical_bases(tet, Vertex(0)), std::invalid_argument);
 }
 
+BOOST_AUTO_TEST_CASE(loops_keep_clear_of_edges_asked_for) {
+  const mesh::Mesh m = fixtures::load_fixture({"torus.off", false, 1});
+  const Vertex base(0);
+  // The edges the default basis crosses (split by its routing) are the ones to keep clear.
+  const BasisSet plain = canonical_bases(m, base);
+  BasisOptions o;
+  for (mesh::Edge e : m.edges()) {
+    const mesh::Halfedge h = m.halfedge(e);
+    if (plain.mesh.halfedge(m.source(h), m.target(h)) == mesh::Mesh::null_halfedge() && m.source(h) != base && m.target(h) != base &&
+        o.keep_clear.size() < 4)
+      o.keep_clear.emplace_back(m.source(h), m.target(h));
+  }
+  BOOST_TEST_REQUIRE(!o.keep_clear.empty());
+  const BasisSet set = canonical_bases(m, base, o);
+  std::set<std::size_t> ends;
+  for (const auto& [u, w] : o.keep_clear) {
+    BOOST_TEST((set.mesh.halfedge(u, w) != mesh::Mesh::null_halfedge()));  // not crossed
+    ends.insert(u.idx());
+    ends.insert(w.idx());
+  }
+  for (const Loop& l : set.bases[0].loops)
+    for (mesh::Halfedge h : l) BOOST_TEST(!ends.count(set.mesh.source(h).idx()), "a loop touches an edge kept clear");
+}
+
 BOOST_AUTO_TEST_SUITE_END()
