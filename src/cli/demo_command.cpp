@@ -17,7 +17,7 @@ namespace topomap::cli {
 // onto its canonical fundamental domain (written like `topomap basis` and `topomap param` do),
 // then runs `topomap map` on two bundled pairs: the torus onto itself a quarter turn round
 // ((a, b) -> (b, a^-1)) and the double torus onto itself with its handles exchanged; then, when
-// the libcgal-demo meshes are unpacked, the cow onto the bull with legs, tail and nose aligned.
+// the libcgal-demo meshes are unpacked, the cow onto the bull with legs, tail, nose and horns aligned.
 int run_demo(const Arguments& args) {
   const std::filesystem::path data = args.value("--data").value_or(TOPOMAP_DATA_DIR);
   const std::filesystem::path out = args.value("--out").value_or("out/demo");

@@ -408,12 +408,12 @@ BOOST_AUTO_TEST_CASE(map_with_features_aligns_them_and_verifies) {
   BOOST_TEST_REQUIRE(r.code == 0, r.err);
   BOOST_TEST(r.out.find("every feature aligned") != std::string::npos);
   const auto j = nlohmann::json::parse(slurp(dir / "report.json"));
-  BOOST_TEST(j["features"].get<int>() == 6);
-  BOOST_TEST(j["feature_curves"].get<int>() == 5);
-  BOOST_TEST(j["point_features"].get<int>() == 1);
-  BOOST_TEST(j["genus_after_features"].get<int>() == 4);  // g' = 2g + n - 1 with n = 5 curves
-  BOOST_TEST(j["genus_after_features_measured"]["source"].get<int>() == 4);
-  BOOST_TEST(j["genus_after_features_measured"]["target"].get<int>() == 4);
+  BOOST_TEST(j["features"].get<int>() == 8);
+  BOOST_TEST(j["feature_curves"].get<int>() == 8);
+  BOOST_TEST(j["point_features"].get<int>() == 0);
+  BOOST_TEST(j["genus_after_features"].get<int>() == 7);  // g' = 2g + n - 1 with n = 8 curves (Table 1's 0 -> 7)
+  BOOST_TEST(j["genus_after_features_measured"]["source"].get<int>() == 7);
+  BOOST_TEST(j["genus_after_features_measured"]["target"].get<int>() == 7);
   BOOST_TEST(j["certificate"]["features_aligned"].get<bool>());
   BOOST_TEST(j["certificate"]["valid"].get<bool>());
   BOOST_TEST(j["metamesh"]["euler_characteristic"].get<int>() == 2);
@@ -428,6 +428,7 @@ BOOST_AUTO_TEST_CASE(map_with_features_aligns_them_and_verifies) {
   BOOST_TEST_REQUIRE(o.code == 0, o.err);
   const auto jo = nlohmann::json::parse(slurp(open_dir / "report.json"));
   BOOST_TEST(jo["boundary_loops"].get<int>() == 1);
+  BOOST_TEST(jo["point_features"].get<int>() == 1);  // the nose tip
   BOOST_TEST(jo["genus_after_features"].get<int>() == 3);  // 3 curves + 1 boundary - 1
   BOOST_TEST(jo["certificate"]["metamesh_manifold_with_boundary"].get<bool>());
   BOOST_TEST(jo["metamesh"]["euler_characteristic"].get<int>() == 1);
