@@ -161,6 +161,7 @@ int main(int argc, char** argv) {
   for (const FeaturePair& p : {FeaturePair{"cow-bull (file)", ext + "/cow.off", ext + "/bull.off", own + "/features/cow_bull.json"},
                                FeaturePair{"devil-face (file)", ext + "/mannequin-devil.off", ext + "/nefertiti.off",
                                            own + "/features/devil_nefertiti.json"},
+                               FeaturePair{"torus-elk (file, g 1)", own + "/torus.off", ext + "/elk.off", own + "/features/torus_elk.json"},
                                FeaturePair{"armadillo-bull (8)", ext + "/armadillo.off", ext + "/bull.off", "", 1, 8}}) {
     mesh::LoadedMesh ls = mesh::load_mesh(p.source), lt = mesh::load_mesh(p.target);
     if (!ls.ok() || !lt.ok()) {
