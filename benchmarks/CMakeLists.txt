@@ -4,7 +4,7 @@ target_link_libraries(mesh_bench PRIVATE topomap::mesh topomap_warnings)
 target_compile_definitions(mesh_bench PRIVATE TOPOMAP_EXTERNAL_DATA_DIR="${TOPOMAP_EXTERNAL_DATA_DIR}")
 
 add_executable(overlay_bench overlay_bench.cpp)
-target_link_libraries(overlay_bench PRIVATE topomap::exact_reference topomap_planar_fixtures topomap_warnings)
+target_link_libraries(overlay_bench PRIVATE topomap::exact_reference topomap_planar_fixtures topomap::mesh topomap_warnings)
 
 add_executable(basis_bench basis_bench.cpp)
 target_link_libraries(basis_bench PRIVATE topomap::topology topomap_warnings)

@@ -9,6 +9,7 @@
 #include <CGAL/Subdivision_method_3/subdivision_methods_3.h>
 
 #include "bench_util.h"
+#include "mesh/allocator.h"
 
 #include <chrono>
 #include <fstream>
@@ -21,6 +22,7 @@ constexpr auto since = bench::seconds_since;
 constexpr auto peak_mb = bench::peak_rss_mb;
 
 int main(int argc, char** argv) {
+  topomap::mesh::keep_freed_memory();
   std::string csv = "basis_bench.csv";
   std::size_t max_vertices = 250000;
   for (int i = 1; i + 1 < argc; i += 2) {

@@ -16,6 +16,7 @@
 #include <CGAL/Subdivision_method_3/subdivision_methods_3.h>
 
 #include "bench_util.h"
+#include "mesh/allocator.h"
 
 #include <algorithm>
 #include <fstream>
@@ -26,6 +27,7 @@
 using namespace topomap;
 
 int main(int argc, char** argv) {
+  topomap::mesh::keep_freed_memory();
   std::string csv = "map_bench.csv";
   std::size_t max_vertices = 120000, min_vertices = 0;
   bool features_only = false;

@@ -8,6 +8,7 @@
 #include "mesh/topology_report.h"
 
 #include "bench_util.h"
+#include "mesh/allocator.h"
 
 #include <chrono>
 #include <filesystem>
@@ -23,6 +24,7 @@ using topomap::bench::peak_rss_mb;
 using topomap::bench::seconds_since;
 
 int main(int argc, char** argv) {
+  topomap::mesh::keep_freed_memory();
   std::string csv = "mesh_bench.csv";
   int repeat = 3;
   std::vector<fs::path> meshes;

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "bench_util.h"
+#include "mesh/allocator.h"
 
 using namespace topomap;
 using Clock = std::chrono::steady_clock;
@@ -78,6 +79,7 @@ std::vector<std::size_t> parse_sizes(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  topomap::mesh::keep_freed_memory();
   std::vector<std::size_t> sizes{25000};
   std::uint32_t seed = 1;
   std::string csv = "overlay_bench.csv";

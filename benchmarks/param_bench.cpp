@@ -27,6 +27,7 @@
 #include <CGAL/Surface_mesh_parameterization/parameterize.h>
 
 #include "bench_util.h"
+#include "mesh/allocator.h"
 
 #include <fstream>
 #include <iomanip>
@@ -129,6 +130,7 @@ double current_rss_mb() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  topomap::mesh::keep_freed_memory();
   std::string csv = "param_bench.csv";
   std::size_t max_vertices = 1500000, cgal_max = 1500000;
   for (int i = 1; i + 1 < argc; i += 2) {

@@ -1,5 +1,6 @@
 // The topomap command: dispatches to the subcommands in commands.h.
 #include "cli/commands.h"
+#include "mesh/allocator.h"
 
 #include <exception>
 #include <iostream>
@@ -132,6 +133,7 @@ int dispatch(int argc, char** argv) {
 }  // namespace topomap::cli
 
 int main(int argc, char** argv) {
+  topomap::mesh::keep_freed_memory();
   try {
     return topomap::cli::dispatch(argc, argv);
   } catch (const std::bad_alloc&) {

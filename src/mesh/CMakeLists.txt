@@ -1,5 +1,6 @@
 # topomap::mesh — reading, validating and summarizing input meshes (pipeline stage 1).
 add_library(topomap_mesh STATIC
+  allocator.cpp
   mesh_status.cpp
   format_prescan.cpp
   polygon_soup.cpp
