@@ -116,9 +116,33 @@ OverlayCertificate certify_overlay(const Overlay& o, const PlanarTriangulation& 
 
   // Faces lie in their (A, B) triangle pair: each boundary edge is carried by that A triangle
   // (its interior or one of its edges), and likewise for B; pairs are unique.
-  std::unordered_map<std::uint64_t, std::uint32_t> edge_of;
-  for (std::uint32_t i = 0; i < o.edges.size(); ++i)
-    edge_of[std::uint64_t(std::min(o.edges[i].v0, o.edges[i].v1)) << 32 | std::max(o.edges[i].v0, o.edges[i].v1)] = i;
+  // Meta-edges by vertex (compressed rows: each vertex's neighbours and the edge to each), so a
+  // face side is looked up among a handful of entries instead of in a hash table.
+  std::vector<std::uint32_t> row(o.vertices.size() + 1, 0);
+  for (const MetaEdge& e : o.edges) {
+    if (e.v0 >= o.vertices.size() || e.v1 >= o.vertices.size()) continue;  // reported by the topology checks
+    ++row[e.v0 + 1];
+    ++row[e.v1 + 1];
+  }
+  for (std::size_t v = 0; v < o.vertices.size(); ++v) row[v + 1] += row[v];
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> around(row.back());  // (neighbour, edge)
+  {
+    std::vector<std::uint32_t> fill(row.begin(), row.end() - 1);
+    for (std::uint32_t i = 0; i < o.edges.size(); ++i) {
+      const MetaEdge& e = o.edges[i];
+      if (e.v0 >= o.vertices.size() || e.v1 >= o.vertices.size()) continue;
+      around[fill[e.v0]++] = {e.v1, i};
+      around[fill[e.v1]++] = {e.v0, i};
+    }
+  }
+  // The edge joining u and v (the last one listed, as a map keyed by the pair would keep), or kNone.
+  auto edge_between = [&](std::uint32_t u, std::uint32_t v) {
+    std::uint32_t found = kNone;
+    if (u >= o.vertices.size() || v >= o.vertices.size()) return found;
+    for (std::uint32_t k = row[u]; k < row[u + 1]; ++k)
+      if (around[k].first == v) found = std::max(found == kNone ? 0u : found, around[k].second);
+    return found;
+  };
   auto carried = [](const TriangulationTopology& t, const Support& s, std::uint32_t face) {
     if (s.kind == Support::Face) return s.id == face;
     for (int i = 0; i < 3; ++i)
@@ -126,21 +150,27 @@ OverlayCertificate certify_overlay(const Overlay& o, const PlanarTriangulation& 
     return false;
   };
   c.faces_in_one_a_and_one_b_face = true;
-  std::set<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  // (A, B) pairs are unique: sorted with their face numbers, a repeat sits next to its twin.
+  std::vector<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>> pairs;
+  pairs.reserve(o.faces.size());
+  for (std::uint32_t f = 0; f < o.faces.size(); ++f) pairs.emplace_back(o.faces[f].a_face, o.faces[f].b_face, f);
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<char> repeated(o.faces.size(), 0);
+  for (std::size_t k = 1; k < pairs.size(); ++k)
+    if (std::get<0>(pairs[k]) == std::get<0>(pairs[k - 1]) && std::get<1>(pairs[k]) == std::get<1>(pairs[k - 1]))
+      repeated[std::max(std::get<2>(pairs[k]), std::get<2>(pairs[k - 1]))] = 1;  // the later face, as an insertion would find
   for (std::size_t f = 0; f < o.faces.size() && c.faces_in_one_a_and_one_b_face; ++f) {
     const MetaFace& mf = o.faces[f];
     const auto cyc = o.cycle(f);
-    if (mf.a_face >= ta.triangles() || mf.b_face >= tb.triangles() || cyc.size() < 3 ||
-        !pairs.insert({mf.a_face, mf.b_face}).second) {
+    if (mf.a_face >= ta.triangles() || mf.b_face >= tb.triangles() || cyc.size() < 3 || repeated[f]) {
       c.faces_in_one_a_and_one_b_face = false;
       fail("face " + std::to_string(f) + " has an invalid or repeated (A, B) pair");
       break;
     }
     for (std::size_t i = 0; i < cyc.size(); ++i) {
       const std::uint32_t u = cyc[i], v = cyc[(i + 1) % cyc.size()];
-      auto it = edge_of.find(std::uint64_t(std::min(u, v)) << 32 | std::max(u, v));
-      if (it == edge_of.end() || !carried(ta, o.edges[it->second].a, mf.a_face) ||
-          !carried(tb, o.edges[it->second].b, mf.b_face)) {
+      const std::uint32_t e = edge_between(u, v);
+      if (e == kNone || !carried(ta, o.edges[e].a, mf.a_face) || !carried(tb, o.edges[e].b, mf.b_face)) {
         c.faces_in_one_a_and_one_b_face = false;
         fail("face " + std::to_string(f) + " has a side not inside its A and B triangles");
         break;
