@@ -183,6 +183,15 @@ BOOST_AUTO_TEST_CASE(certificate_detects_a_broken_overlay) {
   Overlay wrong_pair = o;
   wrong_pair.faces[0].b_face = (wrong_pair.faces[0].b_face + 1) % static_cast<std::uint32_t>(b.triangles.size());
   BOOST_TEST(!certify_overlay(wrong_pair, a, b).valid());
+  Overlay repeated = o;  // two faces claiming one (A, B) pair
+  repeated.faces[5].a_face = repeated.faces[2].a_face;
+  repeated.faces[5].b_face = repeated.faces[2].b_face;
+  const OverlayCertificate cr = certify_overlay(repeated, a, b);
+  BOOST_TEST(!cr.valid());
+  BOOST_TEST(cr.problem == "face 5 has an invalid or repeated (A, B) pair", cr.problem);
+  Overlay rewired = o;  // a face side that is no meta-edge
+  std::swap(rewired.cycle(4)[0], rewired.cycle(4)[1]);
+  BOOST_TEST(!certify_overlay(rewired, a, b).valid());
   Overlay reversed = o;
   std::reverse(reversed.cycle(3).begin(), reversed.cycle(3).end());
   BOOST_TEST(!certify_overlay(reversed, a, b).valid());
