@@ -1,6 +1,7 @@
 #include "cli/closed_input.h"
 #include "cli/commands.h"
 #include "cli/sha256.h"
+#include "features/feature_map.h"
 #include "mesh/load_mesh.h"
 #include "mesh/topology_report.h"
 #include "mesh/write_mesh.h"
@@ -110,7 +111,100 @@ bool write_basis_outputs(const std::filesystem::path& dir, const std::string& fi
   return true;
 }
 
+namespace {
+
+// topomap basis MESH --features FILE: the cut graph the features give this mesh on its own (the
+// tree of features and tethers, and for genus >= 1 the canonical basis kept clear of it), as
+// OBJ polylines, with g' and the polygon word in features.json.
+int run_basis_features(const Arguments& args, const std::string& feature_file) {
+  const std::string file = args.positional(0);
+  const auto out_dir = args.value("-o");
+  if (!out_dir) throw UsageError("'topomap basis' needs -o DIR");
+  if (args.value("--count") || args.value("--base-vertex")) throw UsageError("--features chooses its own base; --count and --base-vertex do not apply");
+  const std::string side = args.value("--side").value_or("source");
+  if (side != "source" && side != "target") throw UsageError("--side expects source or target, got '" + side + "'");
+  mesh::LoadedMesh loaded = mesh::load_mesh(file);
+  for (const std::string& w : loaded.warnings) std::cerr << "topomap: warning: " << file << ": " << w << '\n';
+  if (!loaded.ok()) {
+    report_input_error(file, loaded.errors.front().describe());
+    return kExitInvalidInput;
+  }
+  const fs::path dir = *out_dir;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    report_input_error(dir.string(), "cannot create the output directory");
+    return kExitInvalidInput;
+  }
+  for (const char* name : {"cut_graph.obj", "features.json"})
+    for (const std::string& f : {file, feature_file})
+      if (same_file(dir / name, f)) {
+        report_input_error(f, "writing " + (dir / name).string() + " would overwrite the input");
+        return kExitInvalidInput;
+      }
+  features::FeatureCutGraph g;
+  std::vector<features::FeatureCurve> curves;
+  try {
+    curves = features::resolve_curves(loaded.mesh, features::read_feature_file(feature_file), side == "source", loaded.input_vertex);
+    g = features::feature_cut_graph(loaded.mesh, curves);
+  } catch (const features::FeatureError& e) {
+    report_input_error(feature_file, e.what());
+    return kExitInvalidInput;
+  }
+  const mesh::TopologyReport r = mesh::compute_topology_report(loaded.mesh);
+  {
+    std::ofstream o(dir / "cut_graph.obj");
+    o.precision(std::numeric_limits<double>::max_digits10);
+    o << "# topomap basis --features: the cut graph of " << file << " (vertices of the surface it lives on)\n";
+    for (mesh::Vertex v : g.mesh.vertices()) o << "v " << g.mesh.point(v).x() << ' ' << g.mesh.point(v).y() << ' ' << g.mesh.point(v).z() << '\n';
+    for (std::size_t i = 0; i < g.paths.size(); ++i) {
+      o << "o " << g.labels[i] << "\nl";
+      o << ' ' << g.mesh.source(g.paths[i].front()).idx() + 1;
+      for (mesh::Halfedge h : g.paths[i]) o << ' ' << g.mesh.target(h).idx() + 1;
+      o << '\n';
+    }
+    if (!o) {
+      report_input_error((dir / "cut_graph.obj").string(), "cannot write");
+      return kExitInvalidInput;
+    }
+  }
+  using nlohmann::json;
+  json j;
+  j["input"] = file;
+  j["input_sha256"] = sha256_file(file);
+  j["side"] = side;
+  j["genus"] = r.genus;
+  j["boundary_loops"] = r.boundary_loops.size();
+  std::size_t points = 0;
+  for (const auto& c : curves) points += c.is_point() ? 1 : 0;
+  j["features"] = curves.size();
+  j["feature_curves"] = curves.size() - points;
+  j["point_features"] = points;
+  j["genus_after_features"] = 2 * r.genus + static_cast<long>(curves.size() - points + r.boundary_loops.size()) - 1;
+  j["genus_after_features_measured"] = g.doubled_genus ? json(*g.doubled_genus) : json(nullptr);
+  j["polygon_word"] = g.word;
+  json paths = json::array();
+  for (std::size_t i = 0; i < g.paths.size(); ++i) paths.push_back({{"label", g.labels[i]}, {"edges", g.paths[i].size()}});
+  j["paths"] = paths;
+  {
+    std::ofstream o(dir / "features.json");
+    o << j.dump(1) << '\n';
+    if (!o) {
+      report_input_error((dir / "features.json").string(), "cannot write");
+      return kExitInvalidInput;
+    }
+  }
+  std::cout << "topomap basis: genus " << r.genus << ", " << curves.size() << " features (g' = " << j["genus_after_features"].get<long>()
+            << "): a cut graph of " << g.paths.size() << " paths opening the surface into a " << g.word.size()
+            << "-gon, written to " << dir.string() << '\n';
+  return kExitOk;
+}
+
+}  // namespace
+
 int run_basis(const Arguments& args) {
+  if (auto f = args.value("--features")) return run_basis_features(args, *f);
+  if (args.value("--side")) throw UsageError("--side only applies with --features");
   std::size_t count = 1;
   if (auto c = args.value("--count"); c && (!parse_size(*c, count) || count == 0))
     throw UsageError("--count expects a positive integer, got '" + *c + "'");

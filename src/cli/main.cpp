@@ -33,7 +33,9 @@ const std::vector<Command>& commands() {
         {"MESH"},
         {{"-o", "DIR", "output directory (created if needed)"},
          {"--count", "K", "number of distinct bases to compute (default 1)"},
-         {"--base-vertex", "V", "base vertex, as numbered in the file (default: one of highest valence)"}}},
+         {"--base-vertex", "V", "base vertex, as numbered in the file (default: one of highest valence)"},
+         {"--features", "FILE", "instead: the cut graph the feature curves give (cut_graph.obj, features.json), any genus"},
+         {"--side", "S", "with --features: which side of the file's curves, source (default) or target"}}},
        run_basis},
       {{"param",
         "Map a closed mesh onto its canonical fundamental domain, certified injective.\n"

@@ -222,6 +222,45 @@ void compose(std::vector<topology::InputLocation>& at, const std::vector<topolog
 
 }  // namespace
 
+FeatureCutGraph feature_cut_graph(const Mesh& mesh, const std::vector<FeatureCurve>& curves) {
+  const mesh::TopologyReport r = mesh::compute_topology_report(mesh);
+  if (r.genus != 0 && !r.boundary_loops.empty())
+    throw FeatureError("feature cuts of genus-" + std::to_string(r.genus) + " surfaces with boundary are not supported yet");
+  FeatureCutGraph out;
+  out.doubled_genus = doubled_genus(mesh, curves);
+  const CutTree tree = cut_tree(mesh, curves);
+  auto tree_labels = [&] {
+    std::vector<std::string> l;
+    std::size_t tethers = r.genus == 0 ? 0 : 1;
+    for (int role : tree.role) l.push_back(role >= 0 ? curves[static_cast<std::size_t>(role)].name : "tether " + std::to_string(tethers++));
+    return l;
+  };
+  std::vector<topology::InputLocation> at;
+  if (r.genus == 0) {
+    out.mesh = mesh;
+    out.paths = tree.paths;
+    out.labels = tree_labels();
+    for (Vertex v : mesh.vertices()) at.push_back({{v, 1.0}});
+    out.word = param::slice_along_paths(mesh, at, tree.paths, tree.boundaries).word;
+    return out;
+  }
+  BasisCut c = basis_clear_of(mesh, tree, curves);
+  bool attached = false;
+  for (std::size_t corner = 0; corner < c.first_steps.size() && !attached; ++corner)
+    attached = !c.first_steps[corner].empty() && attach_tree(c, corner, curves.front().vertices.front());
+  if (!attached) throw FeatureError("no corner of the basis' polygon reaches the first feature clear of the basis loops");
+  out.mesh = c.set.mesh;
+  out.paths = c.paths;
+  for (int i = 1; i <= r.genus; ++i) {
+    out.labels.push_back("a" + std::to_string(i));
+    out.labels.push_back("b" + std::to_string(i));
+  }
+  out.labels.push_back("tether 0");
+  for (const std::string& l : tree_labels()) out.labels.push_back(l);
+  out.word = param::slice_along_paths(c.set.mesh, c.set.input_location, c.paths).word;
+  return out;
+}
+
 FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::vector<FeatureCurve>& sc,
                              const std::vector<FeatureCurve>& tc, const FeatureMapOptions& options) {
   const auto t_start = std::chrono::steady_clock::now();

@@ -31,6 +31,7 @@
 #include "map/surface_map.h"
 
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace topomap::features {
@@ -56,6 +57,20 @@ struct FeatureMap {
   FeatureAlignment features;
   std::vector<FeatureCurve> source_curves, target_curves;
 };
+
+// The cut graph one surface gets from its features on its own (topomap basis --features): the
+// cut tree, and for genus >= 1 the canonical basis kept clear of it with T0 into the first corner
+// that reaches it. Slicing along `paths` gives one disk with polygon word `word`.
+struct FeatureCutGraph {
+  mesh::Mesh mesh;                     // the surface the paths live on (input, or subdivided by the basis)
+  std::vector<topology::Loop> paths;
+  std::vector<std::string> labels;     // per path: "a1", "b1", ..., "T0", a feature's name, "tether k"
+  std::vector<int> word;
+  std::optional<long> doubled_genus;   // g', measured (features::doubled_genus)
+};
+// \pre mesh valid and connected; curves from resolve_curves on it. Throws FeatureError as
+// map_with_features does.
+FeatureCutGraph feature_cut_graph(const mesh::Mesh& mesh, const std::vector<FeatureCurve>& curves);
 
 // \pre both meshes valid and connected; curves from resolve_curves on each (same specs). Throws
 // FeatureError for what it cannot map (unequal genus or boundaries, more than one boundary,

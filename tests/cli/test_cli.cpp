@@ -493,4 +493,33 @@ BOOST_AUTO_TEST_CASE(bad_feature_files_exit_1_naming_the_curve) {
   fs::remove_all(dir);
 }
 
+BOOST_AUTO_TEST_CASE(basis_with_features_writes_the_cut_graph) {
+  const fs::path dir = fs::temp_directory_path() / ("topomap_basis_features_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const Run r = topomap("basis " + external("cow.off") + " --features " + data("features/cow_bull.json") + " -o '" + dir.string() + "'");
+  BOOST_TEST_REQUIRE(r.code == 0, r.err);
+  const auto j = nlohmann::json::parse(slurp(dir / "features.json"));
+  BOOST_TEST(j["genus_after_features"].get<int>() == 7);
+  BOOST_TEST(j["genus_after_features_measured"].get<int>() == 7);
+  BOOST_TEST(j["paths"].size() == 15u);          // 8 curves and the 7 tethers between them
+  BOOST_TEST(j["polygon_word"].size() == 30u);   // each path twice
+  const std::string obj = slurp(dir / "cut_graph.obj");
+  BOOST_TEST(std::count(obj.begin(), obj.end(), 'l') >= 15);
+  BOOST_TEST(obj.find("o front right leg") != std::string::npos);
+  // Genus 1, the target side of a file: the basis loops come first, then the tether and tree.
+  const Run t = topomap("basis " + external("elk.off") + " --features " + data("features/torus_elk.json") + " --side target -o '" +
+                        (dir / "elk").string() + "'");
+  BOOST_TEST_REQUIRE(t.code == 0, t.err);
+  const auto jt = nlohmann::json::parse(slurp(dir / "elk" / "features.json"));
+  BOOST_TEST(jt["genus_after_features"].get<int>() == 3);
+  BOOST_TEST(jt["paths"][0]["label"].get<std::string>() == "a1");
+  BOOST_TEST(jt["paths"][2]["label"].get<std::string>() == "tether 0");
+  BOOST_TEST(topomap("basis " + external("elk.off") + " --features " + data("features/torus_elk.json") + " --side left -o '" +
+                     (dir / "x").string() + "'").code == 2);
+  const Run bad = topomap("basis " + external("elk.off") + " --features " + data("features/cow_bull.json") + " -o '" + (dir / "y").string() + "'");
+  BOOST_TEST(bad.code == 1);
+  BOOST_TEST(lines(bad.err) == 1u, bad.err);
+  fs::remove_all(dir);
+}
+
 BOOST_AUTO_TEST_SUITE_END()
