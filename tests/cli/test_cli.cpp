@@ -446,6 +446,14 @@ BOOST_AUTO_TEST_CASE(map_with_features_aligns_them_and_verifies) {
   BOOST_TEST(jt["metamesh"]["euler_characteristic"].get<int>() == 0);
   BOOST_TEST(jt["certificate"]["valid"].get<bool>());
   BOOST_TEST(topomap("verify '" + torus_dir.string() + "'").code == 0);
+  // The quick look works with features too: every target vertex located, no meta-mesh.
+  const fs::path preview = dir / "preview";
+  const Run p = topomap("map " + external("cow.off") + " " + external("bull.off") + " --features " + data("features/cow_bull.json") +
+                        " --preview -o '" + preview.string() + "'");
+  BOOST_TEST_REQUIRE(p.code == 0, p.err);
+  const auto jp = nlohmann::json::parse(slurp(preview / "report.json"));
+  BOOST_TEST((jp["correspondence"]["located"] == jp["correspondence"]["target_vertices"]));
+  BOOST_TEST(!fs::exists(preview / "metamesh.ply"));
   fs::remove_all(dir);
 }
 
