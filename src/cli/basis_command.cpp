@@ -145,8 +145,9 @@ int run_basis_features(const Arguments& args, const std::string& feature_file) {
   features::FeatureCutGraph g;
   std::vector<features::FeatureCurve> curves;
   try {
-    curves = features::resolve_curves(loaded.mesh, features::read_feature_file(feature_file), side == "source", loaded.input_vertex);
-    g = features::feature_cut_graph(loaded.mesh, curves);
+    const std::vector<features::FeatureSpec> specs = features::read_feature_file(feature_file);
+    curves = features::resolve_curves(loaded.mesh, specs, side == "source", loaded.input_vertex);
+    g = features::feature_cut_graph(loaded.mesh, curves, features::resolve_boundaries(loaded.mesh, specs, side == "source", loaded.input_vertex));
   } catch (const features::FeatureError& e) {
     report_input_error(feature_file, e.what());
     return kExitInvalidInput;

@@ -217,9 +217,11 @@ int run_map(const Arguments& args) {
       return kExitInvalidInput;
     }
     std::vector<features::FeatureCurve> curves[2];
+    std::vector<mesh::Vertex> markers[2];
     for (int i = 0; i < 2; ++i) {
       try {
         curves[i] = features::resolve_curves(meshes[i].mesh, specs, i == 0, meshes[i].input_vertex);
+        markers[i] = features::resolve_boundaries(meshes[i].mesh, specs, i == 0, meshes[i].input_vertex);
       } catch (const features::FeatureError& e) {
         report_input_error(*feature_file, e.what());
         return kExitInvalidInput;
@@ -229,7 +231,7 @@ int run_map(const Arguments& args) {
     fo.embed = options.embed;
     fo.preview = options.preview;
     try {
-      fm = features::map_with_features(meshes[0].mesh, meshes[1].mesh, curves[0], curves[1], fo);
+      fm = features::map_with_features(meshes[0].mesh, meshes[1].mesh, curves[0], curves[1], markers[0], markers[1], fo);
     } catch (const features::FeatureError& e) {
       report_input_error(*feature_file, e.what());
       return kExitInvalidInput;
@@ -321,6 +323,9 @@ int run_map(const Arguments& args) {
                       {"aligned", i < fa.aligned.size() ? json(static_cast<bool>(fa.aligned[i])) : json(nullptr)}});
     }
     j["feature_curves_list"] = list;
+    json rims = json::array();
+    for (bool a : fa.boundaries_aligned) rims.push_back(a);
+    j["boundaries_aligned"] = rims;  // per boundary loop, in the file's "boundaries" order
     j["certificate"]["features_aligned"] = c.features_aligned;
   }
   j["timings_s"] = {{"features", m.timings.features}, {"bases", m.timings.bases}, {"embeddings", m.timings.embeddings}, {"overlay", m.timings.overlay},

@@ -126,6 +126,78 @@ std::vector<FeatureSpec> parse_features(const std::string& text, const std::stri
     out.push_back(std::move(s));
   }
   if (out.empty()) throw FeatureError(file + ": the feature list is empty");
+  if (j.contains("boundaries")) {
+    const json& list = j["boundaries"];
+    if (!list.is_array()) throw FeatureError(file + ": \"boundaries\" must be a list of {\"name\", \"source\", \"target\"}");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const json& f = list[i];
+      FeatureSpec s;
+      s.boundary = true;
+      const std::string head = "boundary " + std::to_string(i + 1);
+      if (!f.is_object() || !f.contains("source") || !f.contains("target"))
+        throw FeatureError(file + ": " + head + " needs a \"source\" and a \"target\" marker");
+      if (f.contains("name") && f["name"].is_string()) s.name = f["name"].get<std::string>();
+      const std::string where = file + ": " + head + (s.name.empty() ? "" : " ('" + s.name + "')");
+      s.source = parse_curve(f["source"], where + " source");
+      s.target = parse_curve(f["target"], where + " target");
+      if (s.source.vertices.size() + s.source.points.size() != 1 || s.target.vertices.size() + s.target.points.size() != 1)
+        throw FeatureError(where + ": a boundary marker is one vertex or one point");
+      out.push_back(std::move(s));
+    }
+  }
+  return out;
+}
+
+std::vector<Vertex> resolve_boundaries(const Mesh& m, const std::vector<FeatureSpec>& specs, bool source,
+                                       const std::vector<std::size_t>& file_vertex, const SnapOptions& options) {
+  const std::string side = source ? "source" : "target";
+  // Which boundary loop each border vertex is on.
+  std::vector<int> loop_of(m.number_of_vertices(), -1);
+  int loops = 0;
+  for (Halfedge h : m.halfedges()) {
+    if (!m.is_border(h) || loop_of[m.target(h).idx()] >= 0) continue;
+    for (Halfedge c = h;;) {
+      loop_of[m.target(c).idx()] = loops;
+      c = m.next(c);
+      if (c == h) break;
+    }
+    ++loops;
+  }
+  std::map<std::size_t, Vertex> by_file;
+  for (Vertex v : m.vertices()) by_file[file_vertex.empty() ? v.idx() : file_vertex[v.idx()]] = v;
+  const double diagonal = bbox_diagonal(m);
+  std::vector<Vertex> out;
+  std::vector<std::string> named(static_cast<std::size_t>(loops));
+  std::size_t k = 0;
+  for (const FeatureSpec& f : specs) {
+    if (!f.boundary) continue;
+    const std::string where = "boundary " + std::to_string(++k) + (f.name.empty() ? "" : " ('" + f.name + "')") + " (" + side + ")";
+    const CurveSpec& c = source ? f.source : f.target;
+    Vertex v;
+    if (!c.by_points()) {
+      const auto it = by_file.find(c.vertices.front());
+      if (it == by_file.end()) throw FeatureError(where + ": vertex " + std::to_string(c.vertices.front()) + " is not a vertex of the mesh");
+      v = it->second;
+      if (loop_of[v.idx()] < 0) throw FeatureError(where + ": vertex " + std::to_string(c.vertices.front()) + " is not on a boundary");
+    } else {
+      const mesh::Point3 p(c.points[0][0], c.points[0][1], c.points[0][2]);
+      double best = 1e300;
+      for (Vertex w : m.vertices())
+        if (loop_of[w.idx()] >= 0 && CGAL::squared_distance(p, m.point(w)) < best) {
+          best = CGAL::squared_distance(p, m.point(w));
+          v = w;
+        }
+      if (loops == 0 || std::sqrt(best) > options.max_distance * diagonal)
+        throw FeatureError(where + ": the point is not within " + std::to_string(options.max_distance * 100) + "% of the diagonal of a boundary");
+    }
+    std::string& owner = named[static_cast<std::size_t>(loop_of[v.idx()])];
+    if (!owner.empty()) throw FeatureError(where + " is on the same boundary loop as " + owner);
+    owner = where;
+    out.push_back(v);
+  }
+  if (!out.empty() && out.size() != static_cast<std::size_t>(loops))
+    throw FeatureError("the feature file names " + std::to_string(out.size()) + " boundaries, the " + side + " has " + std::to_string(loops) +
+                       " boundary loops: name every one");
   return out;
 }
 
@@ -182,6 +254,7 @@ std::vector<FeatureCurve> resolve_curves(const Mesh& m, const std::vector<Featur
   std::vector<FeatureCurve> curves;
   std::vector<int> owner(m.number_of_vertices(), -1);  // feature using each vertex
   for (std::size_t i = 0; i < specs.size(); ++i) {
+    if (specs[i].boundary) continue;  // resolve_boundaries
     const CurveSpec& spec = source ? specs[i].source : specs[i].target;
     const std::string where = describe(i, specs[i].name) + " (" + side + ")";
     FeatureCurve c;
@@ -247,13 +320,16 @@ std::vector<FeatureCurve> resolve_curves(const Mesh& m, const std::vector<Featur
   return curves;
 }
 
-CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves) {
+CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves, const std::vector<Vertex>& markers) {
   if (curves.empty()) throw FeatureError("no feature curves");
   const mesh::TopologyReport report = mesh::compute_topology_report(m);
-  if (report.boundary_loops.size() > 1)
-    throw FeatureError("the surface has " + std::to_string(report.boundary_loops.size()) +
-                       " boundary loops: feature maps handle at most one boundary so far");
-  const bool closed = report.boundary_loops.empty();
+  const std::size_t b = report.boundary_loops.size();
+  if (b > 1 && markers.size() != b)
+    throw FeatureError("the surface has " + std::to_string(b) +
+                       " boundary loops: the feature file needs a \"boundaries\" list naming a vertex on each, in matching order");
+  if (!markers.empty() && markers.size() != b)
+    throw FeatureError(std::to_string(markers.size()) + " boundary markers for " + std::to_string(b) + " boundary loops");
+  const bool closed = b == 0;
   if (closed && report.genus == 0 && curves.size() < 2)
     throw FeatureError("a closed genus-0 surface needs at least two features (got " + std::to_string(curves.size()) +
                        "): with fewer the cut tree does not open it into a polygon");
@@ -276,22 +352,24 @@ CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves) {
     t.paths.push_back(*p);
     t.role.push_back(-1);
   };
-  auto name = [&](std::size_t i) { return describe(i, curves[i].name); };
-  if (!closed) {
-    add_tether(rim, curves[0].vertices.front(), "the boundary and " + name(0));
-    // The boundary walked from where T0 leaves it, interior on the left.
-    const Vertex x = m.source(t.paths.front().front());
-    Halfedge b = Mesh::null_halfedge();
+  // The boundary loop through x walked from x, interior on the left.
+  auto rim_from = [&](Vertex x) {
+    Halfedge b0 = Mesh::null_halfedge();
     for (Halfedge h : m.halfedges_around_target(m.halfedge(x)))
-      if (m.is_border(h)) b = h;  // border halfedge arriving at x; its opposite leaves x inside
-    if (b == Mesh::null_halfedge()) throw std::logic_error("cut_tree: the tether does not start on the boundary");
+      if (m.is_border(h)) b0 = h;  // border halfedge arriving at x; its opposite leaves x inside
+    if (b0 == Mesh::null_halfedge()) throw std::logic_error("cut_tree: a boundary attachment is not on the boundary");
     topology::Loop loop;
-    for (Halfedge c = b;;) {
+    for (Halfedge c = b0;;) {
       loop.push_back(m.opposite(c));
       c = m.prev(c);
-      if (c == b) break;
+      if (c == b0) break;
     }
-    t.boundaries.push_back(loop);
+    return loop;
+  };
+  auto name = [&](std::size_t i) { return describe(i, curves[i].name); };
+  if (!closed) {
+    add_tether(markers.empty() ? rim : std::vector<Vertex>{markers[0]}, curves[0].vertices.front(), "the boundary and " + name(0));
+    t.boundaries.push_back(rim_from(m.source(t.paths.front().front())));
   }
   for (std::size_t i = 0; i < curves.size(); ++i) {
     if (i > 0) add_tether({curves[i - 1].vertices.back()}, curves[i].vertices.front(), name(i - 1) + " and " + name(i));
@@ -300,6 +378,27 @@ CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves) {
       t.role.push_back(static_cast<int>(i));
     }
   }
+  // Further boundaries chained after the last feature: arrive at each marker; a middle boundary
+  // is left from another of its vertices, which splits it into two sides.
+  for (std::size_t j = 1; j < b; ++j) {
+    std::vector<Vertex> from;
+    if (j == 1) {
+      from = {curves.back().vertices.back()};
+    } else {
+      for (Halfedge h : rim_from(markers[j - 1]))
+        if (m.source(h) != markers[j - 1]) from.push_back(m.source(h));
+    }
+    add_tether(from, markers[j], (j == 1 ? name(curves.size() - 1) : "boundary " + std::to_string(j)) + " and boundary " + std::to_string(j + 1));
+    if (j >= 2) {
+      const Vertex y = m.source(t.paths.back().front());
+      const topology::Loop whole = rim_from(markers[j - 1]);
+      std::size_t k = 0;
+      while (m.source(whole[k]) != y) ++k;
+      t.boundaries.emplace_back(whole.begin(), whole.begin() + static_cast<std::ptrdiff_t>(k));
+      t.boundaries.emplace_back(whole.begin() + static_cast<std::ptrdiff_t>(k), whole.end());
+    }
+  }
+  if (b >= 2) t.boundaries.push_back(rim_from(markers[b - 1]));
   if (closed && report.genus == 0 && t.paths.size() == 1) {
     // Two sides cannot make a polygon: split the lone path at its middle vertex.
     const topology::Loop whole = t.paths.front();

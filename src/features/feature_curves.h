@@ -43,9 +43,14 @@ struct CurveSpec {
 struct FeatureSpec {
   std::string name;
   CurveSpec source, target;
+  bool boundary = false;  // a boundary marker: one vertex (or point) on a boundary loop per side
 };
 
-// Parses a feature file. Throws FeatureError ("FILE: feature 2 ('nose'): ...") for unreadable
+// Parses a feature file. An optional top-level "boundaries" list pairs the surfaces' boundary
+// loops: [{"name": "neck", "source": C, "target": C}, ...], each C one vertex (or point) on a
+// boundary loop; it comes back after the features, with FeatureSpec::boundary set. Surfaces with
+// two or more boundary loops need it (every loop once); the markers are also where the cut tree
+// meets each boundary. Throws FeatureError ("FILE: feature 2 ('nose'): ...") for unreadable
 // JSON, a missing or malformed curve, or an entry with a source curve but no target curve.
 std::vector<FeatureSpec> read_feature_file(const std::filesystem::path& file);
 std::vector<FeatureSpec> parse_features(const std::string& json_text, const std::string& file_name = "features");
@@ -70,27 +75,38 @@ struct FeatureCurve {
 std::vector<FeatureCurve> resolve_curves(const Mesh& mesh, const std::vector<FeatureSpec>& specs, bool source,
                                          const std::vector<std::size_t>& file_vertex = {}, const SnapOptions& options = {});
 
+// The boundary markers of `specs` on `mesh`: one vertex per listed boundary, in the file's order.
+// Throws FeatureError naming the marker: a vertex not in the mesh or not on a boundary, a point
+// farther from the boundary than SnapOptions allows, two markers on one loop, or a list that
+// does not name every boundary loop of the surface.
+std::vector<Vertex> resolve_boundaries(const Mesh& mesh, const std::vector<FeatureSpec>& specs, bool source,
+                                       const std::vector<std::size_t>& file_vertex = {}, const SnapOptions& options = {});
+
 // The shortest edge path (by edge length) from any vertex of `from` to `to` through vertices not
 // `blocked` (the ends may be blocked); nullopt if there is none.
 std::optional<topology::Loop> shortest_path(const Mesh& mesh, const std::vector<Vertex>& from, Vertex to,
                                             const std::vector<char>& blocked);
 
-// One cut tree through all feature curves: C1, tether T1 (end of C1 to start of C2), C2, ..., Cn,
-// and for a surface with one boundary a first tether T0 from its nearest boundary vertex to the
-// start of C1, so that cutting along the tree leaves one disk (param::slice_along_paths). The
+// One cut tree through all feature curves: C1, tether T1 (end of C1 to start of C2), C2, ..., Cn;
+// on a surface with boundary a first tether T0 from the first boundary (its marker, or without
+// markers its nearest vertex) to the start of C1, and after Cn a tether to each further boundary
+// in the markers' order (arriving at its marker, leaving the middle ones from another of their
+// vertices), so that cutting along the tree leaves one disk (param::slice_along_paths). The
 // tethers are shortest paths that avoid every other feature and tether vertex and the boundary.
 struct CutTree {
   std::vector<topology::Loop> paths;    // in order, each a simple edge path; point features are no path
   std::vector<int> role;                // per path: feature index (0-based) or -1 for a tether
-  std::vector<topology::Loop> boundaries;  // the boundary loop, walked from where T0 starts (at most one)
+  // The boundary sides the cut leaves, as walks of interior halfedges: the first and last
+  // boundary whole (from where the tree meets them), a middle one in two pieces.
+  std::vector<topology::Loop> boundaries;
   std::size_t tether_edges = 0;
 };
 
-// \pre curves validated by resolve_curves on `mesh`; mesh connected, at most one boundary loop.
-// Throws FeatureError when two consecutive curves cannot be joined, when the surface has more
-// than one boundary loop, or when the tree would not cut a closed surface into a polygon (fewer
-// than two features on a closed genus-0 surface).
-CutTree cut_tree(const Mesh& mesh, const std::vector<FeatureCurve>& curves);
+// \pre curves validated by resolve_curves, markers by resolve_boundaries, on `mesh`; mesh
+// connected. Throws FeatureError when two consecutive pieces cannot be joined, when a surface
+// with two or more boundary loops has no markers, or when the tree would not cut a closed
+// surface into a polygon (fewer than two features on a closed genus-0 surface).
+CutTree cut_tree(const Mesh& mesh, const std::vector<FeatureCurve>& curves, const std::vector<Vertex>& boundary_markers = {});
 
 // The genus of the double cover the paper builds (section 3.4): the surface cut along every
 // feature curve (point features excepted), glued to its mirror image along all boundaries. For a

@@ -222,13 +222,13 @@ void compose(std::vector<topology::InputLocation>& at, const std::vector<topolog
 
 }  // namespace
 
-FeatureCutGraph feature_cut_graph(const Mesh& mesh, const std::vector<FeatureCurve>& curves) {
+FeatureCutGraph feature_cut_graph(const Mesh& mesh, const std::vector<FeatureCurve>& curves, const std::vector<Vertex>& markers) {
   const mesh::TopologyReport r = mesh::compute_topology_report(mesh);
   if (r.genus != 0 && !r.boundary_loops.empty())
     throw FeatureError("feature cuts of genus-" + std::to_string(r.genus) + " surfaces with boundary are not supported yet");
   FeatureCutGraph out;
   out.doubled_genus = doubled_genus(mesh, curves);
-  const CutTree tree = cut_tree(mesh, curves);
+  const CutTree tree = cut_tree(mesh, curves, markers);
   auto tree_labels = [&] {
     std::vector<std::string> l;
     std::size_t tethers = r.genus == 0 ? 0 : 1;
@@ -263,6 +263,12 @@ FeatureCutGraph feature_cut_graph(const Mesh& mesh, const std::vector<FeatureCur
 
 FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::vector<FeatureCurve>& sc,
                              const std::vector<FeatureCurve>& tc, const FeatureMapOptions& options) {
+  return map_with_features(source, target, sc, tc, {}, {}, options);
+}
+
+FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::vector<FeatureCurve>& sc,
+                             const std::vector<FeatureCurve>& tc, const std::vector<Vertex>& sb, const std::vector<Vertex>& tb,
+                             const FeatureMapOptions& options) {
   const auto t_start = std::chrono::steady_clock::now();
   const mesh::TopologyReport rs = mesh::compute_topology_report(source), rt = mesh::compute_topology_report(target);
   if (rs.genus != rt.genus)
@@ -289,7 +295,8 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
   fa.expected_doubled_genus = 2 * rs.genus + static_cast<long>(fa.curves + fa.boundaries) - 1;
   fa.doubled_genus_source = doubled_genus(source, sc);
   fa.doubled_genus_target = doubled_genus(target, tc);
-  const CutTree ts = cut_tree(source, sc), tt = cut_tree(target, tc);
+  if (sb.size() != tb.size()) throw FeatureError("unequal numbers of boundary markers on the two sides");
+  const CutTree ts = cut_tree(source, sc, sb), tt = cut_tree(target, tc, tb);
   if (ts.role != tt.role) throw std::logic_error("map_with_features: the two cut trees differ in shape");
   for (int r : ts.role) fa.tethers += r < 0 ? 1 : 0;
   fa.source_tether_edges = ts.tether_edges;
@@ -314,12 +321,12 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
     for (int i = 0; i < 2; ++i)
       for (Vertex v : surf[i].vertices()) loc[i].push_back({{v, 1.0}});
     for (int level = 0;; ++level) {
-      const CutTree ta = cut_tree(surf[0], align_s), tb = cut_tree(surf[1], align_t);
+      const CutTree tree_s = cut_tree(surf[0], align_s), tree_t = cut_tree(surf[1], align_t);
       bool attached = false;
       std::string why = "no corner of the basis' polygon reaches the first feature on both surfaces clear of the basis loops";
       try {
-        bs = basis_clear_of(surf[0], ta, align_s);
-        bt = basis_clear_of(surf[1], tb, align_t);
+        bs = basis_clear_of(surf[0], tree_s, align_s);
+        bt = basis_clear_of(surf[1], tree_t, align_t);
       } catch (const FeatureError& e) {
         if (level == 2) throw;
         bs.reset();
@@ -332,8 +339,8 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
         attached = attach_tree(*bs, corner, align_s.front().vertices.front()) && attach_tree(*bt, corner, align_t.front().vertices.front());
       }
       if (attached) {
-        fa.source_tether_edges = ta.tether_edges + bs->paths[2 * rs.genus].size();
-        fa.target_tether_edges = tb.tether_edges + bt->paths[2 * rs.genus].size();
+        fa.source_tether_edges = tree_s.tether_edges + bs->paths[2 * rs.genus].size();
+        fa.target_tether_edges = tree_t.tether_edges + bt->paths[2 * rs.genus].size();
         fa.refinements = static_cast<std::size_t>(level);
         break;
       }
@@ -385,6 +392,41 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
               meta(m.meta.source_vertex_at, sc[i].vertices.back()) == meta(m.meta.target_vertex_at, tc[i].vertices.back());
     if (!sc[i].is_point()) ok = ok && !a[i].empty() && a[i] == b[i];
     fa.aligned.push_back(ok);
+    all = all && ok;
+  }
+  // Boundaries are features too: the meta-edges along each source boundary loop are exactly
+  // those along the target loop it was paired with (the marker order; the only loop when there
+  // is one and no marker).
+  auto loop_curve = [](const Mesh& mesh, const std::vector<Vertex>& markers, std::size_t i) {
+    FeatureCurve c;
+    Vertex x = markers.empty() ? Mesh::null_vertex() : markers[i];
+    if (x == Mesh::null_vertex())
+      for (Vertex v : mesh.vertices())
+        if (mesh.is_border(v)) {
+          x = v;
+          break;
+        }
+    Halfedge b0 = Mesh::null_halfedge();
+    for (Halfedge h : mesh.halfedges_around_target(mesh.halfedge(x)))
+      if (mesh.is_border(h)) b0 = h;
+    c.vertices.push_back(x);
+    for (Halfedge h = b0;;) {
+      c.vertices.push_back(mesh.source(h));
+      h = mesh.prev(h);
+      if (h == b0) break;
+    }
+    return c;
+  };
+  std::vector<FeatureCurve> rims_s, rims_t;
+  for (std::size_t i = 0; i < fa.boundaries; ++i) {
+    rims_s.push_back(loop_curve(source, sb, i));
+    rims_t.push_back(loop_curve(target, tb, i));
+  }
+  const std::vector<std::set<EdgeKey>> ra = meta_edges_along(m, glued, true, rims_s), rb = meta_edges_along(m, glued, false, rims_t);
+  for (std::size_t i = 0; i < fa.boundaries; ++i) {
+    const bool ok = !ra[i].empty() && ra[i] == rb[i] &&
+                    m.meta.source_vertex_at[rims_s[i].vertices.front().idx()] != Mesh::null_vertex();
+    fa.boundaries_aligned.push_back(ok);
     all = all && ok;
   }
   m.certificate.features_aligned = all;

@@ -1,6 +1,6 @@
 #pragma once
 // Surface maps with exact feature alignment (the paper's section 3.4 and the feature part of
-// section 4): genus-0 surfaces closed or with one boundary loop, and closed surfaces of genus
+// section 4): genus-0 surfaces, closed or with boundary loops, and closed surfaces of genus
 // g >= 1.
 //
 // The paper turns each feature curve into a handle (cut along the curves, glue a mirrored copy:
@@ -50,6 +50,7 @@ struct FeatureAlignment {
   std::vector<int> word;                   // the polygon's side letters
   std::size_t refinements = 0;             // midpoint refinements the genus >= 1 cut needed
   std::vector<bool> aligned;               // per feature
+  std::vector<bool> boundaries_aligned;    // per boundary loop (in the markers' order)
 };
 
 struct FeatureMap {
@@ -70,7 +71,8 @@ struct FeatureCutGraph {
 };
 // \pre mesh valid and connected; curves from resolve_curves on it. Throws FeatureError as
 // map_with_features does.
-FeatureCutGraph feature_cut_graph(const mesh::Mesh& mesh, const std::vector<FeatureCurve>& curves);
+FeatureCutGraph feature_cut_graph(const mesh::Mesh& mesh, const std::vector<FeatureCurve>& curves,
+                                  const std::vector<mesh::Vertex>& boundary_markers = {});
 
 // \pre both meshes valid and connected; curves from resolve_curves on each (same specs). Throws
 // FeatureError for what it cannot map (unequal genus or boundaries, more than one boundary,
@@ -79,5 +81,10 @@ FeatureCutGraph feature_cut_graph(const mesh::Mesh& mesh, const std::vector<Feat
 // when a stage fails.
 FeatureMap map_with_features(const mesh::Mesh& source, const mesh::Mesh& target, const std::vector<FeatureCurve>& source_curves,
                              const std::vector<FeatureCurve>& target_curves, const FeatureMapOptions& options = {});
+// The same with boundary markers (resolve_boundaries on each side): boundary i of the source
+// onto boundary i of the target; needed where the surfaces have two or more boundary loops.
+FeatureMap map_with_features(const mesh::Mesh& source, const mesh::Mesh& target, const std::vector<FeatureCurve>& source_curves,
+                             const std::vector<FeatureCurve>& target_curves, const std::vector<mesh::Vertex>& source_boundaries,
+                             const std::vector<mesh::Vertex>& target_boundaries, const FeatureMapOptions& options = {});
 
 }  // namespace topomap::features

@@ -228,18 +228,19 @@ SlicedSurface slice_along_paths(const Mesh& mesh, const std::vector<InputLocatio
   if (input_location.size() != mesh.number_of_vertices()) throw std::invalid_argument("slice_along_paths: one input location per vertex");
   std::size_t border_edges = 0, boundary_edges = 0;
   for (Halfedge h : mesh.halfedges()) border_edges += mesh.is_border(h) ? 1 : 0;
-  auto check_walk = [&](const Loop& l, const std::string& what, bool closed) {
+  auto check_walk = [&](const Loop& l, const std::string& what, bool closed, bool rim) {
     if (l.empty()) throw std::invalid_argument("slice_along_paths: " + what + " is empty");
     for (std::size_t k = 0; k < l.size(); ++k) {
-      if (mesh.is_border(l[k]) || (!closed && mesh.is_border(mesh.edge(l[k]))))
+      if (mesh.is_border(l[k]) || (!rim && mesh.is_border(mesh.edge(l[k]))))
         throw std::invalid_argument("slice_along_paths: " + what + " runs along or outside the boundary");
       if ((k + 1 < l.size() || closed) && mesh.target(l[k]) != mesh.source(l[(k + 1) % l.size()]))
         throw std::invalid_argument("slice_along_paths: " + what + " is not a walk");
     }
   };
-  for (std::size_t i = 0; i < paths.size(); ++i) check_walk(paths[i], "path " + std::to_string(i + 1), false);
+  for (std::size_t i = 0; i < paths.size(); ++i) check_walk(paths[i], "path " + std::to_string(i + 1), false, false);
   for (std::size_t i = 0; i < boundaries.size(); ++i) {
-    check_walk(boundaries[i], "boundary " + std::to_string(i + 1), true);
+    const Loop& r = boundaries[i];
+    check_walk(r, "boundary " + std::to_string(i + 1), !r.empty() && mesh.source(r.front()) == mesh.target(r.back()), true);
     for (Halfedge h : boundaries[i])
       if (!mesh.is_border(mesh.opposite(h))) throw std::invalid_argument("slice_along_paths: boundary " + std::to_string(i + 1) + " leaves the boundary");
     boundary_edges += boundaries[i].size();
@@ -296,7 +297,7 @@ SlicedSurface slice_along_paths(const Mesh& mesh, const std::vector<InputLocatio
     if (is_boundary_letter(s.letter)) {
       // A boundary of the surface: parameters by arc length along the disk's side.
       const Loop& rim = rims[static_cast<std::size_t>(s.letter - kBoundaryLetter)];
-      if (to - from != rim.size()) throw std::invalid_argument("slice_along_paths: a boundary is not met at exactly one vertex");
+      if (to - from != rim.size()) throw std::invalid_argument("slice_along_paths: a boundary side is not one whole given boundary walk");
       Loop along;
       for (std::size_t k = from; k < to; ++k) along.push_back(d.boundary[k % nb]);
       s.loop = out.loops.size() + static_cast<std::size_t>(s.letter - kBoundaryLetter);

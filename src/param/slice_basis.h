@@ -55,8 +55,9 @@ SlicedSurface slice_along_loops(const Mesh& mesh, const std::vector<topology::In
 // vertices, paths meeting only at their ends, the tree meeting each boundary loop of the surface
 // at exactly one vertex): the disk's boundary runs round the tree, each path once forward (letter
 // +i) and once backward (-i), and round each boundary loop once (letter kBoundaryLetter + i, a
-// side without partner). `boundaries[i]` is boundary loop i as the walk of its interior halfedges
-// from and to the vertex the tree meets (all boundary loops must be given). The sides start at
+// side without partner). `boundaries[i]` is a boundary side: the walk of interior halfedges
+// along a boundary loop between two vertices the tree meets (the whole loop, closed, where the
+// tree meets it once); together they cover every boundary edge once. The sides start at
 // the corner where path 1 runs forward; `loops` holds the paths (boundary sides refer to loop
 // index paths + i); `base` is the start of path 1. Throws std::invalid_argument naming what does
 // not hold (not a walk, paths sharing an edge, the cut not one disk, a side not one whole path).
