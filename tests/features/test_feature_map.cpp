@@ -184,4 +184,68 @@ BOOST_AUTO_TEST_CASE(topologies_it_cannot_map_are_refused) {
   BOOST_TEST(message([&] { map_with_features(cow, bull, sc, point); }).find("is a curve on the source but a point on the target") != std::string::npos);
 }
 
+BOOST_AUTO_TEST_CASE(several_boundaries_are_paired_as_the_file_says) {
+  // head.off: neck and two eye holes. Mapped onto itself with the eyes kept, then exchanged.
+  const mesh::Mesh head = fixtures::load_fixture({"head.off", true, 0});
+  const double tol = 1e-9 * diagonal(head);
+  auto loop_through = [&](std::size_t v) {
+    std::vector<mesh::Point3> pts;
+    mesh::Halfedge b0 = mesh::Mesh::null_halfedge();
+    for (mesh::Halfedge h : head.halfedges_around_target(head.halfedge(mesh::Vertex(static_cast<mesh::Mesh::size_type>(v)))))
+      if (head.is_border(h)) b0 = h;
+    BOOST_TEST_REQUIRE((b0 != mesh::Mesh::null_halfedge()));
+    std::vector<mesh::Vertex> vs;
+    for (mesh::Halfedge h = b0;;) {
+      vs.push_back(head.source(h));
+      h = head.prev(h);
+      if (h == b0) break;
+    }
+    return vs;
+  };
+  auto distance_to_loop = [&](const std::vector<mesh::Vertex>& loop, const mesh::Point3& p) {
+    double d = 1e300;
+    for (std::size_t k = 0; k < loop.size(); ++k)
+      d = std::min(d, distance_to_segment(p, head.point(loop[k]), head.point(loop[(k + 1) % loop.size()])));
+    return d;
+  };
+  for (const char* file : {"head_head.json", "head_head_eyes_swapped.json"}) {
+    const std::vector<FeatureSpec> specs = read_feature_file(std::filesystem::path(TOPOMAP_DATA_DIR) / "features" / file);
+    const std::vector<mesh::Vertex> sb = resolve_boundaries(head, specs, true), tb = resolve_boundaries(head, specs, false);
+    BOOST_TEST_REQUIRE(sb.size() == 3u);
+    const FeatureMap fm = map_with_features(head, head, resolve_curves(head, specs, true), resolve_curves(head, specs, false), sb, tb);
+    BOOST_TEST(fm.map.certificate.valid(), file << ": " << fm.map.certificate.problem);
+    BOOST_TEST(fm.features.boundaries_aligned.size() == 3u);
+    const mesh::TopologyReport r = mesh::compute_topology_report(fm.map.meta.mesh);
+    BOOST_TEST(r.boundary_loops.size() == 3u);
+    BOOST_TEST(r.euler_characteristic == -1);
+    BOOST_TEST(fm.features.expected_doubled_genus == 2);  // 0 curves + 3 boundaries - 1
+    // Independently: every source vertex of boundary i lands on target boundary i.
+    for (std::size_t i = 0; i < 3; ++i) {
+      const std::vector<mesh::Vertex> from = loop_through(sb[i].idx()), onto = loop_through(tb[i].idx());
+      double worst = 0;
+      for (mesh::Vertex v : from)
+        worst = std::max(worst, distance_to_loop(onto, fm.map.meta.target_position[fm.map.meta.source_vertex_at[v.idx()].idx()]));
+      BOOST_TEST(worst <= tol, file << ": boundary " << i << " lands " << worst << " off its partner");
+    }
+  }
+  // Two or more boundaries need the list; a list must name each loop once.
+  std::vector<FeatureSpec> specs = read_feature_file(std::filesystem::path(TOPOMAP_DATA_DIR) / "features" / "head_head.json");
+  const std::vector<FeatureCurve> curves = resolve_curves(head, specs, true);
+  std::string e;
+  try {
+    cut_tree(head, curves);
+  } catch (const FeatureError& x) {
+    e = x.what();
+  }
+  BOOST_TEST(e.find("needs a \"boundaries\" list") != std::string::npos, e);
+  specs.back().source = specs[specs.size() - 2].source;  // two markers on one eye
+  e.clear();
+  try {
+    resolve_boundaries(head, specs, true);
+  } catch (const FeatureError& x) {
+    e = x.what();
+  }
+  BOOST_TEST(e.find("is on the same boundary loop as") != std::string::npos, e);
+}
+
 BOOST_AUTO_TEST_SUITE_END()
