@@ -130,6 +130,32 @@ std::vector<std::int64_t> loop_parameters(const Mesh& m, const Loop& l) {
   return j;
 }
 
+// Cuts out.surface along out.loops (loop i's halfedges get letter i + 1, their opposites -(i + 1);
+// the halfedges of rims[i], sides on the surface's own boundary, kBoundaryLetter + i) into
+// out.disk, and checks that the result is one disk. Returns the letters by surface halfedge.
+std::map<std::size_t, int> cut_to_one_disk(SlicedSurface& out, const std::vector<Loop>& rims, const std::string& who,
+                                           const std::string& what) {
+  const Mesh& m = out.surface;
+  std::vector<char> cut(m.number_of_edges(), 0);
+  std::map<std::size_t, int> letter;
+  for (std::size_t i = 0; i < out.loops.size(); ++i)
+    for (Halfedge h : out.loops[i]) {
+      if (cut[m.edge(h).idx()]) throw std::invalid_argument(who + ": " + what + " share an edge or run twice along one");
+      cut[m.edge(h).idx()] = 1;
+      letter[h.idx()] = static_cast<int>(i + 1);
+      letter[m.opposite(h).idx()] = -static_cast<int>(i + 1);
+    }
+  for (std::size_t i = 0; i < rims.size(); ++i)
+    for (Halfedge h : rims[i]) letter[h.idx()] = kBoundaryLetter + static_cast<int>(i);
+  out.disk = topology::cut_along_edges(m, cut);
+  const mesh::TopologyReport report = mesh::compute_topology_report(out.disk.mesh);
+  if (report.euler_characteristic != 1 || report.boundary_loops.size() != 1 || report.components != 1)
+    throw std::invalid_argument(who + ": cutting along the " + what + " does not give one disk (chi = " +
+                                std::to_string(report.euler_characteristic) + ", " + std::to_string(report.boundary_loops.size()) +
+                                " boundary loops)");
+  return letter;
+}
+
 }  // namespace
 
 SlicedSurface slice_along_loops(const Mesh& mesh, const std::vector<InputLocation>& input_location, Vertex base,
@@ -152,23 +178,8 @@ SlicedSurface slice_along_loops(const Mesh& mesh, const std::vector<InputLocatio
   out.loops = std::move(sub.loops);
   out.base = base;
   const Mesh& m = out.surface;
-
-  std::vector<char> cut(m.number_of_edges(), 0);
-  std::map<std::size_t, int> letter;  // surface halfedge -> signed letter
-  for (std::size_t i = 0; i < out.loops.size(); ++i)
-    for (Halfedge h : out.loops[i]) {
-      if (cut[m.edge(h).idx()]) throw std::invalid_argument("slice_along_loops: loops share an edge");
-      cut[m.edge(h).idx()] = 1;
-      letter[h.idx()] = static_cast<int>(i + 1);
-      letter[m.opposite(h).idx()] = -static_cast<int>(i + 1);
-    }
-  out.disk = topology::cut_along_edges(m, cut);
+  const std::map<std::size_t, int> letter = cut_to_one_disk(out, {}, "slice_along_loops", "loops");
   const topology::CutMesh& d = out.disk;
-  const mesh::TopologyReport report = mesh::compute_topology_report(d.mesh);
-  if (report.euler_characteristic != 1 || report.boundary_loops.size() != 1 || report.components != 1)
-    throw std::invalid_argument("slice_along_loops: cutting along the loops does not give one disk (chi = " +
-                                std::to_string(report.euler_characteristic) + ", " + std::to_string(report.boundary_loops.size()) +
-                                " boundary loops)");
   std::vector<std::size_t> corners;  // boundary positions at copies of the base
   for (std::size_t k = 0; k < d.boundary.size(); ++k)
     if (d.original_vertex[d.boundary_vertices[k].idx()] == base) corners.push_back(k);
@@ -258,24 +269,8 @@ SlicedSurface slice_along_paths(const Mesh& mesh, const std::vector<InputLocatio
   const std::vector<Loop> rims(sub.loops.begin() + static_cast<std::ptrdiff_t>(paths.size()), sub.loops.end());
   const Mesh& m = out.surface;
   out.base = m.source(out.loops.front().front());
-  std::vector<char> cut(m.number_of_edges(), 0);
-  std::map<std::size_t, int> letter;  // surface halfedge -> signed letter
-  for (std::size_t i = 0; i < out.loops.size(); ++i)
-    for (Halfedge h : out.loops[i]) {
-      if (cut[m.edge(h).idx()]) throw std::invalid_argument("slice_along_paths: paths share an edge or run twice along one");
-      cut[m.edge(h).idx()] = 1;
-      letter[h.idx()] = static_cast<int>(i + 1);
-      letter[m.opposite(h).idx()] = -static_cast<int>(i + 1);
-    }
-  for (std::size_t i = 0; i < rims.size(); ++i)
-    for (Halfedge h : rims[i]) letter[h.idx()] = kBoundaryLetter + static_cast<int>(i);
-  out.disk = topology::cut_along_edges(m, cut);
+  const std::map<std::size_t, int> letter = cut_to_one_disk(out, rims, "slice_along_paths", "paths");
   const topology::CutMesh& d = out.disk;
-  const mesh::TopologyReport report = mesh::compute_topology_report(d.mesh);
-  if (report.euler_characteristic != 1 || report.boundary_loops.size() != 1 || report.components != 1)
-    throw std::invalid_argument("slice_along_paths: cutting along the paths does not give one disk (chi = " +
-                                std::to_string(report.euler_characteristic) + ", " + std::to_string(report.boundary_loops.size()) +
-                                " boundary loops)");
   // Corners: where the boundary passes from one path (or boundary) to another, or turns round at
   // a leaf.
   const std::size_t nb = d.boundary.size();
