@@ -320,6 +320,20 @@ std::vector<FeatureCurve> resolve_curves(const Mesh& m, const std::vector<Featur
   return curves;
 }
 
+topology::Loop boundary_walk(const Mesh& m, Vertex x) {
+  Halfedge b0 = Mesh::null_halfedge();
+  for (Halfedge h : m.halfedges_around_target(m.halfedge(x)))
+    if (m.is_border(h)) b0 = h;  // border halfedge arriving at x; its opposite leaves x inside
+  if (b0 == Mesh::null_halfedge()) throw std::logic_error("boundary_walk: the vertex is not on the boundary");
+  topology::Loop loop;
+  for (Halfedge c = b0;;) {
+    loop.push_back(m.opposite(c));
+    c = m.prev(c);
+    if (c == b0) break;
+  }
+  return loop;
+}
+
 CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves, const std::vector<Vertex>& markers) {
   if (curves.empty()) throw FeatureError("no feature curves");
   const mesh::TopologyReport report = mesh::compute_topology_report(m);
@@ -352,20 +366,7 @@ CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves, const s
     t.paths.push_back(*p);
     t.role.push_back(-1);
   };
-  // The boundary loop through x walked from x, interior on the left.
-  auto rim_from = [&](Vertex x) {
-    Halfedge b0 = Mesh::null_halfedge();
-    for (Halfedge h : m.halfedges_around_target(m.halfedge(x)))
-      if (m.is_border(h)) b0 = h;  // border halfedge arriving at x; its opposite leaves x inside
-    if (b0 == Mesh::null_halfedge()) throw std::logic_error("cut_tree: a boundary attachment is not on the boundary");
-    topology::Loop loop;
-    for (Halfedge c = b0;;) {
-      loop.push_back(m.opposite(c));
-      c = m.prev(c);
-      if (c == b0) break;
-    }
-    return loop;
-  };
+  auto rim_from = [&](Vertex x) { return boundary_walk(m, x); };
   auto name = [&](std::size_t i) { return describe(i, curves[i].name); };
   if (!closed) {
     add_tether(markers.empty() ? rim : std::vector<Vertex>{markers[0]}, curves[0].vertices.front(), "the boundary and " + name(0));

@@ -87,6 +87,10 @@ std::vector<Vertex> resolve_boundaries(const Mesh& mesh, const std::vector<Featu
 std::optional<topology::Loop> shortest_path(const Mesh& mesh, const std::vector<Vertex>& from, Vertex to,
                                             const std::vector<char>& blocked);
 
+// The boundary loop through boundary vertex x as a walk of interior halfedges from x round to x
+// (interior on the left). \pre x on the boundary; throws std::logic_error otherwise.
+topology::Loop boundary_walk(const Mesh& mesh, Vertex x);
+
 // One cut tree through all feature curves: C1, tether T1 (end of C1 to start of C2), C2, ..., Cn;
 // on a surface with boundary a first tether T0 from the first boundary (its marker, or without
 // markers its nearest vertex) to the start of C1, and after Cn a tether to each further boundary

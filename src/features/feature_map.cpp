@@ -112,10 +112,8 @@ BasisCut basis_clear_of(const Mesh& m, const CutTree& tree, const std::vector<Fe
     }
     out.tree_paths.push_back(q);
   }
-  for (const FeatureCurve& c : curves)
-    for (Vertex v : c.vertices) out.blocked[v.idx()] = 1;
   for (Vertex v : m.vertices())
-    if (on_tree[v.idx()]) out.blocked[v.idx()] = 1;
+    if (on_tree[v.idx()]) out.blocked[v.idx()] = 1;  // the tree, point features included
   // Per corner of the polygon (a copy of the base in the cut disk): the free vertices one edge
   // from the base inside that corner.
   const Mesh& disk = plain.disk.mesh;
@@ -235,13 +233,11 @@ FeatureCutGraph feature_cut_graph(const Mesh& mesh, const std::vector<FeatureCur
     for (int role : tree.role) l.push_back(role >= 0 ? curves[static_cast<std::size_t>(role)].name : "tether " + std::to_string(tethers++));
     return l;
   };
-  std::vector<topology::InputLocation> at;
   if (r.genus == 0) {
     out.mesh = mesh;
     out.paths = tree.paths;
     out.labels = tree_labels();
-    for (Vertex v : mesh.vertices()) at.push_back({{v, 1.0}});
-    out.word = param::slice_along_paths(mesh, at, tree.paths, tree.boundaries).word;
+    out.word = param::slice_along_paths(mesh, identity_locations(mesh), tree.paths, tree.boundaries).word;
     return out;
   }
   BasisCut c = basis_clear_of(mesh, tree, curves);
@@ -317,9 +313,7 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
     // Genus >= 1: the canonical basis (clear of the features) joined to the feature tree by T0;
     // on meshes too coarse for that, both are refined at edge midpoints first (up to twice).
     Mesh surf[2] = {source, target};
-    std::vector<topology::InputLocation> loc[2];
-    for (int i = 0; i < 2; ++i)
-      for (Vertex v : surf[i].vertices()) loc[i].push_back({{v, 1.0}});
+    std::vector<topology::InputLocation> loc[2] = {identity_locations(source), identity_locations(target)};
     for (int level = 0;; ++level) {
       const CutTree tree_s = cut_tree(surf[0], align_s), tree_t = cut_tree(surf[1], align_t);
       bool attached = false;
@@ -406,15 +400,8 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
           x = v;
           break;
         }
-    Halfedge b0 = Mesh::null_halfedge();
-    for (Halfedge h : mesh.halfedges_around_target(mesh.halfedge(x)))
-      if (mesh.is_border(h)) b0 = h;
-    c.vertices.push_back(x);
-    for (Halfedge h = b0;;) {
-      c.vertices.push_back(mesh.source(h));
-      h = mesh.prev(h);
-      if (h == b0) break;
-    }
+    for (Halfedge h : boundary_walk(mesh, x)) c.vertices.push_back(mesh.source(h));
+    c.vertices.push_back(x);  // closed: the last edge back to x
     return c;
   };
   std::vector<FeatureCurve> rims_s, rims_t;
