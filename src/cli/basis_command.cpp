@@ -123,19 +123,11 @@ int run_basis_features(const Arguments& args, const std::string& feature_file) {
   if (args.value("--count") || args.value("--base-vertex")) throw UsageError("--features chooses its own base; --count and --base-vertex do not apply");
   const std::string side = args.value("--side").value_or("source");
   if (side != "source" && side != "target") throw UsageError("--side expects source or target, got '" + side + "'");
-  mesh::LoadedMesh loaded = mesh::load_mesh(file);
-  for (const std::string& w : loaded.warnings) std::cerr << "topomap: warning: " << file << ": " << w << '\n';
-  if (!loaded.ok()) {
-    report_input_error(file, loaded.errors.front().describe());
-    return kExitInvalidInput;
-  }
+  std::optional<mesh::LoadedMesh> read = read_mesh(file);
+  if (!read) return kExitInvalidInput;
+  const mesh::LoadedMesh& loaded = *read;
   const fs::path dir = *out_dir;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) {
-    report_input_error(dir.string(), "cannot create the output directory");
-    return kExitInvalidInput;
-  }
+  if (!make_output_dir(dir)) return kExitInvalidInput;
   for (const char* name : {"cut_graph.obj", "features.json"})
     for (const std::string& f : {file, feature_file})
       if (same_file(dir / name, f)) {

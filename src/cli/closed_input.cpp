@@ -30,14 +30,31 @@ bool same_file(const fs::path& a, const fs::path& b) {
   return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec);
 }
 
-std::optional<ClosedMesh> read_closed_mesh(const std::string& file) {
-  ClosedMesh m;
-  m.loaded = mesh::load_mesh(file);
-  for (const std::string& w : m.loaded.warnings) std::cerr << "topomap: warning: " << file << ": " << w << '\n';
-  if (!m.loaded.ok()) {
-    report_input_error(file, m.loaded.errors.front().describe());
+std::optional<mesh::LoadedMesh> read_mesh(const std::string& file) {
+  mesh::LoadedMesh loaded = mesh::load_mesh(file);
+  for (const std::string& w : loaded.warnings) std::cerr << "topomap: warning: " << file << ": " << w << '\n';
+  if (!loaded.ok()) {
+    report_input_error(file, loaded.errors.front().describe());
     return std::nullopt;
   }
+  return loaded;
+}
+
+bool make_output_dir(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    report_input_error(dir.string(), "cannot create the output directory");
+    return false;
+  }
+  return true;
+}
+
+std::optional<ClosedMesh> read_closed_mesh(const std::string& file) {
+  ClosedMesh m;
+  std::optional<mesh::LoadedMesh> loaded = read_mesh(file);
+  if (!loaded) return std::nullopt;
+  m.loaded = std::move(*loaded);
   m.report = mesh::compute_topology_report(m.loaded.mesh);
   if (!m.report.boundary_loops.empty()) {
     report_input_error(file, "surfaces with boundary are mapped through their features");
@@ -83,12 +100,7 @@ std::optional<ClosedInput> open_closed_input(const Arguments& args, const std::s
     in.base = mesh::Vertex(static_cast<mesh::Mesh::size_type>(it - in.loaded.input_vertex.begin()));
   }
   in.dir = *out_dir;
-  std::error_code ec;
-  fs::create_directories(in.dir, ec);
-  if (ec || !fs::is_directory(in.dir)) {
-    report_input_error(in.dir.string(), "cannot create the output directory");
-    return std::nullopt;
-  }
+  if (!make_output_dir(in.dir)) return std::nullopt;
   for (const std::string& name : outputs)
     if (same_file(in.dir / name, in.file)) {
       report_input_error(in.file, "writing " + (in.dir / name).string() + " would overwrite the input");

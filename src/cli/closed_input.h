@@ -18,6 +18,13 @@ struct ClosedMesh {
   mesh::TopologyReport report;
 };
 
+// Reads `file` (warnings to stderr); reports why in one line and returns nullopt when it is not a
+// valid mesh.
+std::optional<mesh::LoadedMesh> read_mesh(const std::string& file);
+
+// Creates the output directory if needed; reports and returns false when it cannot.
+bool make_output_dir(const std::filesystem::path& dir);
+
 // Reads `file` (warnings to stderr) and checks that it is a closed mesh of genus >= 1; reports the
 // problem in one line and returns nullopt otherwise.
 std::optional<ClosedMesh> read_closed_mesh(const std::string& file);

@@ -135,12 +135,9 @@ int run_map(const Arguments& args) {
   std::size_t boundaries[2] = {0, 0};
   for (int i = 0; i < 2; ++i) {
     if (feature_file) {
-      meshes[i] = mesh::load_mesh(files[i]);
-      for (const std::string& w : meshes[i].warnings) std::cerr << "topomap: warning: " << files[i] << ": " << w << '\n';
-      if (!meshes[i].ok()) {
-        report_input_error(files[i], meshes[i].errors.front().describe());
-        return kExitInvalidInput;
-      }
+      std::optional<mesh::LoadedMesh> read = read_mesh(files[i]);
+      if (!read) return kExitInvalidInput;
+      meshes[i] = std::move(*read);
       const mesh::TopologyReport r = mesh::compute_topology_report(meshes[i].mesh);
       genus[i] = r.genus;
       boundaries[i] = r.boundary_loops.size();
@@ -167,12 +164,7 @@ int run_map(const Arguments& args) {
     return kExitInvalidInput;
   }
   const fs::path dir = *out_dir;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) {
-    report_input_error(dir.string(), "cannot create the output directory");
-    return kExitInvalidInput;
-  }
+  if (!make_output_dir(dir)) return kExitInvalidInput;
   std::vector<std::string> outputs = {"report.json", "metamesh.ply", "source_colored.ply", "target_colored.ply", "transfer.ply",
                                       "correspondence.csv"};
   for (double t : morphs) outputs.push_back(morph_name(t));
@@ -208,45 +200,28 @@ int run_map(const Arguments& args) {
   const auto t0 = std::chrono::steady_clock::now();
   map::SurfaceMap m;
   std::optional<features::FeatureMap> fm;
+  std::vector<features::FeatureSpec> specs;
   if (feature_file) {
-    std::vector<features::FeatureSpec> specs;
     try {
-      specs = features::read_feature_file(*feature_file);
+      specs = features::read_feature_file(*feature_file);  // its messages name the file
     } catch (const features::FeatureError& e) {
       std::cerr << "topomap: error: " << e.what() << '\n';
       return kExitInvalidInput;
     }
-    std::vector<features::FeatureCurve> curves[2];
-    std::vector<mesh::Vertex> markers[2];
-    for (int i = 0; i < 2; ++i) {
-      try {
-        curves[i] = features::resolve_curves(meshes[i].mesh, specs, i == 0, meshes[i].input_vertex);
-        markers[i] = features::resolve_boundaries(meshes[i].mesh, specs, i == 0, meshes[i].input_vertex);
-      } catch (const features::FeatureError& e) {
-        report_input_error(*feature_file, e.what());
-        return kExitInvalidInput;
-      }
-    }
-    features::FeatureMapOptions fo;
-    fo.embed = options.embed;
-    fo.preview = options.preview;
-    try {
-      fm = features::map_with_features(meshes[0].mesh, meshes[1].mesh, curves[0], curves[1], markers[0], markers[1], fo);
-    } catch (const features::FeatureError& e) {
-      report_input_error(*feature_file, e.what());
-      return kExitInvalidInput;
-    } catch (const std::runtime_error& e) {
-      report_input_error(source_file, e.what());
-      return kExitInvalidInput;
-    } catch (const std::invalid_argument& e) {
-      report_input_error(source_file, e.what());
-      return kExitInvalidInput;
-    }
-    m = std::move(fm->map);
   }
   try {
     if (feature_file) {
-      // mapped above
+      std::vector<features::FeatureCurve> curves[2];
+      std::vector<mesh::Vertex> markers[2];
+      for (int i = 0; i < 2; ++i) {
+        curves[i] = features::resolve_curves(meshes[i].mesh, specs, i == 0, meshes[i].input_vertex);
+        markers[i] = features::resolve_boundaries(meshes[i].mesh, specs, i == 0, meshes[i].input_vertex);
+      }
+      features::FeatureMapOptions fo;
+      fo.embed = options.embed;
+      fo.preview = options.preview;
+      fm = features::map_with_features(meshes[0].mesh, meshes[1].mesh, curves[0], curves[1], markers[0], markers[1], fo);
+      m = std::move(fm->map);
     } else if (wanted) {
       constexpr std::size_t kSearchBases = 3;
       const topology::BasisSet ss = map::default_bases(meshes[0].mesh, kSearchBases);
@@ -264,6 +239,9 @@ int run_map(const Arguments& args) {
     } else {
       m = map::map_surfaces(meshes[0].mesh, meshes[1].mesh, options);
     }
+  } catch (const features::FeatureError& e) {
+    report_input_error(*feature_file, e.what());
+    return kExitInvalidInput;
   } catch (const std::runtime_error& e) {
     report_input_error(source_file, e.what());
     return kExitInvalidInput;
