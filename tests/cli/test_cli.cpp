@@ -511,9 +511,15 @@ BOOST_AUTO_TEST_CASE(basis_with_features_writes_the_cut_graph) {
   BOOST_TEST(j["genus_after_features_measured"].get<int>() == 7);
   BOOST_TEST(j["paths"].size() == 15u);          // 8 curves and the 7 tethers between them
   BOOST_TEST(j["polygon_word"].size() == 30u);   // each path twice
-  const std::string obj = slurp(dir / "cut_graph.obj");
-  BOOST_TEST(std::count(obj.begin(), obj.end(), 'l') >= 15);
-  BOOST_TEST(obj.find("o front right leg") != std::string::npos);
+  std::ifstream obj(dir / "cut_graph.obj");
+  std::size_t polylines = 0;
+  bool leg = false;
+  for (std::string line; std::getline(obj, line);) {
+    polylines += line.rfind("l ", 0) == 0 ? 1 : 0;
+    leg = leg || line == "o front right leg";
+  }
+  BOOST_TEST(polylines == 15u);
+  BOOST_TEST(leg);
   // Genus 1, the target side of a file: the basis loops come first, then the tether and tree.
   const Run t = topomap("basis " + external("elk.off") + " --features " + data("features/torus_elk.json") + " --side target -o '" +
                         (dir / "elk").string() + "'");

@@ -62,6 +62,17 @@ std::vector<std::size_t> walk_from(const mesh::Mesh& m, std::size_t v, std::size
   return out;
 }
 
+// The vertices neither on the boundary nor next to it.
+std::vector<std::size_t> off_the_rim(const mesh::Mesh& m) {
+  std::vector<std::size_t> out;
+  for (mesh::Vertex v : m.vertices()) {
+    bool deep = !m.is_border(v);
+    for (mesh::Vertex w : m.vertices_around_target(m.halfedge(v))) deep = deep && !m.is_border(w);
+    if (deep) out.push_back(v.idx());
+  }
+  return out;
+}
+
 }  // namespace
 
 BOOST_AUTO_TEST_SUITE(feature_curves_suite)
@@ -182,12 +193,7 @@ BOOST_AUTO_TEST_CASE(cut_trees_open_the_surface_into_one_polygon) {
 BOOST_AUTO_TEST_CASE(a_boundary_joins_the_tree_as_one_unpaired_side) {
   const mesh::Mesh face = fixtures::load_fixture(kNefertiti);
   // Two interior vertices far from the rim and from each other.
-  std::vector<std::size_t> interior;
-  for (mesh::Vertex v : face.vertices()) {
-    bool deep = !face.is_border(v);
-    for (mesh::Vertex w : face.vertices_around_target(face.halfedge(v))) deep = deep && !face.is_border(w);
-    if (deep) interior.push_back(v.idx());
-  }
+  const std::vector<std::size_t> interior = off_the_rim(face);
   BOOST_TEST_REQUIRE(interior.size() > 10u);
   const std::vector<FeatureCurve> curves = resolve_curves(face, specs_of({{interior[0]}, {interior[interior.size() / 2]}}), true);
   const CutTree t = cut_tree(face, curves);
@@ -214,12 +220,7 @@ BOOST_AUTO_TEST_CASE(double_covers_have_genus_2g_plus_n_minus_1) {
   BOOST_TEST(!doubled_genus(cow, resolve_curves(cow, specs_of({{5}, {900}}), true)).has_value());  // points only
   // A face: its boundary is a feature too (n = 2 curves + 1 boundary: g' = 2).
   const mesh::Mesh face = fixtures::load_fixture(kNefertiti);
-  std::vector<std::size_t> deep;
-  for (mesh::Vertex v : face.vertices()) {
-    bool ok = !face.is_border(v);
-    for (mesh::Vertex w : face.vertices_around_target(face.halfedge(v))) ok = ok && !face.is_border(w);
-    if (ok) deep.push_back(v.idx());
-  }
+  const std::vector<std::size_t> deep = off_the_rim(face);
   std::set<std::size_t> face_avoid;
   for (mesh::Vertex v : face.vertices())
     if (face.is_border(v)) face_avoid.insert(v.idx());
