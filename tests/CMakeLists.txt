@@ -24,6 +24,7 @@ topomap_add_test(test_load_mesh SOURCES mesh/test_load_mesh.cpp LIBS topomap::me
 topomap_add_test(test_topology_report SOURCES mesh/test_topology_report.cpp LIBS topomap::mesh
                  LABELS "mesh;real-data")
 topomap_add_test(test_write_mesh SOURCES mesh/test_write_mesh.cpp LIBS topomap::mesh LABELS mesh)
+topomap_add_test(test_distortion SOURCES mesh/test_distortion.cpp LIBS topomap::mesh LABELS mesh)
 topomap_add_test(test_cli SOURCES cli/test_cli.cpp LIBS nlohmann_json::nlohmann_json LABELS cli)
 add_dependencies(test_cli topomap)
 
@@ -49,5 +50,6 @@ target_compile_definitions(test_harmonic_map PRIVATE CGAL_EIGEN3_ENABLED)
 topomap_add_test(test_slice_basis SOURCES param/test_slice_basis.cpp LIBS topomap::param LABELS "param;real-data")
 topomap_add_test(test_disk_embedding SOURCES param/test_disk_embedding.cpp LIBS topomap::param LABELS "param;real-data")
 topomap_add_test(test_surface_map SOURCES map/test_surface_map.cpp LIBS topomap::map CGAL::CGAL LABELS "map;real-data")
+topomap_add_test(test_relax_map SOURCES relax/test_relax_map.cpp LIBS topomap::map CGAL::CGAL LABELS "relax;real-data")
 topomap_add_test(test_feature_curves SOURCES features/test_feature_curves.cpp LIBS topomap::features LABELS "features;real-data")
 topomap_add_test(test_feature_map SOURCES features/test_feature_map.cpp LIBS topomap::features CGAL::CGAL LABELS "features;real-data")

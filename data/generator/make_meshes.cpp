@@ -1,5 +1,8 @@
 // Generates the small closed meshes committed under data/: a torus and the genus-2 and genus-3
-// surfaces obtained as smooth unions of 2 and 3 tori in a row. Their genus is known by
+// surfaces obtained as smooth unions of 2 and 3 tori in a row, and "bumpy" variants of the torus
+// and the double torus without symmetries (tubes whose thickness and height vary round the
+// ring, tori of unequal sizes), whose maps onto deformed copies of themselves are fixed by their
+// shape: what the ground-truth quality benchmark needs. Their genus is known by
 // construction (each torus adds one handle; neighbouring tubes merge, holes stay open), which is
 // what the tests compare topomap's report against.
 //
@@ -49,13 +52,32 @@ struct ToriRow {
   }
 };
 
-bool make(int g, double size, const std::filesystem::path& file) {
+// Tori of unequal sizes along x whose tubes thicken, thin and rise unevenly round each ring.
+struct BumpyTori {
+  int g;
+  FT operator()(const Point& p) const {
+    double acc = 0;
+    for (int i = 0; i < g; ++i) {
+      const double scale = i == 0 ? 1.0 : 0.75;
+      const double cx = i == 0 ? 0.0 : kSpacing * 0.92;
+      const double theta = std::atan2(p.y(), p.x() - cx);
+      // harmonics with unrelated phases: no reflection or half turn maps the surface near itself
+      const double ring = kRadius * scale * (1 + 0.1 * std::sin(theta + 0.4 * i));
+      const double tube = kTube * scale * (1 + 0.35 * std::sin(theta) + 0.3 * std::sin(2 * theta + 1.3) + 0.15 * std::cos(3 * theta + 0.5));
+      const double rho = std::hypot(p.x() - cx, p.y()) - ring;
+      const double z = p.z() - 0.15 * std::sin(theta + 0.7) - 0.4 * rho * std::cos(theta);  // tilted, off-centre tube
+      const double t = std::sqrt(rho * rho + z * z) - tube;
+      acc += std::exp(-kBlend * t);
+    }
+    return -std::log(acc) / kBlend;
+  }
+};
+
+template <class Function>
+bool make_surface(const Function& f, const Point& inside, double half, double size, const std::filesystem::path& file) {
   Tr tr;
   C2t3 c2t3(tr);
-  const ToriRow f{g};
-  const double half = (g - 1) / 2.0 * kSpacing + kRadius + kTube + 0.5;
-  const Point inside(-(g - 1) / 2.0 * kSpacing + kRadius, 0, 0);  // on the first tube's core
-  CGAL::Implicit_surface_3<GT, ToriRow> surface(f, Sphere(Point(0, 0, 0), half * half), 1e-6);
+  CGAL::Implicit_surface_3<GT, Function> surface(f, Sphere(Point(0, 0, 0), half * half), 1e-6);
 
   if (f(inside) >= 0) return false;
   CGAL::Surface_mesh_default_criteria_3<Tr> criteria(30.0, size, size / 10);
@@ -66,6 +88,17 @@ bool make(int g, double size, const std::filesystem::path& file) {
             << mesh.number_of_faces() << " faces\n";
   return CGAL::IO::write_OFF(file.string(), mesh,
                              CGAL::parameters::stream_precision(std::numeric_limits<double>::max_digits10));
+}
+
+bool make(int g, double size, const std::filesystem::path& file) {
+  const double half = (g - 1) / 2.0 * kSpacing + kRadius + kTube + 0.5;
+  const Point inside(-(g - 1) / 2.0 * kSpacing + kRadius, 0, 0);  // on the first tube's core
+  return make_surface(ToriRow{g}, inside, half, size, file);
+}
+
+bool make_bumpy(int g, double size, const std::filesystem::path& file) {
+  // the first ring's core at theta = 0 is inside
+  return make_surface(BumpyTori{g}, Point(kRadius, 0, 0.15 * std::sin(0.7)), kSpacing * (g - 1) + kRadius + kTube + 1.0, size, file);
 }
 }  // namespace
 
@@ -79,6 +112,7 @@ int main(int argc, char** argv) {
   if (argc == 4 && std::string(argv[2]) == "--size") size = std::stod(argv[3]);
   std::filesystem::create_directories(out);
   const bool ok = make(1, size, out / "torus.off") && make(2, size, out / "double_torus.off") &&
-                  make(3, size, out / "triple_torus.off");
+                  make(3, size, out / "triple_torus.off") && make_bumpy(1, size, out / "bumpy_torus.off") &&
+                  make_bumpy(2, size, out / "bumpy_double_torus.off");
   return ok ? 0 : 1;
 }

@@ -65,13 +65,17 @@ const std::vector<Command>& commands() {
          {"--homology", "MATRIX", "the induced map on H1 wanted, JSON rows in source/target basis 0 coordinates"},
          {"--morph", "T1,T2,...", "morph times in [0, 1] (default 0.25,0.5,0.75)"},
          {"--features", "FILE", "feature curves to align exactly (JSON, see the README): genus 0 closed or with one boundary, or closed genus >= 1"},
-         {"--preview", "", "quick look: vertex correspondence (correspondence.csv) and colours, no meta-mesh"}}},
+         {"--preview", "", "quick look: vertex correspondence (correspondence.csv) and colours, no meta-mesh"},
+         {"--homotopy", "auto", "choose the homotopy class: the least distorted relaxed map among the likely classes"},
+         {"--relax", "", "relax genus >= 2 maps too (the torus is relaxed by default)"},
+         {"--no-relax", "", "keep the paper's construction: no relaxation over the glued polygon"}}},
        run_map},
       {{"verify",
         "Re-check what `topomap map` wrote, independently of the code that wrote it.\n"
         "Reads DIR/report.json and DIR/metamesh.ply and checks: a valid closed manifold with\n"
         "chi = 2 - 2g, the counts, both inputs unchanged (sha256), every meta-vertex on both\n"
-        "surfaces and every input vertex among the meta-vertices (CGAL AABB tree).",
+        "surfaces and every input vertex among the meta-vertices (CGAL AABB tree), and the\n"
+        "reported distortion recomputed from the meta-mesh.",
         {"DIR"},
         {}},
        run_verify},

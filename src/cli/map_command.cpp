@@ -1,8 +1,9 @@
 #include "cli/closed_input.h"
 #include "cli/commands.h"
+#include "cli/distortion_json.h"
 #include "cli/sha256.h"
 #include "features/feature_map.h"
-#include "map/point_locator.h"
+#include "exact/point_locator.h"
 #include "map/surface_map.h"
 #include "mesh/load_mesh.h"
 #include "mesh/topology_report.h"
@@ -122,6 +123,17 @@ int run_map(const Arguments& args) {
   }
   const std::vector<double> morphs = parse_times(args.value("--morph").value_or("0.25,0.5,0.75"));
   options.preview = args.flag("--preview");
+  if (args.flag("--relax") && args.flag("--no-relax")) throw UsageError("--relax and --no-relax contradict each other");
+  if (args.flag("--relax")) options.relax = map::MapOptions::Relax::Always;
+  if (args.flag("--no-relax")) options.relax = map::MapOptions::Relax::Never;
+  if (auto h = args.value("--homotopy")) {
+    if (*h != "auto") throw UsageError("--homotopy expects 'auto', got '" + *h + "'");
+    if (args.value("--homology") || args.value("--rotate") || args.value("--source-basis") || args.value("--target-basis"))
+      throw UsageError("--homotopy auto chooses the class itself; it does not combine with --homology, --rotate, --source-basis or --target-basis");
+    if (args.flag("--no-relax")) throw UsageError("--homotopy auto judges classes by their relaxed maps; it does not combine with --no-relax");
+    if (args.value("--features")) throw UsageError("--homotopy auto does not combine with --features yet");
+    options.homotopy_auto = true;
+  }
 
   const std::optional<std::string> feature_file = args.value("--features");
   if (feature_file) {
@@ -222,6 +234,16 @@ int run_map(const Arguments& args) {
       fo.preview = options.preview;
       fm = features::map_with_features(meshes[0].mesh, meshes[1].mesh, curves[0], curves[1], markers[0], markers[1], fo);
       m = std::move(fm->map);
+    } else if (wanted && g0 == 1 && options.relax != map::MapOptions::Relax::Never && !options.preview) {
+      // On the torus every class is a linear automorphism of the flat torus applied to the
+      // relaxed map: f* = A^-T with the default bases, so A = F^-T.
+      const map::Matrix& f = *wanted;
+      options.relaxation.torus_class = {f[1][1], -f[1][0], -f[0][1], f[0][0]};
+      m = map::map_surfaces(meshes[0].mesh, meshes[1].mesh, options);
+      if (!m.relaxation.relaxed) {
+        report_input_error(source_file, "--homology: the map in that class could not be relaxed (" + m.relaxation.status + ")");
+        return kExitInvalidInput;
+      }
     } else if (wanted) {
       constexpr std::size_t kSearchBases = 3;
       const topology::BasisSet ss = map::default_bases(meshes[0].mesh, kSearchBases);
@@ -278,6 +300,34 @@ int run_map(const Arguments& args) {
                       {"valid", c.valid()},
                       {"problem", c.problem}};
   j["boundary_loops"] = boundaries[0];
+  {
+    json h;
+    h["mode"] = options.homotopy_auto ? "auto" : wanted ? "requested" : "bases and rotation";
+    json list = json::array();
+    std::size_t chosen = 0;
+    for (std::size_t i = 0; i < m.candidates.size(); ++i) {
+      const map::ClassCandidate& cc = m.candidates[i];
+      list.push_back({{"homology_matrix", cc.homology}, {"energy", std::isfinite(cc.energy) ? json(cc.energy) : json(nullptr)}, {"relaxed", cc.relaxed}});
+      if (cc.homology == m.predicted) chosen = i;
+    }
+    h["candidates"] = list;
+    if (!m.candidates.empty()) h["chosen"] = chosen;
+    j["homotopy"] = h;
+  }
+  {
+    const relax::RelaxReport& rr = m.relaxation;
+    j["relaxation"] = {{"requested", !fm && (options.relax == map::MapOptions::Relax::Always || (options.relax == map::MapOptions::Relax::OnTorus && m.genus == 1))},
+                       {"relaxed", rr.relaxed},
+                       {"status", rr.relaxed ? std::string("relaxed") : fm ? std::string("not relaxed: feature maps are not relaxed yet") : rr.status},
+                       {"energy_raw", std::isfinite(rr.energy_before) ? json(rr.energy_before) : json(nullptr)},
+                       {"energy_relaxed", rr.relaxed ? json(rr.energy_after) : json(nullptr)},
+                       {"source_evened", rr.source_relaxed},
+                       {"source_status", rr.source_relaxed ? std::string("evened") : rr.source_status},
+                       {"iterations", {{"source", rr.source_iterations}, {"target", rr.target_iterations}, {"map", rr.iterations}}},
+                       {"seam_crossings", {{"source", rr.source_seam_crossings}, {"target", rr.seam_crossings}}},
+                       {"torus_class", rr.torus_class},
+                       {"seconds", rr.seconds}};
+  }
   if (fm) {
     const features::FeatureAlignment& fa = fm->features;
     j["features"] = fa.curves + fa.points;
@@ -316,7 +366,10 @@ int run_map(const Arguments& args) {
     std::vector<PlyVertex> v;
     for (auto x : mm.vertices()) v.push_back({mm.point(x), &m.meta.target_position[x.idx()], coding.smooth(mm.point(x))});
     const mesh::TopologyReport r = mesh::compute_topology_report(mm);
-    j["metamesh"] = {{"vertices", r.vertices}, {"edges", r.edges}, {"faces", r.faces}, {"euler_characteristic", r.euler_characteristic}};
+    j["metamesh"] = {{"vertices", r.vertices}, {"edges", r.edges}, {"faces", r.faces}, {"euler_characteristic", r.euler_characteristic},
+                     {"ratio_to_inputs", static_cast<double>(r.vertices) /
+                                             static_cast<double>(meshes[0].mesh.number_of_vertices() + meshes[1].mesh.number_of_vertices())}};
+    j["distortion"] = distortion_json(m.distortion);
     ok = ok && write_ply(dir / "metamesh.ply", v, faces, true);
     for (double t : morphs) {
       std::vector<PlyVertex> w = v;
@@ -368,7 +421,7 @@ int run_map(const Arguments& args) {
     // The quick look (the paper's section 4): each target vertex located in the source's
     // embedding, its position on the source giving its colour; no meta-mesh.
     const exact::PlanarTriangulation source_planar = m.source.planar();
-    const map::PointLocator locator(source_planar);
+    const exact::PointLocator locator(source_planar);
     const mesh::Mesh& sd = m.source.sliced.disk.mesh;
     const mesh::Mesh& ts = meshes[1].mesh;
     std::vector<std::uint32_t> copy(m.target.sliced.surface.number_of_vertices(), UINT32_MAX);

@@ -2,6 +2,7 @@
 // own (a PLY reader here, the mesh validator, CGAL's AABB tree), trusting nothing in the report
 // but the file names and the counts it claims.
 #include "cli/commands.h"
+#include "cli/distortion_json.h"
 #include "cli/sha256.h"
 #include "mesh/load_mesh.h"
 #include "mesh/topology_report.h"
@@ -224,6 +225,20 @@ int run_verify(const Arguments& args) {
       check(off == 0, "every feature curve vertex lands on its partner curve (" + std::to_string(checked) + " vertices, " +
                           std::to_string(off) + " off)");
     }
+  }
+  if (report.contains("distortion")) {
+    std::vector<std::array<std::uint32_t, 3>> triangles;
+    for (const auto& f : ply.source.polygons)
+      if (f.size() == 3) triangles.push_back({static_cast<std::uint32_t>(f[0]), static_cast<std::uint32_t>(f[1]), static_cast<std::uint32_t>(f[2])});
+    auto points = [](const mesh::PolygonSoup& s) {
+      std::vector<mesh::Point3> p;
+      for (const auto& x : s.points) p.emplace_back(x[0], x[1], x[2]);
+      return p;
+    };
+    std::string what;
+    const bool same = triangles.size() == ply.source.polygons.size() &&
+                      distortion_agrees(report["distortion"], mesh::measure_distortion(points(ply.source), points(ply.target), triangles), what);
+    check(same, "the reported distortion recomputed from the meta-mesh" + (same ? std::string() : ": " + what));
   }
   const bool certified = report["certificate"]["valid"].get<bool>();
   check(certified, "the report's certificate holds");

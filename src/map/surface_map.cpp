@@ -5,6 +5,7 @@
 #include "exact/meta_mesh.h"
 #include "mesh/load_mesh.h"
 #include "mesh/topology_report.h"
+#include "mesh/triangle_indices.h"
 #include "topology/homology.h"
 
 #include <gmpxx.h>
@@ -22,6 +23,13 @@ using mesh::Halfedge;
 using mesh::Mesh;
 using mesh::Vertex;
 using topology::Loop;
+
+std::vector<mesh::Point3> points_of(const Mesh& m) {
+  std::vector<mesh::Point3> p;
+  p.reserve(m.number_of_vertices());
+  for (Vertex v : m.vertices()) p.push_back(m.point(v));
+  return p;
+}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -120,30 +128,39 @@ void check_rotation(int genus, int k) {
                                 std::to_string(genus));
 }
 
-// The halfedge of `to` (the sliced surface) for each halfedge of a loop on `from` (the basis
-// mesh): the same vertex pair, or the two halves of a chord split at its midpoint.
+// The halfedges of `to` (the sliced surface) along each halfedge of a loop on `from` (the basis
+// mesh): the same vertex pair, or the chain of vertices `to` added on that edge (chord
+// midpoints, seam crossings of a relaxed map), which lie on its segment in increasing order.
 Loop loop_on_surface(const Mesh& from, const Mesh& to, const Loop& l) {
   Loop out;
   for (Halfedge h : l) {
     const Vertex u = from.source(h), w = from.target(h);
-    const Halfedge g = to.halfedge(u, w);
-    if (g != Mesh::null_halfedge()) {
-      out.push_back(g);
-      continue;
-    }
-    bool found = false;
-    for (Halfedge x : to.halfedges_around_target(to.halfedge(u))) {
-      const Halfedge out_u = to.opposite(x);  // u -> m
-      const Vertex mid = to.target(out_u);
-      const Halfedge second = to.halfedge(mid, w);
-      if (mid.idx() >= from.number_of_vertices() && second != Mesh::null_halfedge()) {
-        out.push_back(out_u);
-        out.push_back(second);
-        found = true;
-        break;
+    const mesh::Point3 &pu = from.point(u), &pw = from.point(w);
+    const mesh::Vector3 e = pw - pu;
+    const double len2 = e.squared_length();
+    Vertex at = u;
+    double t_at = 0;
+    while (at != w) {
+      Halfedge next = Mesh::null_halfedge();
+      double t_next = 2;
+      for (Halfedge in : to.halfedges_around_target(to.halfedge(at))) {
+        const Halfedge g = to.opposite(in);  // at -> x
+        const Vertex x = to.target(g);
+        if (x == w) {
+          if (t_next > 1) next = g, t_next = 1;
+          continue;
+        }
+        if (x.idx() < from.number_of_vertices()) continue;
+        const mesh::Vector3 d = to.point(x) - pu;
+        const double t = (d * e) / len2;
+        const double off = (d - t * e).squared_length();
+        if (t > t_at + 1e-12 && t < t_next && off <= 1e-18 * len2) next = g, t_next = t;
       }
+      if (next == Mesh::null_halfedge()) throw std::logic_error("surface_map: a loop edge is missing from the sliced surface");
+      out.push_back(next);
+      at = to.target(next);
+      t_at = t_next;
     }
-    if (!found) throw std::logic_error("surface_map: a loop edge is missing from the sliced surface");
   }
   return out;
 }
@@ -371,6 +388,7 @@ bool overlay_and_glue(SurfaceMap& out, GluedOverlay& g, std::size_t boundaries) 
   out.meta.source_vertex_at = std::move(sv);
   out.meta.target_vertex_at = std::move(tv);
   out.certificate.contains_every_vertex = sok && tok;
+  out.distortion = mesh::measure_distortion(points_of(out.meta.mesh), out.meta.target_position, mesh::triangle_indices(out.meta.mesh));
   if (!out.certificate.contains_every_vertex && out.certificate.problem.empty())
     out.certificate.problem = "meta-mesh: a surface vertex is missing or split";
   out.timings.metamesh = seconds_since(t0);
@@ -395,7 +413,16 @@ SurfaceMap map_surfaces(const Mesh& source, const Mesh& target, const MapOptions
   return out;
 }
 
-SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& ts, const MapOptions& options) {
+namespace {
+
+struct RawEmbeddings {
+  param::DiskEmbedding source, target;
+};
+
+// Stages 2 and 2b: both embeddings, tau, the relaxation and the predicted f*. When `raw` is
+// given and the map was relaxed in the raw map's class, the raw embeddings are kept there.
+SurfaceMap embed_and_relax(const topology::BasisSet& ss, const topology::BasisSet& ts, const MapOptions& options,
+                           std::optional<RawEmbeddings>* raw = nullptr) {
   SurfaceMap out;
   out.genus = static_cast<int>(ss.bases.at(0).loops.size() / 2);
   if (static_cast<int>(ts.bases.at(0).loops.size() / 2) != out.genus) throw std::invalid_argument("genus differs");
@@ -412,18 +439,114 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
   out.source = param::embed_disk(param::slice_along_basis(ss, options.source_basis), options.embed);
   const std::vector<Loop> rotated = rotate_loops(ts.mesh, ts.bases[options.target_basis].loops, options.rotate);
   out.target = param::embed_disk(param::slice_along_loops(ts.mesh, ts.input_location, ts.base, rotated), options.embed);
-  out.source_input = out.source.sliced.input_location;
-  out.target_input = out.target.sliced.input_location;
   out.certificate.source_embedding_injective = out.source.certificate.valid();
   out.certificate.target_embedding_injective = out.target.certificate.valid();
   out.timings.embeddings = seconds_since(t0);
+  const bool relax = !options.preview && (options.relax == MapOptions::Relax::Always || (options.relax == MapOptions::Relax::OnTorus && out.genus == 1));
+  if (relax) {
+    t0 = std::chrono::steady_clock::now();
+    if (std::optional<relax::RelaxedMap> relaxed = relax::relax_map(out.source, out.target, options.relaxation, out.relaxation)) {
+      if (raw && out.relaxation.torus_class == std::array<long, 4>{1, 0, 0, 1}) *raw = RawEmbeddings{std::move(out.source), std::move(out.target)};
+      out.source = std::move(relaxed->source);
+      out.target = std::move(relaxed->target);
+      out.certificate.source_embedding_injective = out.source.certificate.valid();
+      out.certificate.target_embedding_injective = out.target.certificate.valid();
+    }
+    out.timings.relax = seconds_since(t0);
+  } else {
+    out.relaxation.status = options.preview                                ? "not relaxed: preview"
+                            : options.relax == MapOptions::Relax::Never ? "not relaxed: --no-relax"
+                                                                          : "not relaxed: genus >= 2 is relaxed on request (--relax)";
+    if (!options.preview) out.relaxation.energy_before = out.relaxation.energy_after = relax::map_energy(out.source, out.target);
+  }
+  out.source_input = out.source.sliced.input_location;
+  out.target_input = out.target.sliced.input_location;
 
   out.predicted = predicted_homology(ss, ts, options.source_basis, options.target_basis, options.rotate);
+  if (out.relaxation.relaxed && out.relaxation.torus_class != std::array<long, 4>{1, 0, 0, 1}) {
+    // The target was composed with x -> A x on the flat torus: in the polygon's side
+    // coordinates (source basis i) classes go c -> c A^-T, so f* = S0 Si^-1 A^-T Si S0^-1 f*_raw.
+    const auto& a = out.relaxation.torus_class;
+    const QMatrix a_inv_t = to_q(Matrix{{a[3], -a[2]}, {-a[1], a[0]}});
+    const QMatrix s0 = to_q(ss.bases.at(0).classes), si = to_q(ss.bases.at(options.source_basis).classes);
+    out.predicted = to_integer(multiply(multiply(multiply(multiply(s0, inverse(si)), a_inv_t), multiply(si, inverse(s0))), to_q(out.predicted)));
+  }
+  return out;
+}
+
+// The energy a candidate class is judged by: the relaxed map's, or the raw map's when it stayed.
+double candidate_energy(const SurfaceMap& m) {
+  return m.relaxation.relaxed ? m.relaxation.energy_after : m.relaxation.energy_before;
+}
+
+}  // namespace
+
+SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& ts, const MapOptions& options) {
+  const int genus = static_cast<int>(ss.bases.at(0).loops.size() / 2);
+  SurfaceMap out;
+  std::optional<RawEmbeddings> raw;
+  if (options.homotopy_auto && genus >= 2) {
+    // Every rotation of the default bases (relaxed if asked); the least energy kept.
+    std::vector<ClassCandidate> tried;
+    for (int k = 0; k < genus; ++k) {
+      MapOptions o = options;
+      o.rotate = k;
+      SurfaceMap m = embed_and_relax(ss, ts, o);
+      tried.push_back({m.predicted, candidate_energy(m), m.relaxation.relaxed});
+      if (k == 0 || candidate_energy(m) < candidate_energy(out)) out = std::move(m);
+    }
+    out.candidates = std::move(tried);
+  } else {
+    MapOptions o = options;
+    if (options.homotopy_auto && genus == 1) o.relaxation.choose_torus_class = true;
+    out = embed_and_relax(ss, ts, o, options.preview ? nullptr : &raw);
+    for (const relax::RelaxReport::Candidate& c : out.relaxation.candidates) {
+      const auto& a = c.torus_class;
+      out.candidates.push_back({Matrix{{a[3], -a[2]}, {-a[1], a[0]}}, c.energy, true});
+    }
+  }
   if (options.preview) return out;
 
-  GluedOverlay glued_overlay;
-  if (!overlay_and_glue(out, glued_overlay, 0)) return out;
-  measure_homology(out, glued_overlay, ss, ts);
+  {
+    GluedOverlay glued_overlay;
+    if (overlay_and_glue(out, glued_overlay, 0)) measure_homology(out, glued_overlay, ss, ts);
+  }
+  if (raw) {
+    // The relaxation lowers its own energy; the raw map of the same class stays when the
+    // distortion measured on its meta-mesh is lower still (or the relaxed map failed).
+    SurfaceMap alt;
+    alt.genus = out.genus;
+    alt.rotate = out.rotate;
+    alt.source_basis = out.source_basis;
+    alt.target_basis = out.target_basis;
+    alt.source = std::move(raw->source);
+    alt.target = std::move(raw->target);
+    alt.source_input = alt.source.sliced.input_location;
+    alt.target_input = alt.target.sliced.input_location;
+    alt.predicted = out.predicted;
+    alt.certificate.source_embedding_injective = alt.source.certificate.valid();
+    alt.certificate.target_embedding_injective = alt.target.certificate.valid();
+    alt.timings = out.timings;
+    alt.relaxation = out.relaxation;
+    raw.reset();
+    GluedOverlay glued_overlay;
+    if (overlay_and_glue(alt, glued_overlay, 0)) measure_homology(alt, glued_overlay, ss, ts);
+    const double relaxed = out.distortion.symmetric_dirichlet.mean, kept = alt.distortion.symmetric_dirichlet.mean;
+    if (alt.certificate.valid() && (!out.certificate.valid() || kept <= relaxed)) {
+      alt.relaxation.relaxed = false;
+      alt.relaxation.status = out.certificate.valid() ? "raw kept: its measured symmetric Dirichlet energy (" + std::to_string(kept) +
+                                                            ") is below the relaxed map's (" + std::to_string(relaxed) + ")"
+                                                      : "raw kept: the relaxed map failed its certificate (" + out.certificate.problem + ")";
+      alt.timings.overlay += out.timings.overlay;
+      alt.timings.metamesh += out.timings.metamesh;
+      alt.timings.homology += out.timings.homology;
+      out = std::move(alt);
+    } else {
+      out.timings.overlay += alt.timings.overlay;
+      out.timings.metamesh += alt.timings.metamesh;
+      out.timings.homology += alt.timings.homology;
+    }
+  }
   return out;
 }
 

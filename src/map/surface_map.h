@@ -15,7 +15,9 @@
 // built from) and target basis 0 are pushed onto M^ edge by edge, and their algebraic
 // intersection numbers on M^ give f* in the coordinates of source basis 0 and target basis 0.
 #include "exact/overlay.h"
+#include "mesh/distortion.h"
 #include "param/disk_embedding.h"
+#include "relax/relax_map.h"
 
 #include <array>
 #include <memory>
@@ -32,6 +34,21 @@ struct MapOptions {
   std::size_t source_basis = 0, target_basis = 0;
   param::EmbedOptions embed;
   bool preview = false;             // stop after the embeddings: vertex correspondence only
+  // Relax the map over the glued polygon (relax/relax_map.h): by default on the torus only
+  // (for g >= 2 the relaxed map's cut along the cone point fails often and the base stays
+  // pinned, so it is opt-in); Never: the paper's map as is.
+  enum class Relax { OnTorus, Always, Never } relax = Relax::OnTorus;
+  relax::RelaxOptions relaxation;   // on the torus, relaxation.torus_class also sets the class
+  // Choose the homotopy class too: on the torus among the flat tori's automorphisms whose
+  // metrics and area fields match best, for g >= 2 among the rotations; the least energy
+  // (relaxed where the map is relaxed) is kept, every candidate listed in SurfaceMap::candidates.
+  bool homotopy_auto = false;
+};
+
+struct ClassCandidate {
+  std::vector<std::vector<long>> homology;  // its f*, in source/target basis 0 coordinates
+  double energy = 0;                        // the relaxed map's (relax/relax_map.h), or the raw map's
+  bool relaxed = false;
 };
 
 struct MetaMesh {
@@ -61,7 +78,7 @@ struct MapCertificate {
 };
 
 struct MapTimings {
-  double bases = 0, embeddings = 0, overlay = 0, metamesh = 0, homology = 0;
+  double bases = 0, embeddings = 0, relax = 0, overlay = 0, metamesh = 0, homology = 0;
   double features = 0;  // resolving feature curves, cut trees, double covers (feature maps)
 };
 
@@ -77,6 +94,9 @@ struct SurfaceMap {
   Matrix computed;   // the same, measured on the meta-mesh (empty in preview)
   MapCertificate certificate;
   MapTimings timings;
+  relax::RelaxReport relaxation;  // relaxation.relaxed: `source` and `target` are the relaxed embeddings
+  std::vector<ClassCandidate> candidates;  // with homotopy_auto: the classes tried
+  mesh::Distortion distortion;    // of the map source -> target, measured on the meta-mesh
 };
 
 // The target loops relabelled by the rotation tau_K. \pre 0 <= K < (g >= 2 ? g : 4)
@@ -96,7 +116,8 @@ SurfaceMap map_surfaces(const topology::BasisSet& source, const topology::BasisS
 // exact overlay and its certificate, the meta-mesh triangulated, lifted to both surfaces and
 // glued along partner sides, certified as a connected oriented surface of out.genus with
 // `boundaries` boundary loops containing every vertex of both surfaces. Fills out.overlay,
-// out.meta and those certificate fields; false (with certificate.problem) when one fails.
+// out.meta, out.distortion and those certificate fields; false (with
+// certificate.problem) when one fails.
 struct GluedOverlay {
   exact::PlanarTriangulation pa, pb;                        // the two embeddings
   std::unique_ptr<exact::TriangulationTopology> ta, tb;     // over pa, pb (so GluedOverlay stays put)

@@ -307,6 +307,23 @@ BOOST_AUTO_TEST_CASE(map_writes_a_certified_meta_mesh_and_its_products) {
   const Run ok = topomap("verify '" + dir.string() + "'");
   BOOST_TEST(ok.code == 0, ok.out << ok.err);
   BOOST_TEST(ok.out.find("verified") != std::string::npos);
+  BOOST_TEST(ok.out.find("ok    the reported distortion recomputed from the meta-mesh") != std::string::npos, ok.out);
+  // The report carries the distortion block and says what the relaxation did.
+  for (const char* m : {"symmetric_dirichlet", "conformal", "area"})
+    for (const char* s : {"mean", "p95", "max"}) BOOST_TEST(j["distortion"][m].contains(s), m << " " << s);
+  BOOST_TEST(j["distortion"]["symmetric_dirichlet"]["mean"].get<double>() >= 1.0);
+  BOOST_TEST(j["metamesh"]["ratio_to_inputs"].get<double>() > 0);
+  BOOST_TEST(j["relaxation"]["requested"].get<bool>());
+  BOOST_TEST(!j["relaxation"]["status"].get<std::string>().empty());
+  {  // a reported distortion that the meta-mesh does not bear out is caught
+    nlohmann::json tampered = j;
+    tampered["distortion"]["symmetric_dirichlet"]["mean"] = j["distortion"]["symmetric_dirichlet"]["mean"].get<double>() * 0.5;
+    std::ofstream(dir / "report.json") << tampered.dump(1);
+    const Run lie = topomap("verify '" + dir.string() + "'");
+    BOOST_TEST(lie.code == 1);
+    BOOST_TEST(lie.out.find("FAIL  the reported distortion") != std::string::npos, lie.out);
+    std::ofstream(dir / "report.json") << j.dump(1);
+  }
   const std::size_t body = ply.find("end_header\n") + 11;
   const std::size_t eol = ply.find('\n', body);
   std::istringstream first(ply.substr(body, eol - body));
@@ -380,6 +397,25 @@ BOOST_AUTO_TEST_CASE(map_transfers_the_source_colours) {
   fs::remove_all(dir);
 }
 
+BOOST_AUTO_TEST_CASE(map_homotopy_auto_lists_its_candidates_and_verifies) {
+  const fs::path dir = fs::temp_directory_path() / ("topomap_map_auto_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const Run r = topomap("map " + data("bumpy_torus.off") + " " + data("torus.off") + " --homotopy auto --morph 0.5 -o '" + dir.string() + "'");
+  BOOST_TEST_REQUIRE(r.code == 0, r.err);
+  const auto j = nlohmann::json::parse(slurp(dir / "report.json"));
+  BOOST_TEST(j["homotopy"]["mode"].get<std::string>() == "auto");
+  BOOST_TEST(j["homotopy"]["candidates"].size() >= 2u);
+  const std::size_t chosen = j["homotopy"]["chosen"].get<std::size_t>();
+  BOOST_TEST((j["homotopy"]["candidates"][chosen]["homology_matrix"] == j["homology_matrix_measured"]));
+  for (const auto& c : j["homotopy"]["candidates"])  // the chosen class has the least energy
+    BOOST_TEST(c["energy"].get<double>() >= j["homotopy"]["candidates"][chosen]["energy"].get<double>());
+  BOOST_TEST(j["certificate"]["valid"].get<bool>());
+  BOOST_TEST(j["relaxation"]["relaxed"].get<bool>());
+  const Run v = topomap("verify '" + dir.string() + "'");
+  BOOST_TEST(v.code == 0, v.out);
+  fs::remove_all(dir);
+}
+
 BOOST_AUTO_TEST_CASE(map_refuses_with_one_line) {
   const std::string out = " -o '" + (fs::temp_directory_path() / "topomap_map_refused").string() + "'";
   auto one_error = [](const Run& r) { return r.code == 1 && r.err.find("topomap: error: ") == r.err.rfind("topomap: error: ") && lines(r.err) == 1; };
@@ -393,6 +429,13 @@ BOOST_AUTO_TEST_CASE(map_refuses_with_one_line) {
   BOOST_TEST(one_error(topomap("map " + data("torus.off") + " " + data("torus.off") + " --homology '[[1,0,0],[0,1,0]]'" + out)));
   BOOST_TEST(one_error(topomap("map " + data("torus.off") + " " + data("torus.off") + " --homology 'x'" + out)));
   BOOST_TEST(topomap("map " + data("torus.off") + " " + data("torus.off") + " --morph 2" + out).code == 2);
+  // --homotopy: one mode, and it chooses the class alone
+  auto usage = [](const Run& r) { return r.code == 2 && r.err.rfind("topomap: usage error: ", 0) == 0 && r.err.find("topomap:", 1) == std::string::npos; };
+  BOOST_TEST(usage(topomap("map " + data("torus.off") + " " + data("torus.off") + " --homotopy best" + out)));
+  BOOST_TEST(usage(topomap("map " + data("torus.off") + " " + data("torus.off") + " --homotopy auto --homology '[[1,0],[0,1]]'" + out)));
+  BOOST_TEST(usage(topomap("map " + data("torus.off") + " " + data("torus.off") + " --homotopy auto --rotate 1" + out)));
+  BOOST_TEST(usage(topomap("map " + data("torus.off") + " " + data("torus.off") + " --homotopy auto --no-relax" + out)));
+  BOOST_TEST(usage(topomap("map " + data("torus.off") + " " + data("torus.off") + " --relax --no-relax" + out)));
   BOOST_TEST(topomap("map " + data("torus.off") + " " + data("torus.off")).code == 2);
 }
 

@@ -3,7 +3,7 @@
 #include <boost/test/data/test_case.hpp>
 #include <boost/test/unit_test.hpp>
 
-#include "map/point_locator.h"
+#include "exact/point_locator.h"
 #include "map/surface_map.h"
 #include "mesh/topology_report.h"
 #include "support/mesh_fixtures.h"
@@ -140,7 +140,7 @@ BOOST_AUTO_TEST_CASE(preview_correspondence_agrees_with_the_meta_mesh) {
   const map::SurfaceMap m = map::map_surfaces(ss, ts, o);
   BOOST_TEST_REQUIRE(m.certificate.valid(), m.certificate.problem);
   const exact::PlanarTriangulation sp = m.source.planar();
-  const map::PointLocator locator(sp);
+  const exact::PointLocator locator(sp);
   const mesh::Mesh& sd = m.source.sliced.disk.mesh;
   double worst = 0;
   for (std::uint32_t d = 0; d < m.target.uv.size(); ++d) {

@@ -1,9 +1,9 @@
-#include "map/point_locator.h"
+#include "exact/point_locator.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace topomap::map {
+namespace topomap::exact {
 
 std::size_t PointLocator::cell_of(double v, double origin, std::size_t n) const {
   const double c = std::floor((v - origin) / cell_);
@@ -54,4 +54,4 @@ std::optional<Location> PointLocator::locate(const exact::Point2& p) const {
   return std::nullopt;
 }
 
-}  // namespace topomap::map
+}  // namespace topomap::exact

@@ -1,0 +1,1249 @@
+#include "relax/relax_map.h"
+
+#include "exact/point_locator.h"
+#include "mesh/build_mesh.h"
+#include "mesh/distortion.h"
+#include "topology/cut_mesh.h"
+
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+
+namespace topomap::relax {
+namespace {
+
+using exact::Point2;
+using mesh::Face;
+using mesh::Halfedge;
+using mesh::Mesh;
+using mesh::Point3;
+using mesh::Vector3;
+using mesh::Vertex;
+
+Point2 operator+(Point2 a, Point2 b) { return {a.x + b.x, a.y + b.y}; }
+Point2 operator-(Point2 a, Point2 b) { return {a.x - b.x, a.y - b.y}; }
+Point2 operator*(double s, Point2 a) { return {s * a.x, s * a.y}; }
+double dot(Point2 a, Point2 b) { return a.x * b.x + a.y * b.y; }
+double cross(Point2 a, Point2 b) { return a.x * b.y - a.y * b.x; }
+double distance(Point2 a, Point2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+// A motion of the plane p -> R p + t, R = [c -s; s c]: a rotation, or (for the side pairings of a
+// polygon whose corners were rounded to a grid) a rotation scaled by 1 +- 1e-6, so that each
+// pairing sends its side's end points exactly onto its partner's.
+struct Iso {
+  double c = 1, s = 0, tx = 0, ty = 0;
+  Point2 rotate(Point2 v) const { return {c * v.x - s * v.y, s * v.x + c * v.y}; }
+  Point2 operator()(Point2 p) const { return rotate(p) + Point2{tx, ty}; }
+  Iso inverse() const {
+    const double n = c * c + s * s;
+    const Iso r{c / n, -s / n, 0, 0};
+    const Point2 t = r.rotate({-tx, -ty});
+    return {r.c, r.s, t.x, t.y};
+  }
+};
+// a o b
+Iso compose(const Iso& a, const Iso& b) {
+  const Point2 t = a({b.tx, b.ty});
+  return {a.c * b.c - a.s * b.s, a.s * b.c + a.c * b.s, t.x, t.y};
+}
+
+// The polygon with its side pairings: the closed flat (cone) surface both maps live on.
+struct Glued {
+  const param::PolygonDomain& dom;
+  std::vector<Iso> pairing;  // side k onto its partner, parameter t -> 1 - t
+  Point2 centre;
+
+  explicit Glued(const param::PolygonDomain& d) : dom(d) {
+    const std::size_t n = d.sides();
+    for (std::size_t k = 0; k < n; ++k) centre = centre + (1.0 / static_cast<double>(n)) * d.corner(k);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t q = d.partner(k);
+      const Point2 from = d.corner(k + 1) - d.corner(k), to = d.corner(q) - d.corner(q + 1);
+      // the similarity taking `from` to `to`: (c + i s) = to / from as complex numbers
+      const double n = dot(from, from);
+      Iso r{dot(from, to) / n, cross(from, to) / n, 0, 0};
+      const Point2 t = d.corner(q + 1) - r(d.corner(k));
+      r.tx = t.x;
+      r.ty = t.y;
+      pairing.push_back(r);
+    }
+  }
+  std::size_t sides() const { return dom.sides(); }
+  // Positive inside, in units of length, for side k's line.
+  double inside(std::size_t k, Point2 p) const {
+    const Point2 a = dom.corner(k), e = dom.corner(k + 1) - a;
+    return cross(e, p - a) / std::hypot(e.x, e.y);
+  }
+  double to_border(Point2 p) const {
+    double d = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < sides(); ++k) d = std::min(d, inside(k, p));
+    return d;
+  }
+  // From p (in the polygon) moved by v across the sides it meets: the end point in the polygon
+  // and the motion W with W(p + v) = that point (the pairings crossed, in order).
+  bool follow(Point2 p, Point2 v, Point2& end, Iso& w) const {
+    w = Iso{};
+    std::size_t entered = SIZE_MAX;
+    for (int step = 0; step < 32; ++step) {
+      const Point2 b = p + v;
+      double first = 2;
+      std::size_t side = SIZE_MAX;
+      for (std::size_t k = 0; k < sides(); ++k) {
+        if (k == entered) continue;
+        const double da = inside(k, p), db = inside(k, b);
+        if (db >= 0 || da < db) continue;
+        const double lambda = da <= 0 ? 0 : da / (da - db);
+        if (lambda < first) {
+          first = lambda;
+          side = k;
+        }
+      }
+      if (side == SIZE_MAX) {
+        end = b;
+        return true;
+      }
+      const Iso& s = pairing[side];
+      p = s(p + first * v);
+      v = s.rotate((1 - first) * v);
+      w = compose(s, w);
+      entered = dom.partner(side);
+    }
+    return false;
+  }
+};
+
+// Where points of the polygon land on the source surface (unit area).
+struct SourceImage {
+  exact::PlanarTriangulation planar;
+  exact::PointLocator locator;
+  std::vector<Point3> xyz;  // per source disk vertex, scaled
+  Point2 centre;
+  SourceImage(const param::DiskEmbedding& s, double scale, Point2 c) : planar(s.planar()), locator(planar), centre(c) {
+    for (Vertex v : s.sliced.disk.mesh.vertices()) {
+      const Point3& p = s.sliced.disk.mesh.point(v);
+      xyz.emplace_back(p.x() * scale, p.y() * scale, p.z() * scale);
+    }
+  }
+  using Jacobian = Eigen::Matrix<double, 3, 2>;
+  // The point of the source at polygon point p, and (if asked) the derivative of that point
+  // with respect to p in the source triangle found.
+  bool at(Point2 p, Point3& out, Jacobian* derivative = nullptr) const {
+    for (int attempt = 0; attempt < 4; ++attempt) {
+      if (const auto l = locator.locate(p)) {
+        const auto& t = planar.triangles[l->triangle];
+        double x = 0, y = 0, z = 0;
+        for (int k = 0; k < 3; ++k) {
+          x += l->barycentric[k] * xyz[t[k]].x();
+          y += l->barycentric[k] * xyz[t[k]].y();
+          z += l->barycentric[k] * xyz[t[k]].z();
+        }
+        out = Point3(x, y, z);
+        if (derivative) {
+          const Point2 u0 = planar.points[t[0]], e1 = planar.points[t[1]] - u0, e2 = planar.points[t[2]] - u0;
+          Eigen::Matrix2d uv;
+          uv << e1.x, e2.x, e1.y, e2.y;
+          Jacobian edges;
+          const Vector3 f1 = xyz[t[1]] - xyz[t[0]], f2 = xyz[t[2]] - xyz[t[0]];
+          edges << f1.x(), f2.x(), f1.y(), f2.y(), f1.z(), f2.z();
+          *derivative = edges * uv.inverse();
+        }
+        return true;
+      }
+      p = p + 1e-12 * (centre - p);  // rounding just outside the border
+    }
+    return false;
+  }
+};
+
+double surface_area(const Mesh& m) {
+  double a = 0;
+  for (Face f : m.faces()) {
+    const Halfedge h = m.halfedge(f);
+    const Point3 &p = m.point(m.source(h)), &q = m.point(m.target(h)), &r = m.point(m.target(m.next(h)));
+    a += 0.5 * std::sqrt(CGAL::cross_product(q - p, r - p).squared_length());
+  }
+  return a;
+}
+
+// The target while it moves: per vertex a point of the polygon, per face corner the motion
+// taking its vertex's point into the face's chart.
+struct State {
+  std::vector<Point2> p;                   // per surface vertex
+  std::vector<Point3> image;               // per surface vertex, on the source (unit area)
+  std::vector<std::array<Vertex, 3>> corner_vertex;  // per face, counter-clockwise in its chart
+  std::vector<std::array<Iso, 3>> chart;   // per face corner
+  std::vector<std::array<Point2, 3>> pinned_chart;  // per face corner at the base: its fixed chart point
+  double energy = 0;
+
+  Point2 at(std::size_t f, int i, Vertex base) const {
+    const Vertex v = corner_vertex[f][static_cast<std::size_t>(i)];
+    return v == base ? pinned_chart[f][static_cast<std::size_t>(i)] : chart[f][static_cast<std::size_t>(i)](p[v.idx()]);
+  }
+};
+
+struct Rest {
+  std::vector<std::array<Vector3, 2>> edges;  // per face, unit-area target edges from corner 0
+  std::vector<Eigen::Matrix2d> inverse;        // per face, inverse of the flattened edge matrix
+  std::vector<double> area;
+};
+
+Rest rest_shapes(const Mesh& t, const State& s, double scale) {
+  Rest r;
+  for (std::size_t f = 0; f < s.corner_vertex.size(); ++f) {
+    const auto& c = s.corner_vertex[f];
+    const Vector3 e1 = (t.point(c[1]) - t.point(c[0])) * scale, e2 = (t.point(c[2]) - t.point(c[0])) * scale;
+    const double l1 = std::sqrt(e1.squared_length());
+    const double twice = std::sqrt(CGAL::cross_product(e1, e2).squared_length());
+    Eigen::Matrix2d m;
+    m << l1, (e1 * e2) / l1, 0, twice / l1;
+    r.edges.push_back({e1, e2});
+    r.inverse.push_back(m.inverse());
+    r.area.push_back(twice / 2);
+  }
+  return r;
+}
+
+// The weight of the parameterization's own energy beside the map's: small, but a barrier
+// against chart triangles that flatten where the images' chords do not see it (a long thin
+// triangle over a curved part of the source).
+constexpr double kPolygonWeight = 0.05;
+
+double face_energy(const Rest& r, std::size_t f, const Point3& y0, const Point3& y1, const Point3& y2) {
+  return mesh::symmetric_dirichlet(mesh::stretch_invariants(r.edges[f][0], r.edges[f][1], y1 - y0, y2 - y0));
+}
+
+
+
+// --- cutting the relaxed target along the polygon's sides ---------------------------------
+
+// A vertex of a face's piece inside one tile: a corner of the face, or where one of its edges
+// crosses a side of the tile.
+struct PieceVertex {
+  Point2 z;        // in the face's chart
+  int corner = -1; // 0..2, or -1 for a crossing
+  int edge = -1;   // the face edge (corner edge -> edge + 1) a crossing lies on
+  int side = -1;   // the tile side (polygon numbering) a crossing lies on; -2: a tile corner
+  int out = -1;    // what carries the edge to the next vertex: 0..2 a face edge, 3 + k tile side k
+};
+struct Piece {
+  Iso tile;  // the tile's motion: chart = tile(polygon)
+  std::vector<PieceVertex> vertices;
+};
+
+double polygon_area(const std::vector<PieceVertex>& v) {
+  double a = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) a += cross(v[i].z, v[(i + 1) % v.size()].z);
+  return a / 2;
+}
+
+// The face triangle (chart points x) clipped to tile(P), Sutherland-Hodgman with carriers.
+std::vector<PieceVertex> clip(const Glued& g, const std::array<Point2, 3>& x, const Iso& tile) {
+  std::vector<PieceVertex> poly;
+  for (int i = 0; i < 3; ++i) poly.push_back({x[static_cast<std::size_t>(i)], i, -1, -1, i});
+  for (std::size_t k = 0; k < g.sides() && !poly.empty(); ++k) {
+    const Point2 a = tile(g.dom.corner(k)), e = tile(g.dom.corner(k + 1)) - a;
+    const double len = std::hypot(e.x, e.y);
+    auto inside = [&](Point2 p) { return cross(e, p - a) / len; };
+    std::vector<PieceVertex> out;
+    for (std::size_t j = 0; j < poly.size(); ++j) {
+      const PieceVertex& u = poly[j];
+      const PieceVertex& w = poly[(j + 1) % poly.size()];
+      const double du = inside(u.z), dw = inside(w.z);
+      if (du >= 0) out.push_back(u);
+      if ((du >= 0) != (dw >= 0)) {
+        const double lambda = du / (du - dw);
+        PieceVertex c;
+        c.z = u.z + lambda * (w.z - u.z);
+        if (u.out < 3) {
+          c.edge = u.out;
+          c.side = static_cast<int>(k);
+        } else {
+          c.side = -2;  // two tile sides meet: a tile corner inside the face
+        }
+        c.out = du >= 0 ? 3 + static_cast<int>(k) : u.out;
+        if (du >= 0) out.back().out = u.out;
+        out.push_back(c);
+      }
+    }
+    poly = std::move(out);
+  }
+  return poly;
+}
+
+struct Crossing {
+  Vertex from, to;       // the target edge, from < to
+  double lambda = 0;     // along it from `from`
+  std::size_t side = 0;  // the polygon side it lies on, the smaller of the pair
+  std::int64_t parameter = 0;  // on that side
+};
+
+struct DiskKey {  // one disk copy: a surface vertex and where it sits on the polygon
+  std::uint32_t vertex;
+  int side;       // -1 interior, else the side it lies on (a corner: the side it starts)
+  friend auto operator<=>(const DiskKey&, const DiskKey&) = default;
+};
+
+// Triangulates a convex polygon whose vertices may have collinear runs: ears by exact orientation.
+bool triangulate_convex(const std::vector<Point2>& p, std::vector<std::array<std::size_t, 3>>& out) {
+  std::vector<std::size_t> idx(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) idx[i] = i;
+  while (idx.size() > 3) {
+    bool clipped = false;
+    for (std::size_t i = 0; i < idx.size(); ++i) {
+      const std::size_t a = idx[(i + idx.size() - 1) % idx.size()], b = idx[i], c = idx[(i + 1) % idx.size()];
+      if (exact::orient2d(p[a], p[b], p[c]) != exact::Sign::Positive) continue;
+      out.push_back({a, b, c});
+      idx.erase(idx.begin() + static_cast<std::ptrdiff_t>(i));
+      clipped = true;
+      break;
+    }
+    if (!clipped) return false;
+  }
+  if (exact::orient2d(p[idx[0]], p[idx[1]], p[idx[2]]) != exact::Sign::Positive) return false;
+  out.push_back({idx[0], idx[1], idx[2]});
+  return true;
+}
+
+// One mesh moving over the glued polygon. Its energy is measured either against the polygon
+// itself (the parameterization's own symmetric Dirichlet energy, chart triangle against the
+// mesh's triangle at the polygon's area) or against a source surface (each triangle against the
+// triangle its vertices' images span there, both at unit area).
+class Relaxation {
+ public:
+  explicit Relaxation(const param::DiskEmbedding& e)
+      : e_(e), glued_(e.domain), surface_(e.sliced.surface), base_(e.sliced.base),
+        // genus >= 2: the base stays on the cone point; on the flat torus the corners are a
+        // point like any other and the base moves too
+        pin_(e.domain.genus >= 2 ? e.sliced.base : Mesh::null_vertex()) {}
+
+  std::string initialize() {
+    const Mesh& disk = e_.sliced.disk.mesh;
+    const auto& orig = e_.sliced.disk.original_vertex;
+    const std::size_t n = surface_.number_of_vertices();
+    std::vector<std::uint32_t> home(n, UINT32_MAX);
+    for (Vertex d : disk.vertices())
+      if (home[orig[d.idx()].idx()] == UINT32_MAX) home[orig[d.idx()].idx()] = d.idx();
+    s_.p.resize(n);
+    for (std::size_t v = 0; v < n; ++v) {
+      if (home[v] == UINT32_MAX) return "a vertex has no disk copy";
+      s_.p[v] = e_.uv[home[v]];
+    }
+    for (Face f : disk.faces()) {
+      std::array<Vertex, 3> cv{};
+      std::array<Iso, 3> ch{};
+      std::array<Point2, 3> pin{};
+      int i = 0;
+      for (Halfedge h : disk.halfedges_around_face(disk.halfedge(f))) {
+        const Vertex d = disk.target(h);
+        const Vertex v = orig[d.idx()];
+        const std::size_t k = static_cast<std::size_t>(i);
+        cv[k] = v;
+        pin[k] = e_.uv[d.idx()];
+        if (v == base_ && v != pin_ && d.idx() != home[v.idx()]) {
+          // a corner copy of the torus' base: the corners differ by lattice translations
+          const Point2 t = e_.uv[d.idx()] - e_.uv[home[v.idx()]];
+          ch[k] = Iso{1, 0, t.x, t.y};
+        } else if (v != base_ && d.idx() != home[v.idx()]) {
+          const param::BoundaryPlace& at = e_.border[home[v.idx()]];
+          if (!at.on_border()) return "a seam vertex has an interior copy";
+          ch[k] = glued_.pairing[static_cast<std::size_t>(at.side)];
+          if (distance(ch[k](s_.p[v.idx()]), e_.uv[d.idx()]) > 1e-9) return "a seam vertex's copies are not paired by their sides";
+        }
+        ++i;
+      }
+      s_.corner_vertex.push_back(cv);
+      s_.chart.push_back(ch);
+      s_.pinned_chart.push_back(pin);
+    }
+    corners_of_.assign(n, {});
+    for (std::size_t f = 0; f < s_.corner_vertex.size(); ++f)
+      for (int i = 0; i < 3; ++i) corners_of_[s_.corner_vertex[f][static_cast<std::size_t>(i)].idx()].push_back({f, i});
+    unknown_.assign(n, -1);
+    int m = 0;
+    for (std::size_t v = 0; v < n; ++v)
+      if (Vertex(static_cast<Mesh::size_type>(v)) != pin_) unknown_[v] = m++;
+    unknowns_ = m;
+    return aim(nullptr) ? std::string() : "the embedding has a degenerate triangle";
+  }
+
+  // Measure against `onto` from now on (nullptr: the polygon itself). False when an image
+  // cannot be found or the energy is not finite.
+  bool aim(const SourceImage* onto) {
+    onto_ = onto;
+    const double polygon = std::abs(cross_sum(glued_.dom.corners)) / 2, area = surface_area(surface_);
+    rest_self_ = rest_shapes(surface_, s_, std::sqrt(polygon / area));
+    rest_onto_ = rest_shapes(surface_, s_, std::sqrt(1.0 / area));
+    if (onto) {
+      s_.image.resize(s_.p.size());
+      for (std::size_t v = 0; v < s_.p.size(); ++v)
+        if (!onto->at(s_.p[v], s_.image[v])) return false;
+    }
+    s_.energy = energy_at(s_.p, s_.image, nullptr, 0);
+    return std::isfinite(s_.energy);
+  }
+
+  double energy() const { return s_.energy; }  // what the steps lower (the map's, plus a little of the polygon's)
+  // The map's own energy (against the source), without the polygon's share.
+  double map_energy() const {
+    double e = 0;
+    for (std::size_t f = 0; f < s_.corner_vertex.size(); ++f) {
+      const auto& c = s_.corner_vertex[f];
+      e += rest_onto_.area[f] * face_energy(rest_onto_, f, s_.image[c[0].idx()], s_.image[c[1].idx()], s_.image[c[2].idx()]);
+    }
+    return e;
+  }
+
+  // One local-global step and its line search; false when it could not lower the energy.
+  bool step() {
+    const std::size_t faces = s_.corner_vertex.size();
+    std::vector<Eigen::Triplet<double>> triplets;
+    triplets.reserve(faces * 36 + 2 * static_cast<std::size_t>(unknowns_));
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * unknowns_);
+    double diagonal = 0;
+    // The energy's local model: each corner's point y (its chart point, or its vertex's image on
+    // the source) moves with its vertex as y + M delta; a face's Jacobian J = sum_i y_i g_i^T
+    // (3 x 2; its third row zero in the plane) is then linear in the moves, and the local-global
+    // weights W of symmetric Dirichlet make the step a reweighted least-squares one with the
+    // energy's gradient.
+    using Mat32 = Eigen::Matrix<double, 3, 2>;
+    std::vector<Mat32> M(onto_ ? s_.p.size() : 0);
+    if (onto_)
+      for (std::size_t v = 0; v < s_.p.size(); ++v) {
+        Point3 y;
+        if (unknown_[v] >= 0 && !onto_->at(s_.p[v], y, &M[v])) return false;
+      }
+    auto add_term = [&](std::size_t f, const Rest& rest, const std::array<Eigen::Vector3d, 3>& y, const std::array<Mat32, 3>& dy, double weight) {
+      const auto& cv = s_.corner_vertex[f];
+      const Eigen::Matrix2d& D = rest.inverse[f];
+      const Eigen::Vector2d g1 = D.row(0).transpose(), g2 = D.row(1).transpose();
+      const std::array<Eigen::Vector2d, 3> g{-g1 - g2, g1, g2};
+      Mat32 J = Mat32::Zero();
+      for (std::size_t k = 0; k < 3; ++k) J += y[k] * g[k].transpose();
+      Eigen::JacobiSVD<Mat32> svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      const Mat32 U = svd.matrixU().leftCols<2>();
+      const Eigen::Matrix2d V = svd.matrixV();
+      const Eigen::Vector2d sv = svd.singularValues();
+      if (!(sv[1] > 0)) return false;
+      Eigen::Vector2d w;
+      for (int i = 0; i < 2; ++i) w[i] = std::sqrt((sv[i] + 1) * (sv[i] * sv[i] + 1) / (sv[i] * sv[i] * sv[i]));
+      const Eigen::Vector3d normal = U.col(0).cross(U.col(1));
+      const Eigen::Matrix3d W = U * w.asDiagonal() * U.transpose() + w.maxCoeff() * normal * normal.transpose();
+      const Mat32 C0 = W * (J - U * V.transpose());
+      const double area = weight * rest.area[f];
+      std::array<Mat32, 3> K;
+      for (std::size_t k = 0; k < 3; ++k) K[k] = W * dy[k];
+      for (std::size_t a = 0; a < 3; ++a) {
+        const int ui = unknown_[cv[a].idx()];
+        if (ui < 0) continue;
+        rhs.segment<2>(2 * ui) -= area * K[a].transpose() * C0 * g[a];
+        for (std::size_t b = 0; b < 3; ++b) {
+          const int uj = unknown_[cv[b].idx()];
+          if (uj < 0) continue;
+          const Eigen::Matrix2d block = area * g[a].dot(g[b]) * K[a].transpose() * K[b];
+          for (int r = 0; r < 2; ++r)
+            for (int c = 0; c < 2; ++c) triplets.emplace_back(2 * ui + r, 2 * uj + c, block(r, c));
+          if (a == b) diagonal += block.trace();
+        }
+      }
+      return true;
+    };
+    const double self_area = rest_self_total_area();
+    for (std::size_t f = 0; f < faces; ++f) {
+      const auto& cv = s_.corner_vertex[f];
+      std::array<Eigen::Vector3d, 3> y;
+      std::array<Mat32, 3> dy;
+      for (int i = 0; i < 3; ++i) {  // in the polygon
+        const std::size_t k = static_cast<std::size_t>(i);
+        const Point2 x = s_.at(f, i, pin_);
+        y[k] = {x.x, x.y, 0};
+        dy[k].setZero();
+        if (cv[k] != pin_) {
+          const Iso& t = s_.chart[f][k];
+          dy[k] << t.c, -t.s, t.s, t.c, 0, 0;
+        }
+      }
+      if (!add_term(f, rest_self_, y, dy, (onto_ ? kPolygonWeight : 1.0) / self_area)) return false;
+      if (!onto_) continue;
+      for (std::size_t k = 0; k < 3; ++k) {  // on the source
+        const Point3& q = s_.image[cv[k].idx()];
+        y[k] = {q.x(), q.y(), q.z()};
+        dy[k] = unknown_[cv[k].idx()] >= 0 ? M[cv[k].idx()] : Mat32::Zero();
+      }
+      if (!add_term(f, rest_onto_, y, dy, 1.0)) return false;
+    }
+    // A small proximal term keeps the system definite (and the step local).
+    const double mu = 1e-6 * diagonal / std::max(1, 2 * unknowns_);
+    for (int u = 0; u < 2 * unknowns_; ++u) triplets.emplace_back(u, u, mu);
+    Eigen::SparseMatrix<double> A(2 * unknowns_, 2 * unknowns_);
+    A.setFromTriplets(triplets.begin(), triplets.end());
+    if (!analyzed_) {
+      solver_.analyzePattern(A);
+      analyzed_ = true;
+    }
+    solver_.factorize(A);
+    if (solver_.info() != Eigen::Success) return false;
+    const Eigen::VectorXd solution = solver_.solve(rhs);
+    if (solver_.info() != Eigen::Success) return false;
+    std::vector<Point2> d(s_.p.size());
+    for (std::size_t v = 0; v < s_.p.size(); ++v)
+      if (unknown_[v] >= 0) d[v] = Point2{solution[2 * unknown_[v]], solution[2 * unknown_[v] + 1]};
+
+    // Largest step before a triangle flips in its chart, then halve until the energy goes down.
+    double alpha = std::min(1.0, 0.8 * flip_bound(d));
+    for (int halvings = 0; halvings < 20; ++halvings, alpha /= 2) {
+      std::vector<Point2> p = s_.p;
+      std::vector<Point3> image = s_.image;
+      std::vector<Iso> moved(s_.p.size());
+      bool ok = true;
+      for (std::size_t v = 0; v < s_.p.size() && ok; ++v) {
+        if (unknown_[v] < 0) continue;
+        ok = glued_.follow(s_.p[v], alpha * d[v], p[v], moved[v]) && (!onto_ || onto_->at(p[v], image[v]));
+      }
+      if (!ok) continue;
+      const double e = energy_at(p, image, &d, alpha);
+      if (!(e < s_.energy)) continue;
+      for (std::size_t v = 0; v < s_.p.size(); ++v) {
+        if (unknown_[v] < 0) continue;
+        const Iso back = moved[v].inverse();
+        for (const auto& [f, i] : corners_of_[v]) s_.chart[f][static_cast<std::size_t>(i)] = compose(s_.chart[f][static_cast<std::size_t>(i)], back);
+      }
+      s_.p = std::move(p);
+      s_.image = std::move(image);
+      s_.energy = e;
+      return true;
+    }
+    return false;
+  }
+
+  // Genus 1: the logarithm of the parameterization's area factor (surface area over chart
+  // area, both at unit total) on an n x n grid of the unit square: an intrinsic picture of the
+  // surface on its flat torus, for matching two of them up to an automorphism.
+  std::vector<double> area_field(int n) const {
+    std::vector<double> sum(static_cast<std::size_t>(n * n), 0), weight(sum.size(), 0);
+    double total = 0, all = 0;
+    for (std::size_t f = 0; f < s_.corner_vertex.size(); ++f) {
+      std::array<Point2, 3> x{};
+      for (int i = 0; i < 3; ++i) x[static_cast<std::size_t>(i)] = s_.at(f, i, pin_);
+      const double chart = cross(x[1] - x[0], x[2] - x[0]) / 2;
+      if (!(chart > 0)) continue;
+      const Point2 c = (1.0 / 3) * (x[0] + x[1] + x[2]);
+      const int i = static_cast<int>(std::floor((c.x - std::floor(c.x)) * n)) % n, j = static_cast<int>(std::floor((c.y - std::floor(c.y)) * n)) % n;
+      const double value = std::log(rest_onto_.area[f] / chart);
+      sum[static_cast<std::size_t>(j * n + i)] += chart * value;
+      weight[static_cast<std::size_t>(j * n + i)] += chart;
+      total += chart * value;
+      all += chart;
+    }
+    for (std::size_t k = 0; k < sum.size(); ++k) sum[k] = weight[k] > 0 ? sum[k] / weight[k] : total / all;
+    return sum;
+  }
+
+  State state() const { return s_; }
+  void set_state(State s) { s_ = std::move(s); }
+
+  // The flat metric that best fits the surface over the polygon: the area-weighted mean of the
+  // metric each chart triangle carries (its map to space, pulled back), at determinant 1.
+  Eigen::Matrix2d flat_metric() const {
+    Eigen::Matrix2d g = Eigen::Matrix2d::Zero();
+    for (std::size_t f = 0; f < s_.corner_vertex.size(); ++f) {
+      const auto& c = s_.corner_vertex[f];
+      std::array<Point2, 3> x{};
+      for (int i = 0; i < 3; ++i) x[static_cast<std::size_t>(i)] = s_.at(f, i, pin_);
+      Eigen::Matrix2d X;
+      X << x[1].x - x[0].x, x[2].x - x[0].x, x[1].y - x[0].y, x[2].y - x[0].y;
+      const Vector3 e1 = surface_.point(c[1]) - surface_.point(c[0]), e2 = surface_.point(c[2]) - surface_.point(c[0]);
+      Eigen::Matrix<double, 3, 2> E;
+      E << e1.x(), e2.x(), e1.y(), e2.y(), e1.z(), e2.z();
+      const Eigen::Matrix<double, 3, 2> B = E * X.inverse();
+      g += std::abs(X.determinant()) * (B.transpose() * B);
+    }
+    return g / std::sqrt(g.determinant());
+  }
+
+  // Genus 1: composes the map to the flat torus with the linear automorphism x -> A x (A integral,
+  // det 1) of R^2 / Z^2, which changes the homotopy class by A and nothing else.
+  // (and then by the translation `shift`)
+  void apply_linear(const std::array<long, 4>& a, Point2 shift = {}) {
+    auto lin = [&](Point2 x) { return Point2{static_cast<double>(a[0]) * x.x + static_cast<double>(a[1]) * x.y, static_cast<double>(a[2]) * x.x + static_cast<double>(a[3]) * x.y}; };
+    std::vector<Point2> lattice(s_.p.size());
+    for (std::size_t v = 0; v < s_.p.size(); ++v) {
+      const Point2 q = lin(s_.p[v]) + shift;
+      lattice[v] = {std::floor(q.x), std::floor(q.y)};
+      s_.p[v] = q - lattice[v];
+    }
+    for (std::size_t f = 0; f < s_.chart.size(); ++f)
+      for (std::size_t k = 0; k < 3; ++k) {
+        Iso& t = s_.chart[f][k];
+        const Point2 moved = lin({t.tx, t.ty}) + lattice[s_.corner_vertex[f][k].idx()];
+        t.tx = moved.x;
+        t.ty = moved.y;
+      }
+  }
+
+  // Moves each vertex lying closer to a side than a thousandth of its shortest chart edge to
+  // that distance (when none of its triangles turns over), so that the cut along the sides
+  // leaves no sliver whose shape the rounding of the seam's side parameters would spoil.
+  void keep_off_seams() {
+    std::vector<double> shortest(s_.p.size(), std::numeric_limits<double>::infinity());
+    for (std::size_t f = 0; f < s_.corner_vertex.size(); ++f)
+      for (int i = 0; i < 3; ++i) {
+        const double l = distance(s_.at(f, i, pin_), s_.at(f, (i + 1) % 3, pin_));
+        for (int j : {i, (i + 1) % 3}) {
+          const std::size_t v = s_.corner_vertex[f][static_cast<std::size_t>(j)].idx();
+          shortest[v] = std::min(shortest[v], l);
+        }
+      }
+    for (std::size_t v = 0; v < s_.p.size(); ++v) {
+      if (unknown_[v] < 0) continue;
+      const double want = 1e-3 * shortest[v];
+      Point2 q = s_.p[v];
+      for (std::size_t k = 0; k < glued_.sides(); ++k) {
+        const double d = glued_.inside(k, q);
+        if (d >= want) continue;
+        const Point2 e = glued_.dom.corner(k + 1) - glued_.dom.corner(k);
+        const double len = std::hypot(e.x, e.y);
+        q = q + ((want - d) / len) * Point2{-e.y, e.x};
+      }
+      if (q.x == s_.p[v].x && q.y == s_.p[v].y) continue;
+      bool turns = glued_.to_border(q) < 0.5 * want;
+      for (const auto& [f, i] : corners_of_[v]) {
+        std::array<Point2, 3> x{};
+        for (int j = 0; j < 3; ++j) x[static_cast<std::size_t>(j)] = j == i ? s_.chart[f][static_cast<std::size_t>(i)](q) : s_.at(f, j, pin_);
+        turns = turns || !(cross(x[1] - x[0], x[2] - x[0]) > 0);
+      }
+      if (!turns) s_.p[v] = q;
+    }
+  }
+
+  // The mesh cut along the polygon's sides, embedded and certified.
+  std::optional<param::DiskEmbedding> cut(std::string& problem, std::size_t& crossings) const;
+
+ private:
+  static double cross_sum(const std::vector<Point2>& c) {
+    double a = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) a += cross(c[i], c[(i + 1) % c.size()]);
+    return a;
+  }
+
+  // The energy with the vertices at `p` (wrapped) and, against a source, images `image`; in
+  // the polygon the chart points are those of the current charts moved by alpha * d (before
+  // wrapping, which the charts do not see).
+  double energy_at(const std::vector<Point2>& p, const std::vector<Point3>& image, const std::vector<Point2>* d, double alpha) const {
+    double self = 0, onto = 0;
+    for (std::size_t f = 0; f < s_.corner_vertex.size(); ++f) {
+      const auto& c = s_.corner_vertex[f];
+      if (onto_) onto += rest_onto_.area[f] * face_energy(rest_onto_, f, image[c[0].idx()], image[c[1].idx()], image[c[2].idx()]);
+      std::array<Point3, 3> y;
+      for (int i = 0; i < 3; ++i) {
+        const std::size_t k = static_cast<std::size_t>(i);
+        Point2 x = s_.at(f, i, pin_);
+        if (d && c[k] != pin_) x = x + alpha * s_.chart[f][k].rotate((*d)[c[k].idx()]);
+        y[k] = Point3(x.x, x.y, 0);
+      }
+      // a chart triangle turned over has no finite energy
+      const double turn = (y[1].x() - y[0].x()) * (y[2].y() - y[0].y()) - (y[1].y() - y[0].y()) * (y[2].x() - y[0].x());
+      if (!(turn > 0)) return std::numeric_limits<double>::infinity();
+      self += rest_self_.area[f] * face_energy(rest_self_, f, y[0], y[1], y[2]);
+    }
+    (void)p;
+    const double polygon = rest_self_total_area();
+    return onto_ ? onto + kPolygonWeight * self / polygon : self / polygon;
+  }
+
+  double rest_self_total_area() const {
+    double a = 0;
+    for (double x : rest_self_.area) a += x;
+    return a;
+  }
+
+  double flip_bound(const std::vector<Point2>& d) const {
+    double alpha = std::numeric_limits<double>::infinity();
+    for (std::size_t f = 0; f < s_.corner_vertex.size(); ++f) {
+      std::array<Point2, 3> x{}, dx{};
+      for (int i = 0; i < 3; ++i) {
+        const std::size_t k = static_cast<std::size_t>(i);
+        x[k] = s_.at(f, i, pin_);
+        const Vertex v = s_.corner_vertex[f][k];
+        dx[k] = v == pin_ ? Point2{} : s_.chart[f][k].rotate(d[v.idx()]);
+      }
+      const Point2 e1 = x[1] - x[0], e2 = x[2] - x[0], d1 = dx[1] - dx[0], d2 = dx[2] - dx[0];
+      const double c0 = cross(e1, e2), c1 = cross(e1, d2) + cross(d1, e2), c2 = cross(d1, d2);
+      // the smallest positive root of c0 + c1 t + c2 t^2
+      if (std::abs(c2) < 1e-300) {
+        if (c1 < 0) alpha = std::min(alpha, -c0 / c1);
+        continue;
+      }
+      const double disc = c1 * c1 - 4 * c2 * c0;
+      if (disc < 0) continue;
+      const double sq = std::sqrt(disc);
+      for (double r : {(-c1 - sq) / (2 * c2), (-c1 + sq) / (2 * c2)})
+        if (r > 0) alpha = std::min(alpha, r);
+    }
+    return alpha;
+  }
+
+  const param::DiskEmbedding& e_;
+  Glued glued_;
+  const Mesh& surface_;
+  Vertex base_, pin_;  // pin_: the vertex held on the cone point, or none
+  const SourceImage* onto_ = nullptr;
+  State s_;
+  Rest rest_self_, rest_onto_;
+  std::vector<std::vector<std::pair<std::size_t, int>>> corners_of_;
+  std::vector<int> unknown_;
+  int unknowns_ = 0;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
+  bool analyzed_ = false;
+};
+
+std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::size_t& crossing_count) const {
+  const std::size_t n = surface_.number_of_vertices(), faces = s_.corner_vertex.size();
+  const param::PolygonDomain& dom = e_.domain;
+  auto fail = [&](const std::string& why) -> std::optional<param::DiskEmbedding> {
+    problem = why;
+    return std::nullopt;
+  };
+  for (std::size_t v = 0; v < n; ++v)
+    if (Vertex(static_cast<Mesh::size_type>(v)) != pin_ && !(glued_.to_border(s_.p[v]) > 1e-10))
+      return fail("a relaxed vertex lies on a seam");
+
+  // 1. Each face clipped to the tiles it meets in its chart.
+  std::vector<std::vector<Piece>> pieces(faces);
+  for (std::size_t f = 0; f < faces; ++f) {
+    std::array<Point2, 3> x{};
+    for (int i = 0; i < 3; ++i) x[static_cast<std::size_t>(i)] = s_.at(f, i, pin_);
+    const double area = cross(x[1] - x[0], x[2] - x[0]) / 2;
+    std::vector<Iso> tiles;
+    auto add_tile = [&](const Iso& t) {
+      for (const Iso& u : tiles)
+        if (distance(u(glued_.centre), t(glued_.centre)) < 1e-7 && std::abs(u.c - t.c) + std::abs(u.s - t.s) < 1e-7) return false;
+      tiles.push_back(t);
+      return true;
+    };
+    for (int i = 0; i < 3; ++i)
+      if (s_.corner_vertex[f][static_cast<std::size_t>(i)] != pin_) add_tile(s_.chart[f][static_cast<std::size_t>(i)]);
+    bool covered = false;
+    for (int round = 0; round < 4 && !covered; ++round) {
+      std::vector<Piece> found;
+      double sum = 0;
+      for (const Iso& t : tiles) {
+        std::vector<PieceVertex> poly = clip(glued_, x, t);
+        // Points within rounding of a face corner are that corner.
+        std::vector<PieceVertex> clean;
+        for (PieceVertex pv : poly) {
+          for (int i = 0; i < 3; ++i)
+            if (pv.corner < 0 && distance(pv.z, x[static_cast<std::size_t>(i)]) < 1e-11) {
+              pv.corner = i;
+              pv.z = x[static_cast<std::size_t>(i)];
+            }
+          if (!clean.empty() && clean.back().corner >= 0 && clean.back().corner == pv.corner) {
+            clean.back().out = pv.out;  // the later copy's edge leaves the merged point
+            continue;
+          }
+          clean.push_back(pv);
+        }
+        while (clean.size() > 1 && clean.front().corner >= 0 && clean.front().corner == clean.back().corner) clean.pop_back();
+        if (clean.size() < 3 || polygon_area(clean) <= 1e-14 * area) continue;
+        sum += polygon_area(clean);
+        found.push_back({t, std::move(clean)});
+      }
+      if (std::abs(sum - area) <= 1e-9 * area) {
+        pieces[f] = std::move(found);
+        covered = true;
+        break;
+      }
+      if (sum > area) return fail("tiles overlap inside a target triangle");
+      bool grew = false;
+      for (const Piece& pc : found)
+        for (const PieceVertex& pv : pc.vertices)
+          if (pv.out >= 3) grew = add_tile(compose(pc.tile, glued_.pairing[static_cast<std::size_t>(pv.out - 3)].inverse())) || grew;
+      if (!grew) return fail("a target triangle is not covered by the tiles it meets");
+    }
+    if (!covered) return fail("a target triangle meets too many tiles");
+  }
+
+  // On the torus the corners' point lies inside one target triangle: it becomes a vertex there,
+  // the refined target's base.
+  std::size_t corner_face = SIZE_MAX;
+  Point2 corner_at;
+  // 2. Crossings: where a face edge meets a side, the same on both faces of that edge.
+  struct Seen {
+    double lambda;
+    std::size_t side;  // smaller of the pair
+    double s;          // parameter on that side
+  };
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::vector<Seen>>> on_edge;  // per face of the edge
+  std::map<std::pair<std::size_t, int>, std::size_t> face_edge_slot;  // (face, edge) -> index into on_edge list
+  for (std::size_t f = 0; f < faces; ++f) {
+    std::array<std::vector<Seen>, 3> per_edge;
+    std::array<Point2, 3> x{};
+    for (int i = 0; i < 3; ++i) x[static_cast<std::size_t>(i)] = s_.at(f, i, pin_);
+    for (const Piece& pc : pieces[f]) {
+      const Iso back = pc.tile.inverse();
+      for (const PieceVertex& pv : pc.vertices) {
+        if (pv.corner >= 0) continue;
+        if (pv.side == -2) {
+          if (pin_ != Mesh::null_vertex()) return fail("the cone point lies inside a target triangle");
+          if (corner_face != SIZE_MAX && (corner_face != f || distance(corner_at, pv.z) > 1e-9))
+            return fail("the polygon's corners meet more than one target triangle");
+          corner_face = f;
+          corner_at = pv.z;
+          continue;
+        }
+        const std::size_t k = static_cast<std::size_t>(pv.side), q = dom.partner(k);
+        const Point2 a = dom.corner(k), e = dom.corner(k + 1) - a;
+        double s = dot(back(pv.z) - a, e) / dot(e, e);
+        std::size_t side = k;
+        if (q < k) {
+          side = q;
+          s = 1 - s;
+        }
+        const std::size_t e0 = static_cast<std::size_t>(pv.edge), e1 = (e0 + 1) % 3;
+        const Point2 ex = x[e1] - x[e0];
+        double lambda = dot(pv.z - x[e0], ex) / dot(ex, ex);
+        const Vertex u = s_.corner_vertex[f][e0], w = s_.corner_vertex[f][e1];
+        if (w < u) lambda = 1 - lambda;
+        per_edge[e0].push_back({lambda, side, s});
+      }
+    }
+    for (int e = 0; e < 3; ++e) {
+      auto& list = per_edge[static_cast<std::size_t>(e)];
+      std::sort(list.begin(), list.end(), [](const Seen& a, const Seen& b) { return a.lambda < b.lambda; });
+      std::vector<Seen> distinct;  // each crossing is seen from the pieces on both of its sides
+      for (const Seen& sn : list) {
+        if (!distinct.empty() && std::abs(distinct.back().lambda - sn.lambda) < 1e-9) {
+          if (distinct.back().side != sn.side || std::abs(distinct.back().s - sn.s) > 1e-6) return fail("a seam crossing is seen on two different sides");
+          continue;
+        }
+        distinct.push_back(sn);
+      }
+      const Vertex u = s_.corner_vertex[f][static_cast<std::size_t>(e)], w = s_.corner_vertex[f][static_cast<std::size_t>((e + 1) % 3)];
+      const std::pair<std::uint32_t, std::uint32_t> key{std::min(u.idx(), w.idx()), std::max(u.idx(), w.idx())};
+      auto& slot = on_edge[key];
+      face_edge_slot[{f, e}] = slot.size();
+      slot.push_back(std::move(distinct));
+    }
+  }
+  // Crossing ids per edge.
+  std::vector<Crossing> crossings;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::size_t> first_crossing;
+  for (const auto& [edge, seen] : on_edge) {
+    if (seen.size() != 2) return fail("a target edge is not shared by two triangles (" + std::to_string(seen.size()) + " for " + std::to_string(edge.first) + "-" + std::to_string(edge.second) + ")");
+    if (seen[0].size() != seen[1].size()) return fail("the two triangles of an edge see different seam crossings");
+    first_crossing[edge] = crossings.size();
+    for (std::size_t i = 0; i < seen[0].size(); ++i) {
+      const Seen &a = seen[0][i], &b = seen[1][i];
+      if (a.side != b.side || std::abs(a.s - b.s) > 1e-6 || std::abs(a.lambda - b.lambda) > 1e-6)
+        return fail("the two triangles of an edge see different seam crossings");
+      Crossing c;
+      c.from = Vertex(edge.first);
+      c.to = Vertex(edge.second);
+      c.lambda = (a.lambda + b.lambda) / 2;
+      if (!(c.lambda > 1e-9 && c.lambda < 1 - 1e-9)) return fail("a seam passes through a target vertex");
+      c.side = a.side;
+      const double s = (a.s + b.s) / 2;
+      c.parameter = std::llround(s * static_cast<double>(param::kParameterOne));
+      if (c.parameter <= 0 || c.parameter >= param::kParameterOne) return fail("a seam crossing lies at a polygon corner");
+      crossings.push_back(c);
+    }
+  }
+  crossing_count = crossings.size();
+  const std::uint32_t new_base = pin_ != Mesh::null_vertex() ? pin_.idx() : static_cast<std::uint32_t>(n + crossings.size());
+  if (pin_ == Mesh::null_vertex() && corner_face == SIZE_MAX) return fail("the polygon's corners lie in no target triangle's interior");
+
+  // 3. Pieces triangulated in the polygon: surface triangles and their disk copies.
+  std::vector<Point3> points;
+  std::vector<topology::InputLocation> location = e_.sliced.input_location;
+  for (Vertex v : surface_.vertices()) points.push_back(surface_.point(v));
+  for (const Crossing& c : crossings) {
+    const Point3 &a = surface_.point(c.from), &b = surface_.point(c.to);
+    points.emplace_back(a.x() + c.lambda * (b.x() - a.x()), a.y() + c.lambda * (b.y() - a.y()), a.z() + c.lambda * (b.z() - a.z()));
+    std::map<std::size_t, double> w;
+    for (const auto& [x, share] : e_.sliced.input_location[c.from.idx()]) w[x.idx()] += (1 - c.lambda) * share;
+    for (const auto& [x, share] : e_.sliced.input_location[c.to.idx()]) w[x.idx()] += c.lambda * share;
+    topology::InputLocation l;
+    for (const auto& [x, share] : w) l.emplace_back(Vertex(static_cast<Mesh::size_type>(x)), share);
+    location.push_back(std::move(l));
+  }
+  if (pin_ == Mesh::null_vertex()) {
+    std::array<Point2, 3> x{};
+    for (int i = 0; i < 3; ++i) x[static_cast<std::size_t>(i)] = s_.at(corner_face, i, pin_);
+    const double area = cross(x[1] - x[0], x[2] - x[0]);
+    const std::array<double, 3> b{cross(x[1] - corner_at, x[2] - corner_at) / area, cross(x[2] - corner_at, x[0] - corner_at) / area,
+                                  cross(x[0] - corner_at, x[1] - corner_at) / area};
+    double px = 0, py = 0, pz = 0;
+    std::map<std::size_t, double> w;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Vertex v = s_.corner_vertex[corner_face][k];
+      px += b[k] * surface_.point(v).x();
+      py += b[k] * surface_.point(v).y();
+      pz += b[k] * surface_.point(v).z();
+      for (const auto& [y, share] : e_.sliced.input_location[v.idx()]) w[y.idx()] += b[k] * share;
+    }
+    points.emplace_back(px, py, pz);
+    topology::InputLocation l;
+    for (const auto& [y, share] : w) l.emplace_back(Vertex(static_cast<Mesh::size_type>(y)), share);
+    location.push_back(std::move(l));
+  }
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  std::vector<std::array<DiskKey, 3>> triangle_keys;
+  std::map<DiskKey, Point2> key_position;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> seam_edges;
+  for (std::size_t f = 0; f < faces; ++f) {
+    for (const Piece& pc : pieces[f]) {
+      const Iso back = pc.tile.inverse();
+      std::vector<Point2> uv;
+      std::vector<DiskKey> keys;
+      std::vector<char> seam_next;  // the edge to the next vertex runs along a side
+      for (const PieceVertex& pv : pc.vertices) {
+        DiskKey key{};
+        Point2 at;
+        auto nearest_corner = [&](Point2 q, std::size_t& best) {
+          best = 0;
+          for (std::size_t k = 1; k < dom.sides(); ++k)
+            if (distance(q, dom.corner(k)) < distance(q, dom.corner(best))) best = k;
+          return distance(q, dom.corner(best)) <= 1e-7;
+        };
+        if (pv.side == -2) {
+          std::size_t m = 0;
+          if (!nearest_corner(back(pv.z), m)) return fail("a tile corner is not at a polygon corner");
+          key.vertex = new_base;
+          key.side = static_cast<int>(m);
+          at = dom.corner(m);
+        } else if (pv.corner >= 0) {
+          const Vertex v = s_.corner_vertex[f][static_cast<std::size_t>(pv.corner)];
+          key.vertex = v.idx();
+          if (v == pin_) {
+            std::size_t best = 0;
+            if (!nearest_corner(back(pv.z), best)) return fail("the base vertex left the polygon's corners");
+            key.side = static_cast<int>(best);
+            at = dom.corner(best);
+          } else {
+            key.side = -1;
+            at = s_.p[v.idx()];
+            if (distance(back(pv.z), at) > 1e-7) return fail("a target vertex is cut from its own tile");
+          }
+        } else {
+          const std::size_t e0 = static_cast<std::size_t>(pv.edge);
+          const Vertex u = s_.corner_vertex[f][e0], w = s_.corner_vertex[f][(e0 + 1) % 3];
+          const std::pair<std::uint32_t, std::uint32_t> ends{std::min(u.idx(), w.idx()), std::max(u.idx(), w.idx())};
+          const std::size_t slot = face_edge_slot.at({f, pv.edge});
+          const auto& seen = on_edge.at({ends.first, ends.second})[slot];
+          const std::size_t k = static_cast<std::size_t>(pv.side), q = dom.partner(k);
+          const Point2 a = dom.corner(k), e = dom.corner(k + 1) - a;
+          double s = dot(back(pv.z) - a, e) / dot(e, e);
+          if (q < k) s = 1 - s;
+          std::size_t index = SIZE_MAX;
+          for (std::size_t i = 0; i < seen.size(); ++i)
+            if (std::abs(seen[i].s - s) < 1e-6 && seen[i].side == std::min(k, q)) index = i;
+          if (index == SIZE_MAX) return fail("a seam crossing lost its place");
+          const Crossing& c = crossings[first_crossing.at({ends.first, ends.second}) + index];
+          key.vertex = static_cast<std::uint32_t>(n + first_crossing.at({ends.first, ends.second}) + index);
+          key.side = static_cast<int>(k);
+          at = dom.side_point(k, k == c.side ? c.parameter : param::kParameterOne - c.parameter);
+        }
+        if (!keys.empty() && keys.back() == key) {
+          seam_next.back() = pv.out >= 3;
+          continue;
+        }
+        keys.push_back(key);
+        uv.push_back(at);
+        seam_next.push_back(pv.out >= 3);
+      }
+      if (keys.size() > 1 && keys.front() == keys.back()) {
+        keys.pop_back();
+        uv.pop_back();
+        seam_next.pop_back();
+      }
+      for (std::size_t i = 0; i < keys.size(); ++i)
+        if (seam_next[i]) seam_edges.emplace_back(keys[i].vertex, keys[(i + 1) % keys.size()].vertex);
+      std::vector<std::array<std::size_t, 3>> tri;
+      if (keys.size() < 3 || !triangulate_convex(uv, tri)) return fail("a piece of a target triangle cannot be triangulated");
+      for (std::size_t i = 0; i < keys.size(); ++i) {
+        const auto [it, fresh] = key_position.emplace(keys[i], uv[i]);
+        if (!fresh && (it->second.x != uv[i].x || it->second.y != uv[i].y)) return fail("a disk vertex has two positions");
+      }
+      for (const auto& t : tri) {
+        triangles.push_back({keys[t[0]].vertex, keys[t[1]].vertex, keys[t[2]].vertex});
+        triangle_keys.push_back({keys[t[0]], keys[t[1]], keys[t[2]]});
+      }
+    }
+  }
+
+  // 4. The refined surface, cut along the seams.
+  mesh::BuiltMesh built = mesh::build_manifold_mesh(points, triangles);
+  if (!built.ok()) return fail("the refined target is not a surface: " + built.problem);
+  param::SlicedSurface sliced;
+  sliced.surface = std::move(built.mesh);
+  const Mesh& rs = sliced.surface;
+  std::vector<char> cut(rs.number_of_edges(), 0);
+  for (const auto& [a, b] : seam_edges) {
+    const Halfedge h = rs.halfedge(Vertex(a), Vertex(b));
+    if (h == Mesh::null_halfedge()) return fail("a seam edge is missing from the refined target");
+    cut[rs.edge(h).idx()] = 1;
+  }
+  sliced.disk = topology::cut_along_edges(rs, cut);
+  const Mesh& disk = sliced.disk.mesh;
+  if (disk.number_of_faces() != triangles.size()) return fail("cutting the refined target lost faces");
+  std::vector<Point2> uv(disk.number_of_vertices());
+  std::vector<int> key_side(disk.number_of_vertices(), -3);
+  for (std::size_t f = 0; f < triangles.size(); ++f)
+    for (Halfedge h : disk.halfedges_around_face(disk.halfedge(Face(static_cast<Mesh::size_type>(f))))) {
+      const Vertex d = disk.target(h);
+      const std::uint32_t v = sliced.disk.original_vertex[d.idx()].idx();
+      const DiskKey* key = nullptr;
+      for (const DiskKey& k : triangle_keys[f])
+        if (k.vertex == v) key = &k;
+      if (!key) return fail("a cut face lost a corner");
+      const Point2 at = key_position.at(*key);
+      if (key_side[d.idx()] != -3 && (key_side[d.idx()] != key->side || uv[d.idx()].x != at.x || uv[d.idx()].y != at.y))
+        return fail("the cut does not separate the seam's two sides");
+      key_side[d.idx()] = key->side;
+      uv[d.idx()] = at;
+    }
+  // The sides, counter-clockwise from corner 0: their disk vertices by parameter.
+  sliced.sides.resize(dom.sides());
+  std::vector<std::vector<std::pair<std::int64_t, Vertex>>> along(dom.sides());
+  std::vector<Vertex> corner_copy(dom.sides(), Mesh::null_vertex());
+  for (Vertex d : disk.vertices()) {
+    const int side = key_side[d.idx()];
+    if (side == -3) return fail("a disk vertex belongs to no face");
+    if (side < 0) continue;
+    const std::uint32_t v = sliced.disk.original_vertex[d.idx()].idx();
+    const std::size_t k = static_cast<std::size_t>(side);
+    if (v == new_base) {
+      if (corner_copy[k] != Mesh::null_vertex()) return fail("a polygon corner has two copies of the base");
+      corner_copy[k] = d;
+      along[k].emplace_back(0, d);
+      continue;
+    }
+    const Crossing& c = crossings[v - n];
+    along[k].emplace_back(k == c.side ? c.parameter : param::kParameterOne - c.parameter, d);
+  }
+  for (std::size_t k = 0; k < dom.sides(); ++k) {
+    if (corner_copy[k] == Mesh::null_vertex() || corner_copy[(k + 1) % dom.sides()] == Mesh::null_vertex())
+      return fail("a polygon corner has no copy of the base");
+    std::sort(along[k].begin(), along[k].end());
+    param::DiskSide& side = sliced.sides[k];
+    side.letter = dom.letters[k];
+    side.loop = static_cast<std::size_t>(std::abs(side.letter) - 1);
+    side.forward = side.letter > 0;
+    for (const auto& [t, d] : along[k]) {
+      side.vertices.push_back(d);
+      side.parameters.push_back(t);
+    }
+    side.vertices.push_back(corner_copy[(k + 1) % dom.sides()]);
+    side.parameters.push_back(param::kParameterOne);
+  }
+  sliced.loops.resize(dom.sides() / 2);
+  for (const param::DiskSide& side : sliced.sides) {
+    if (!side.forward) continue;
+    topology::Loop loop;
+    for (std::size_t i = 0; i + 1 < side.vertices.size(); ++i) {
+      const Halfedge h = rs.halfedge(sliced.disk.original_vertex[side.vertices[i].idx()], sliced.disk.original_vertex[side.vertices[i + 1].idx()]);
+      if (h == Mesh::null_halfedge()) return fail("a seam is not an edge path of the refined target");
+      loop.push_back(h);
+    }
+    sliced.loops[side.loop] = std::move(loop);
+  }
+  sliced.input_location = std::move(location);
+  sliced.base = Vertex(new_base);
+  sliced.split_chords = e_.sliced.split_chords;
+  sliced.word = e_.sliced.word;
+
+  param::DiskEmbedding e;
+  e.sliced = std::move(sliced);
+  e.domain = dom;
+  e.uv = std::move(uv);
+  e.border = param::border_places(e.sliced);
+  e.report = e_.report;
+  e.certificate = exact::certify_embedding(e.planar(), dom.corners, param::boundary_constraints(e.sliced));
+  if (!e.certificate.valid()) return fail("the relaxed target's embedding failed its certificate: " + e.certificate.describe());
+  return e;
+}
+
+}  // namespace
+
+namespace {
+
+int iterate(Relaxation& r, const RelaxOptions& options) {
+  int done = 0;
+  while (done < options.max_iterations) {
+    const double before = r.energy();
+    if (!r.step()) break;
+    ++done;
+    if (before - r.energy() < options.tolerance * before) break;
+  }
+  return done;
+}
+
+double scale_to_unit_area(const param::DiskEmbedding& e) { return 1 / std::sqrt(surface_area(e.sliced.surface)); }
+
+}  // namespace
+
+double map_energy(const param::DiskEmbedding& source, const param::DiskEmbedding& target) {
+  const SourceImage image(source, scale_to_unit_area(source), Glued(source.domain).centre);
+  Relaxation r(target);
+  if (!r.initialize().empty() || !r.aim(&image)) return std::numeric_limits<double>::quiet_NaN();
+  return r.map_energy();
+}
+
+std::optional<RelaxedMap> relax_map(const param::DiskEmbedding& source, const param::DiskEmbedding& target, const RelaxOptions& options,
+                                    RelaxReport& report) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto done = [&](std::optional<RelaxedMap> m) {
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    report.relaxed = m.has_value();
+    return m;
+  };
+  // The raw map's energy: the target's embedding against the source's, as they are.
+  const SourceImage raw_source(source, scale_to_unit_area(source), Glued(source.domain).centre);
+  {
+    Relaxation raw(target);
+    report.status = raw.initialize();
+    if (report.status.empty() && !raw.aim(&raw_source)) report.status = "the raw map collapses a target triangle on the source";
+    if (!report.status.empty()) return done(std::nullopt);
+    report.energy_before = report.energy_after = raw.map_energy();
+  }
+  // 1. The source's own parameterization made as even as the glued polygon allows, so that
+  //    its triangles in the polygon look like its triangles in space.
+  std::optional<param::DiskEmbedding> even_source;
+  Eigen::Matrix2d source_metric = Eigen::Matrix2d::Identity();
+  std::vector<double> source_field(32 * 32, 0.0);
+  {
+    Relaxation s(source);
+    if (s.initialize().empty()) {
+      report.source_iterations = iterate(s, options);
+      source_metric = s.flat_metric();
+      if (source.domain.genus == 1) {
+        s.aim(nullptr);  // (the rest shapes at unit area for the field)
+        source_field = s.area_field(32);
+      }
+      std::string why;
+      if (report.source_iterations > 0) {
+        s.keep_off_seams();
+        even_source = s.cut(why, report.source_seam_crossings);
+      }
+      report.source_relaxed = even_source.has_value();
+      if (!even_source) report.source_status = why.empty() ? "no lower energy" : why;
+    }
+  }
+  const param::DiskEmbedding& src = even_source ? *even_source : source;
+  // 2. The target: first the same against the polygon (a good start), then against the source.
+  Relaxation t(target);
+  report.status = t.initialize();
+  if (!report.status.empty()) return done(std::nullopt);
+  report.target_iterations = iterate(t, options);
+  const SourceImage image(src, scale_to_unit_area(src), Glued(src.domain).centre);
+  // 3. The map, in the class asked for. On the torus, the class is a linear automorphism of the
+  //    flat torus applied to the target first: the one given, or each of the candidates whose
+  //    flat metrics match best, relaxed in turn, the least energy kept.
+  std::vector<std::array<long, 4>> classes{options.torus_class};
+  std::vector<Point2> shifts{Point2{}};
+  if (options.choose_torus_class && target.domain.genus == 1) {
+    // Shortlist by the flat metrics, then place each by matching the area fields over every
+    // translation of a grid; the best matches are relaxed.
+    const Eigen::Matrix2d gs = source_metric, gt = t.flat_metric();
+    const Eigen::Matrix2d gt_inv = gt.inverse();
+    std::vector<std::pair<double, std::array<long, 4>>> ranked;
+    constexpr long kReach = 3;
+    for (long a = -kReach; a <= kReach; ++a)
+      for (long b = -kReach; b <= kReach; ++b)
+        for (long c = -kReach; c <= kReach; ++c)
+          for (long d = -kReach; d <= kReach; ++d) {
+            if (a * d - b * c != 1) continue;
+            Eigen::Matrix2d A;
+            A << static_cast<double>(a), static_cast<double>(b), static_cast<double>(c), static_cast<double>(d);
+            // symmetric Dirichlet of the linear map between the two flat tori
+            ranked.emplace_back((gt_inv * A.transpose() * gs * A).trace() / 2, std::array<long, 4>{a, b, c, d});
+          }
+    std::sort(ranked.begin(), ranked.end());
+    constexpr int kGrid = 32;
+    const std::vector<double> ft = t.area_field(kGrid);
+    struct Placed {
+      double mismatch, estimate;
+      std::array<long, 4> a;
+      Point2 shift;
+    };
+    std::vector<Placed> placed;
+    for (std::size_t r = 0; r < ranked.size() && r < 8; ++r) {
+      const auto& a = ranked[r].second;
+      const long ia[4] = {a[3], -a[1], -a[2], a[0]};  // A^-1
+      Placed best{std::numeric_limits<double>::infinity(), ranked[r].first, a, {}};
+      for (int ci = 0; ci < kGrid; ++ci)
+        for (int cj = 0; cj < kGrid; ++cj) {
+          double cost = 0;
+          for (int yj = 0; yj < kGrid; ++yj)
+            for (int yi = 0; yi < kGrid; ++yi) {
+              // the target cell that x -> A x + c sends onto source cell y
+              const long u = yi - ci, v = yj - cj;
+              const long zi = ((ia[0] * u + ia[1] * v) % kGrid + kGrid) % kGrid, zj = ((ia[2] * u + ia[3] * v) % kGrid + kGrid) % kGrid;
+              const double d = source_field[static_cast<std::size_t>(yj * kGrid + yi)] - ft[static_cast<std::size_t>(zj * kGrid + zi)];
+              cost += d * d;
+            }
+          if (cost < best.mismatch) best = {cost, ranked[r].first, a, Point2{static_cast<double>(ci) / kGrid, static_cast<double>(cj) / kGrid}};
+        }
+      placed.push_back(best);
+    }
+    std::sort(placed.begin(), placed.end(), [](const Placed& x, const Placed& y) { return x.mismatch < y.mismatch; });
+    classes.clear();
+    shifts.clear();
+    for (std::size_t i = 0; i < placed.size() && classes.size() < static_cast<std::size_t>(options.class_candidates); ++i) {
+      classes.push_back(placed[i].a);
+      shifts.push_back(placed[i].shift);
+      report.candidates.push_back({placed[i].a, placed[i].estimate, std::numeric_limits<double>::quiet_NaN(), 0});
+    }
+  } else if (options.torus_class != std::array<long, 4>{1, 0, 0, 1}) {
+    report.candidates.push_back({options.torus_class, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(), 0});
+  }
+  // Several candidates are compared after a few iterations each; the best then goes on.
+  const State evened = t.state();
+  std::optional<State> best;
+  RelaxOptions trial = options;
+  if (classes.size() > 1) trial.max_iterations = std::min(options.max_iterations, options.trial_iterations);
+  for (std::size_t i = 0; i < classes.size(); ++i) {
+    t.set_state(evened);
+    if (classes[i] != std::array<long, 4>{1, 0, 0, 1} || shifts[i].x != 0 || shifts[i].y != 0) t.apply_linear(classes[i], shifts[i]);
+    if (!t.aim(&image)) continue;
+    const int steps = iterate(t, trial);
+    if (i < report.candidates.size()) {
+      report.candidates[i].energy = t.map_energy();
+      report.candidates[i].iterations = steps;
+    }
+    if (!best || t.map_energy() < report.energy_after) {
+      best = t.state();
+      report.energy_after = t.map_energy();
+      report.iterations = steps;
+      report.torus_class = classes[i];
+    }
+  }
+  if (!best) {
+    report.status = "a target vertex cannot be placed on the source";
+    return done(std::nullopt);
+  }
+  t.set_state(std::move(*best));
+  if (classes.size() > 1) {
+    report.iterations += iterate(t, options);
+    report.energy_after = t.map_energy();
+    for (auto& c : report.candidates)
+      if (c.torus_class == report.torus_class) c.energy = t.map_energy();
+  }
+  const bool class_changed = report.torus_class != std::array<long, 4>{1, 0, 0, 1};
+  // The raw map stays unless the relaxed one is clearly better (or is the only one in the class).
+  if (!class_changed && !(report.energy_after < (1 - 1e-4) * report.energy_before)) {
+    report.status = "relaxing did not lower the energy";
+    return done(std::nullopt);
+  }
+  t.keep_off_seams();
+  std::optional<param::DiskEmbedding> cut = t.cut(report.status, report.seam_crossings);
+  if (!cut) return done(std::nullopt);
+  return done(RelaxedMap{even_source ? std::move(*even_source) : source, std::move(*cut)});
+}
+
+}  // namespace topomap::relax

@@ -1,0 +1,85 @@
+#pragma once
+// Relaxation of a surface map in its homotopy class (between param and map in the pipeline).
+//
+// The raw map sends the target's canonical loops onto the source's: both disks are mapped
+// harmonically with their borders fixed on the same polygon. Here the source's embedding stays
+// as it is and the target is moved over the polygon seen as the closed flat surface its side
+// pairings glue (a flat torus for genus 1; for g >= 2 a flat surface with one cone point of angle
+// (4g - 2) pi at the corners, an "equivalent flat cone metric" of the hyperbolic 4g-gon's). A
+// target vertex may cross a side: it re-enters through the partner side, so the seams no longer
+// constrain the map. Each target triangle keeps one chart (its corners' positions are those of
+// their vertices moved by side pairings); the target's base vertex stays on the cone point.
+//
+// The energy is the symmetric Dirichlet energy of the map from each target triangle to the
+// triangle its three images span on the source (both surfaces at unit area), the images found
+// by point location in the source's embedding. It is minimized by local-global steps (Rabinovich
+// et al., "Scalable locally injective mappings", 2017) with a line search that stops short of
+// the first triangle that would flip in its chart (Smith and Schaefer 2015) and accepts a step
+// only when the energy goes down. Floating point throughout: nothing here decides topology.
+//
+// The result is cut again along the polygon's sides: every target edge the seams cross gets a
+// vertex there (on the edge, so the target's geometry is unchanged), seam vertices get exact
+// dyadic side parameters, the refined target is sliced along the seams and its disk certified
+// as any embedding is (exact/embedding_certificate.h). The caller overlays it exactly, as the raw
+// map. The homotopy class is kept: every vertex moves continuously on the glued polygon and no
+// triangle folds; map/ measures f* on the meta-mesh again.
+#include "param/disk_embedding.h"
+
+#include <array>
+#include <optional>
+#include <vector>
+#include <string>
+
+namespace topomap::relax {
+
+struct RelaxOptions {
+  int max_iterations = 200;  // per stage (source, target, map)
+  double tolerance = 1e-4;   // stop a stage when an iteration lowers the energy by less than this fraction
+  // Genus 1: the target is first composed with the automorphism x -> A x of the flat torus
+  // (A = {a, b, c, d} row by row, integral, det 1), which changes the homotopy class by A.
+  std::array<long, 4> torus_class{1, 0, 0, 1};
+  // Genus 1: instead, try the class_candidates matrices A whose linear maps between the two
+  // surfaces' best-fitting flat metrics distort least, relax each, keep the least energy.
+  bool choose_torus_class = false;
+  int class_candidates = 4;
+  int trial_iterations = 12;  // per candidate before the best goes on
+};
+
+struct RelaxReport {
+  bool relaxed = false;          // relaxed, certified embeddings were returned
+  std::string status;            // why not, when not
+  double energy_before = 0;      // symmetric Dirichlet of the raw map (target triangles against their images' chords on the source)
+  double energy_after = 0;       // the same for the relaxed map
+  int source_iterations = 0, target_iterations = 0, iterations = 0;  // source evened, target evened, map relaxed
+  bool source_relaxed = false;   // the source's embedding was evened out (else the raw one is used)
+  std::string source_status;     // why not, when not
+  std::size_t source_seam_crossings = 0, seam_crossings = 0;  // edges split where the seams now cross them
+  double seconds = 0;
+  std::array<long, 4> torus_class{1, 0, 0, 1};  // genus 1: the automorphism applied (identity: none)
+  struct Candidate {
+    std::array<long, 4> torus_class;
+    double estimate;   // symmetric Dirichlet of the linear map between the flat metrics (NaN when given)
+    double energy;     // after relaxing in that class
+    int iterations;
+  };
+  std::vector<Candidate> candidates;  // the classes tried, in order
+};
+
+struct RelaxedMap {
+  param::DiskEmbedding source, target;
+};
+
+// \pre source and target embedded (certified) on the same canonical polygon of genus >= 1, both
+// bases at the corners. First evens out the source's own embedding over the glued polygon (its
+// parameterization's symmetric Dirichlet energy), then the target's, then relaxes the map. Returns
+// both certified embeddings (the source's raw one if it could not be evened out), or nullopt
+// (report.status says why) when relaxing did not lower the energy or the target failed its
+// certificate: the caller keeps the raw map.
+std::optional<RelaxedMap> relax_map(const param::DiskEmbedding& source, const param::DiskEmbedding& target, const RelaxOptions& options,
+                                    RelaxReport& report);
+
+// The energy above of a map as it stands (the target's embedding against the source's, both
+// unchanged), or NaN when a target vertex cannot be placed on the source.
+double map_energy(const param::DiskEmbedding& source, const param::DiskEmbedding& target);
+
+}  // namespace topomap::relax
