@@ -16,7 +16,8 @@ namespace topomap::cli {
 // The demo validates the bundled meshes, computes a canonical homology basis of each and maps it
 // onto its canonical fundamental domain (written like `topomap basis` and `topomap param` do),
 // then runs `topomap map` on two bundled pairs: the torus onto itself a quarter turn round
-// ((a, b) -> (b, a^-1)) and the double torus onto itself with its handles exchanged; then, when
+// ((a, b) -> (b, a^-1)) and the double torus onto itself with its handles exchanged, and the bumpy
+// torus onto the torus in the class --homotopy auto chooses; then, when
 // the libcgal-demo meshes are unpacked, the cow onto the bull with legs, tail, nose and horns aligned.
 int run_demo(const Arguments& args) {
   const std::filesystem::path data = args.value("--data").value_or(TOPOMAP_DATA_DIR);
@@ -71,6 +72,11 @@ int run_demo(const Arguments& args) {
     const int code = map->run(Arguments(map->spec, {(data / p.source).string(), (data / p.target).string(), "--rotate", p.rotate, "-o", dir}));
     if (code != kExitOk) return code;
   }
+  {  // the homotopy class chosen by the shapes: the bumpy torus onto the round one, relaxed
+    const std::string dir = (out / "map_bumpy_torus_auto").string();
+    const int code = map->run(Arguments(map->spec, {(data / "bumpy_torus.off").string(), (data / "torus.off").string(), "--homotopy", "auto", "-o", dir}));
+    if (code != kExitOk) return code;
+  }
   // A feature map of two real genus-0 meshes when setup.sh has unpacked the libcgal-demo data.
   const std::filesystem::path external = data / "external";
   if (std::filesystem::exists(external / "cow.off") && std::filesystem::exists(external / "bull.off") &&
@@ -81,7 +87,7 @@ int run_demo(const Arguments& args) {
     if (code != kExitOk) return code;
   }
   std::cout << "\nEach map folder holds report.json (certificate, induced map on homology or feature\n"
-               "alignment, timings), metamesh.ply (both geometries per vertex), source_colored.ply,\n"
+               "alignment, distortion, relaxation, timings), metamesh.ply (both geometries per vertex), source_colored.ply,\n"
                "target_colored.ply, transfer.ply and morph_0.25/0.5/0.75.ply.\n";
   return status;
 }

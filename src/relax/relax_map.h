@@ -2,33 +2,35 @@
 // Relaxation of a surface map in its homotopy class (between param and map in the pipeline).
 //
 // The raw map sends the target's canonical loops onto the source's: both disks are mapped
-// harmonically with their borders fixed on the same polygon. Here the source's embedding stays
-// as it is and the target is moved over the polygon seen as the closed flat surface its side
-// pairings glue (a flat torus for genus 1; for g >= 2 a flat surface with one cone point of angle
-// (4g - 2) pi at the corners, an "equivalent flat cone metric" of the hyperbolic 4g-gon's). A
-// target vertex may cross a side: it re-enters through the partner side, so the seams no longer
-// constrain the map. Each target triangle keeps one chart (its corners' positions are those of
-// their vertices moved by side pairings); the target's base vertex stays on the cone point.
+// harmonically with their borders fixed on the same polygon. Here both meshes move over the
+// polygon seen as the closed flat surface its side pairings glue (a flat torus for genus 1; for
+// g >= 2 a flat surface with one cone point of angle (4g - 2) pi at the corners, an "equivalent
+// flat cone metric" of the hyperbolic 4g-gon's). A vertex may cross a side: it re-enters through
+// the partner side, so the seams no longer constrain the map. Each triangle keeps one chart (its
+// corners' positions are those of their vertices moved by side pairings). For g >= 2 the base
+// vertex stays on the cone point; on the torus it moves like any other.
 //
-// The energy is the symmetric Dirichlet energy of the map from each target triangle to the
-// triangle its three images span on the source (both surfaces at unit area), the images found
-// by point location in the source's embedding. It is minimized by local-global steps (Rabinovich
+// Three stages, each minimizing a symmetric Dirichlet energy by local-global steps (Rabinovich
 // et al., "Scalable locally injective mappings", 2017) with a line search that stops short of
-// the first triangle that would flip in its chart (Smith and Schaefer 2015) and accepts a step
-// only when the energy goes down. Floating point throughout: nothing here decides topology.
+// the first chart triangle to flip (Smith and Schaefer 2015) and accepts a step only when the
+// energy goes down: the source's parameterization onto the polygon is evened out, then the
+// target's, then the map itself (each target triangle against the triangle its vertices' images
+// span on the source, both at unit area, the images found by point location in the source's
+// embedding, plus a small share of the target parameterization's energy as a barrier against
+// chart triangles the chords do not see flatten). Floating point: nothing here decides topology.
 //
-// The result is cut again along the polygon's sides: every target edge the seams cross gets a
-// vertex there (on the edge, so the target's geometry is unchanged), seam vertices get exact
-// dyadic side parameters, the refined target is sliced along the seams and its disk certified
-// as any embedding is (exact/embedding_certificate.h). The caller overlays it exactly, as the raw
-// map. The homotopy class is kept: every vertex moves continuously on the glued polygon and no
-// triangle folds; map/ measures f* on the meta-mesh again.
+// The results are cut again along the polygon's sides: every edge the seams cross gets a vertex
+// there (on the edge, so the geometry is unchanged), seam vertices get exact dyadic side
+// parameters, the refined meshes are sliced along the seams and their disks certified as any
+// embedding is (exact/embedding_certificate.h). The caller overlays them exactly, as the raw map.
+// The homotopy class is kept (every vertex moves continuously, no triangle folds) unless a torus
+// class is applied on purpose; map/ measures f* on the meta-mesh again.
 #include "param/disk_embedding.h"
 
 #include <array>
 #include <optional>
-#include <vector>
 #include <string>
+#include <vector>
 
 namespace topomap::relax {
 

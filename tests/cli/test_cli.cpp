@@ -131,6 +131,7 @@ BOOST_AUTO_TEST_CASE(demo_summarizes_the_bundled_meshes) {
     BOOST_TEST(r.out.find(m) != std::string::npos, m);
   // setup.sh unpacked the libcgal-demo meshes, so the feature map of the cow onto the bull ran.
   BOOST_TEST(r.out.find("map_cow_bull_features") != std::string::npos, r.out);
+  BOOST_TEST(r.out.find("map_bumpy_torus_auto") != std::string::npos, r.out);
   BOOST_TEST(r.out.find("every feature aligned") != std::string::npos, r.out);
   const Run missing = topomap("demo --data /nonexistent");
   BOOST_TEST(missing.code == 1);
