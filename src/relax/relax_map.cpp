@@ -384,7 +384,7 @@ class Relaxation {
       for (std::size_t v = 0; v < s_.p.size(); ++v)
         if (!onto->at(s_.p[v], s_.image[v])) return false;
     }
-    s_.energy = energy_at(s_.p, s_.image, nullptr, 0);
+    s_.energy = energy_at(s_.image, nullptr, 0);
     return std::isfinite(s_.energy);
   }
 
@@ -506,7 +506,7 @@ class Relaxation {
         ok = glued_.follow(s_.p[v], alpha * d[v], p[v], moved[v]) && (!onto_ || onto_->at(p[v], image[v]));
       }
       if (!ok) continue;
-      const double e = energy_at(p, image, &d, alpha);
+      const double e = energy_at(image, &d, alpha);
       if (!(e < s_.energy)) continue;
       for (std::size_t v = 0; v < s_.p.size(); ++v) {
         if (unknown_[v] < 0) continue;
@@ -631,10 +631,10 @@ class Relaxation {
     return a;
   }
 
-  // The energy with the vertices at `p` (wrapped) and, against a source, images `image`; in
-  // the polygon the chart points are those of the current charts moved by alpha * d (before
-  // wrapping, which the charts do not see).
-  double energy_at(const std::vector<Point2>& p, const std::vector<Point3>& image, const std::vector<Point2>* d, double alpha) const {
+  // The energy with the vertices moved by alpha * d (d null: where they are): against a source
+  // from their images `image` there, in the polygon from the current charts' points moved by
+  // alpha * d (wrapping does not change a chart).
+  double energy_at(const std::vector<Point3>& image, const std::vector<Point2>* d, double alpha) const {
     double self = 0, onto = 0;
     for (std::size_t f = 0; f < s_.corner_vertex.size(); ++f) {
       const auto& c = s_.corner_vertex[f];
@@ -651,7 +651,6 @@ class Relaxation {
       if (!(turn > 0)) return std::numeric_limits<double>::infinity();
       self += rest_self_.area[f] * face_energy(rest_self_, f, y[0], y[1], y[2]);
     }
-    (void)p;
     const double polygon = rest_self_total_area();
     return onto_ ? onto + kPolygonWeight * self / polygon : self / polygon;
   }

@@ -4,9 +4,8 @@
 #include <boost/test/unit_test.hpp>
 
 #include "map/surface_map.h"
+#include "mesh/topology_report.h"
 #include "support/mesh_fixtures.h"
-
-#include <CGAL/Polygon_mesh_processing/bbox.h>
 
 #include <algorithm>
 #include <cmath>
@@ -27,10 +26,7 @@ const Pair kTorusPairs[] = {{{"torus.off", false, 1}, {"elk.off", true, 1}},
                             {{"torus.off", false, 1}, {"knot1.off", true, 1}},
                             {{"bumpy_torus.off", false, 1}, {"torus.off", false, 1}}};
 
-double diagonal(const mesh::Mesh& m) {
-  const CGAL::Bbox_3 b = CGAL::Polygon_mesh_processing::bbox(m);
-  return std::sqrt(std::pow(b.xmax() - b.xmin(), 2) + std::pow(b.ymax() - b.ymin(), 2) + std::pow(b.zmax() - b.zmin(), 2));
-}
+double diagonal(const mesh::Mesh& m) { return mesh::compute_topology_report(m).bbox_diagonal; }
 
 map::MapOptions options(map::MapOptions::Relax r) {
   map::MapOptions o;
