@@ -356,7 +356,8 @@ int run_map(const Arguments& args) {
     j["boundaries_aligned"] = rims;  // per boundary loop, in the file's "boundaries" order
     j["certificate"]["features_aligned"] = c.features_aligned;
   }
-  j["timings_s"] = {{"features", m.timings.features}, {"bases", m.timings.bases}, {"embeddings", m.timings.embeddings}, {"overlay", m.timings.overlay},
+  j["timings_s"] = {{"features", m.timings.features}, {"bases", m.timings.bases}, {"embeddings", m.timings.embeddings}, {"relax", m.timings.relax},
+                    {"overlay", m.timings.overlay},
                     {"metamesh", m.timings.metamesh}, {"homology", m.timings.homology}, {"total", total}};
   const Coding coding(m.source.sliced.surface);
   bool ok = true;

@@ -290,7 +290,7 @@ BOOST_AUTO_TEST_CASE(map_writes_a_certified_meta_mesh_and_its_products) {
   BOOST_TEST((j["homology_matrix"] == nlohmann::json::parse("[[0,1],[-1,0]]")));
   BOOST_TEST((j["homology_matrix_measured"] == j["homology_matrix"]));
   BOOST_TEST(j["metamesh"]["euler_characteristic"].get<int>() == 0);
-  for (const char* k : {"bases", "embeddings", "overlay", "metamesh", "homology", "total"}) BOOST_TEST(j["timings_s"].contains(k), k);
+  for (const char* k : {"bases", "embeddings", "relax", "overlay", "metamesh", "homology", "total"}) BOOST_TEST(j["timings_s"].contains(k), k);
   // The meta-mesh and the morphs read back as valid closed genus-1 meshes; morph 0 is the
   // meta-mesh on the source.
   for (const char* f : {"metamesh.ply", "morph_0.ply", "morph_1.ply"}) {
