@@ -276,6 +276,23 @@ std::vector<PieceVertex> clip(const Glued& g, const std::array<Point2, 3>& x, co
   return poly;
 }
 
+// Where a point on side k of the polygon lies on the seam: the smaller of k and its partner,
+// and the parameter there (t on side k is 1 - t on its partner).
+std::pair<std::size_t, double> seam_place(const param::PolygonDomain& dom, std::size_t k, Point2 p) {
+  const std::size_t q = dom.partner(k);
+  const Point2 a = dom.corner(k), e = dom.corner(k + 1) - a;
+  const double s = dot(p - a, e) / dot(e, e);
+  return q < k ? std::pair{q, 1 - s} : std::pair{k, s};
+}
+
+// The polygon corner nearest p, if p is at one (to rounding).
+bool nearest_corner(const param::PolygonDomain& dom, Point2 p, std::size_t& best) {
+  best = 0;
+  for (std::size_t k = 1; k < dom.sides(); ++k)
+    if (distance(p, dom.corner(k)) < distance(p, dom.corner(best))) best = k;
+  return distance(p, dom.corner(best)) <= 1e-7;
+}
+
 struct Crossing {
   Vertex from, to;       // the target edge, from < to
   double lambda = 0;     // along it from `from`
@@ -795,14 +812,7 @@ std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::s
           corner_at = pv.z;
           continue;
         }
-        const std::size_t k = static_cast<std::size_t>(pv.side), q = dom.partner(k);
-        const Point2 a = dom.corner(k), e = dom.corner(k + 1) - a;
-        double s = dot(back(pv.z) - a, e) / dot(e, e);
-        std::size_t side = k;
-        if (q < k) {
-          side = q;
-          s = 1 - s;
-        }
+        const auto [side, s] = seam_place(dom, static_cast<std::size_t>(pv.side), back(pv.z));
         const std::size_t e0 = static_cast<std::size_t>(pv.edge), e1 = (e0 + 1) % 3;
         const Point2 ex = x[e1] - x[e0];
         double lambda = dot(pv.z - x[e0], ex) / dot(ex, ex);
@@ -903,15 +913,9 @@ std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::s
       for (const PieceVertex& pv : pc.vertices) {
         DiskKey key{};
         Point2 at;
-        auto nearest_corner = [&](Point2 q, std::size_t& best) {
-          best = 0;
-          for (std::size_t k = 1; k < dom.sides(); ++k)
-            if (distance(q, dom.corner(k)) < distance(q, dom.corner(best))) best = k;
-          return distance(q, dom.corner(best)) <= 1e-7;
-        };
         if (pv.side == -2) {
           std::size_t m = 0;
-          if (!nearest_corner(back(pv.z), m)) return fail("a tile corner is not at a polygon corner");
+          if (!nearest_corner(dom, back(pv.z), m)) return fail("a tile corner is not at a polygon corner");
           key.vertex = new_base;
           key.side = static_cast<int>(m);
           at = dom.corner(m);
@@ -920,7 +924,7 @@ std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::s
           key.vertex = v.idx();
           if (v == pin_) {
             std::size_t best = 0;
-            if (!nearest_corner(back(pv.z), best)) return fail("the base vertex left the polygon's corners");
+            if (!nearest_corner(dom, back(pv.z), best)) return fail("the base vertex left the polygon's corners");
             key.side = static_cast<int>(best);
             at = dom.corner(best);
           } else {
@@ -934,13 +938,11 @@ std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::s
           const std::pair<std::uint32_t, std::uint32_t> ends{std::min(u.idx(), w.idx()), std::max(u.idx(), w.idx())};
           const std::size_t slot = face_edge_slot.at({f, pv.edge});
           const auto& seen = on_edge.at({ends.first, ends.second})[slot];
-          const std::size_t k = static_cast<std::size_t>(pv.side), q = dom.partner(k);
-          const Point2 a = dom.corner(k), e = dom.corner(k + 1) - a;
-          double s = dot(back(pv.z) - a, e) / dot(e, e);
-          if (q < k) s = 1 - s;
+          const std::size_t k = static_cast<std::size_t>(pv.side);
+          const auto [seam, s] = seam_place(dom, k, back(pv.z));
           std::size_t index = SIZE_MAX;
           for (std::size_t i = 0; i < seen.size(); ++i)
-            if (std::abs(seen[i].s - s) < 1e-6 && seen[i].side == std::min(k, q)) index = i;
+            if (std::abs(seen[i].s - s) < 1e-6 && seen[i].side == seam) index = i;
           if (index == SIZE_MAX) return fail("a seam crossing lost its place");
           const Crossing& c = crossings[first_crossing.at({ends.first, ends.second}) + index];
           key.vertex = static_cast<std::uint32_t>(n + first_crossing.at({ends.first, ends.second}) + index);
