@@ -14,6 +14,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
 
 namespace topomap::relax {
 namespace {
@@ -33,51 +34,112 @@ double dot(Point2 a, Point2 b) { return a.x * b.x + a.y * b.y; }
 double cross(Point2 a, Point2 b) { return a.x * b.y - a.y * b.x; }
 double distance(Point2 a, Point2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
-// A motion of the plane p -> R p + t, R = [c -s; s c]: a rotation, or (for the side pairings of a
-// polygon whose corners were rounded to a grid) a rotation scaled by 1 +- 1e-6, so that each
-// pairing sends its side's end points exactly onto its partner's.
-struct Iso {
-  double c = 1, s = 0, tx = 0, ty = 0;
-  Point2 rotate(Point2 v) const { return {c * v.x - s * v.y, s * v.x + c * v.y}; }
-  Point2 operator()(Point2 p) const { return rotate(p) + Point2{tx, ty}; }
-  Iso inverse() const {
-    const double n = c * c + s * s;
-    const Iso r{c / n, -s / n, 0, 0};
-    const Point2 t = r.rotate({-tx, -ty});
-    return {r.c, r.s, t.x, t.y};
+// A projective motion of the plane, p -> (A p + t) / (w.p + s), kept as the 3 x 3 matrix acting
+// on (x, y, 1). On the flat torus the deck group's motions are translations; on the hyperbolic
+// polygon (Klein's model, where geodesics are straight) they are projective maps of the disk, so
+// a straight triangle stays straight in every chart.
+struct Motion {
+  Eigen::Matrix3d m = Eigen::Matrix3d::Identity();
+  Point2 operator()(Point2 p) const {
+    const Eigen::Vector3d h = m * Eigen::Vector3d(p.x, p.y, 1);
+    return {h[0] / h[2], h[1] / h[2]};
+  }
+  // The derivative at p.
+  Eigen::Matrix2d jacobian(Point2 p) const {
+    const Eigen::Vector3d h = m * Eigen::Vector3d(p.x, p.y, 1);
+    const double f[2] = {h[0] / h[2], h[1] / h[2]};
+    Eigen::Matrix2d j;
+    for (int r = 0; r < 2; ++r)
+      for (int c = 0; c < 2; ++c) j(r, c) = (m(r, c) - f[r] * m(2, c)) / h[2];
+    return j;
+  }
+  Motion inverse() const { return {m.inverse()}; }
+  static Motion translation(Point2 t) {
+    Motion r;
+    r.m(0, 2) = t.x;
+    r.m(1, 2) = t.y;
+    return r;
   }
 };
 // a o b
-Iso compose(const Iso& a, const Iso& b) {
-  const Point2 t = a({b.tx, b.ty});
-  return {a.c * b.c - a.s * b.s, a.s * b.c + a.c * b.s, t.x, t.y};
-}
+Motion compose(const Motion& a, const Motion& b) { return {a.m * b.m}; }
 
-// The polygon with its side pairings: the closed flat (cone) surface both maps live on.
+// The polygon with its side pairings: the closed surface both maps live on. Genus 1: the unit
+// square glued by translations, a flat torus. Genus g >= 2: the regular 4g-gon with angles
+// 2 pi / 4g in Klein's model of the hyperbolic plane, glued by the isometries of its Fuchsian
+// group: a closed hyperbolic surface with no cone point, so no vertex is singled out.
+//
+// The group acts on the *ideal* polygon (corners unrounded); the embeddings live on the domain's
+// corners rounded to the 2^-20 grid. The two are matched by the map that is affine on each
+// triangle (centre, corner k, corner k + 1) of their fans: corners onto corners, each side
+// linearly, so side parameters are the same on both.
 struct Glued {
-  const param::PolygonDomain& dom;
-  std::vector<Iso> pairing;  // side k onto its partner, parameter t -> 1 - t
+  const param::PolygonDomain& dom;  // the rounded polygon of the embeddings
+  param::PolygonDomain ideal;       // the polygon the group acts on
+  bool hyperbolic = false;
+  double klein = 1;                 // ideal coordinates times this are Klein's
+  std::vector<Motion> pairing;      // side k onto its partner, parameter t -> 1 - t
+  std::vector<Motion> to_corner;    // per corner k: the group element taking corner 0 to it
+  std::vector<Eigen::Matrix2d> fan; // per sector: ideal -> rounded
   Point2 centre;
 
-  explicit Glued(const param::PolygonDomain& d) : dom(d) {
+  explicit Glued(const param::PolygonDomain& d) : dom(d), ideal(d), hyperbolic(d.genus >= 2) {
     const std::size_t n = d.sides();
     for (std::size_t k = 0; k < n; ++k) centre = centre + (1.0 / static_cast<double>(n)) * d.corner(k);
+    if (!hyperbolic) {
+      for (std::size_t k = 0; k < n; ++k) pairing.push_back(Motion::translation(d.corner(d.partner(k) + 1) - d.corner(k)));
+    } else {
+      const double pi = std::numbers::pi, nn = static_cast<double>(n);
+      auto angle = [&](std::size_t k) { return -pi / 2 - pi / nn + 2 * pi * static_cast<double>(k % n) / nn; };
+      for (std::size_t k = 0; k < n; ++k) ideal.corners[k] = {std::cos(angle(k)), std::sin(angle(k))};
+      // circumradius tanh R with cosh R = cot(pi / n) cot(angle / 2), the angle 2 pi / n
+      const double c = 1 / std::tan(pi / nn);
+      klein = std::sqrt(1 - 1 / (c * c * c * c));
+      Eigen::Matrix3d to_klein = Eigen::Matrix3d::Identity(), from_klein = Eigen::Matrix3d::Identity();
+      to_klein(0, 0) = to_klein(1, 1) = klein;
+      from_klein(0, 0) = from_klein(1, 1) = 1 / klein;
+      for (std::size_t k = 0; k < n; ++k) {
+        const std::size_t q = d.partner(k);
+        // the polygon's mirror symmetry taking side k onto side q backwards ...
+        const double twice = angle(k) + angle(q + 1);
+        Eigen::Matrix3d mirror = Eigen::Matrix3d::Identity();
+        mirror.topLeftCorner<2, 2>() << std::cos(twice), std::sin(twice), std::sin(twice), -std::cos(twice);
+        // ... then the reflection in side q's geodesic: the Minkowski reflection in the plane
+        // through the origin and that chord, normal (m, d) for the chord m.x = d
+        const double mid = angle(q) + pi / nn, dist = klein * std::cos(pi / nn);
+        const Eigen::Vector3d normal(std::cos(mid), std::sin(mid), dist), lowered(std::cos(mid), std::sin(mid), -dist);
+        const Eigen::Matrix3d reflect = Eigen::Matrix3d::Identity() - 2 * normal * lowered.transpose() / (1 - dist * dist);
+        pairing.push_back({from_klein * reflect * to_klein * mirror});
+      }
+    }
     for (std::size_t k = 0; k < n; ++k) {
-      const std::size_t q = d.partner(k);
-      const Point2 from = d.corner(k + 1) - d.corner(k), to = d.corner(q) - d.corner(q + 1);
-      // the similarity taking `from` to `to`: (c + i s) = to / from as complex numbers
-      const double n = dot(from, from);
-      Iso r{dot(from, to) / n, cross(from, to) / n, 0, 0};
-      const Point2 t = d.corner(q + 1) - r(d.corner(k));
-      r.tx = t.x;
-      r.ty = t.y;
-      pairing.push_back(r);
+      Eigen::Matrix2d from, to;
+      from << ideal.corner(k).x, ideal.corner(k + 1).x, ideal.corner(k).y, ideal.corner(k + 1).y;
+      to << d.corner(k).x - centre.x, d.corner(k + 1).x - centre.x, d.corner(k).y - centre.y, d.corner(k + 1).y - centre.y;
+      fan.push_back(to * from.inverse());
+    }
+    // corner 0 is the start of side 0; pairing k takes corner k to corner partner(k) + 1 and
+    // corner k + 1 to corner partner(k): walk the corners' cycle
+    to_corner.assign(n, Motion{});
+    std::vector<char> reached(n, 0);
+    reached[0] = 1;
+    for (bool grew = true; grew;) {
+      grew = false;
+      for (std::size_t k = 0; k < n; ++k) {
+        const std::size_t q = d.partner(k);
+        const std::pair<std::size_t, std::size_t> steps[2] = {{k, (q + 1) % n}, {(k + 1) % n, q}};
+        for (const auto& [from, to] : steps)
+          if (reached[from] && !reached[to]) {
+            to_corner[to] = compose(pairing[k], to_corner[from]);
+            reached[to] = grew = 1;
+          }
+      }
     }
   }
-  std::size_t sides() const { return dom.sides(); }
-  // Positive inside, in units of length, for side k's line.
+  std::size_t sides() const { return ideal.sides(); }
+  // Positive inside, in units of length, for side k's line (ideal polygon).
   double inside(std::size_t k, Point2 p) const {
-    const Point2 a = dom.corner(k), e = dom.corner(k + 1) - a;
+    const Point2 a = ideal.corner(k), e = ideal.corner(k + 1) - a;
     return cross(e, p - a) / std::hypot(e.x, e.y);
   }
   double to_border(Point2 p) const {
@@ -85,13 +147,64 @@ struct Glued {
     for (std::size_t k = 0; k < sides(); ++k) d = std::min(d, inside(k, p));
     return d;
   }
+  // The fan sector holding p (ideal coordinates).
+  std::size_t sector(Point2 p) const {
+    if (!hyperbolic) return 0;
+    const double nn = static_cast<double>(sides()), pi = std::numbers::pi;
+    const double a = std::atan2(p.y, p.x) + pi / 2 + pi / nn;  // corner 0's angle is -pi/2 - pi/n
+    const long s = static_cast<long>(std::floor(a / (2 * pi / nn)));
+    return static_cast<std::size_t>(((s % static_cast<long>(sides())) + static_cast<long>(sides())) % static_cast<long>(sides()));
+  }
+  // Ideal coordinates onto the rounded domain's, and back; the derivative of the first.
+  Point2 to_domain(Point2 p) const {
+    if (!hyperbolic) return p;
+    const Eigen::Vector2d r = fan[sector(p)] * Eigen::Vector2d(p.x, p.y);
+    return {r[0] + centre.x, r[1] + centre.y};
+  }
+  Eigen::Matrix2d to_domain_jacobian(Point2 p) const { return hyperbolic ? fan[sector(p)] : Eigen::Matrix2d::Identity(); }
+  Point2 from_domain(Point2 p) const {
+    if (!hyperbolic) return p;
+    const Point2 q = p - centre;
+    // the sector of the rounded point's angle, or a neighbour (the two fans differ by rounding)
+    const std::size_t guess = sector(q), n = sides();
+    for (std::size_t s : {guess, (guess + 1) % n, (guess + n - 1) % n}) {
+      const Eigen::Vector2d r = fan[s].inverse() * Eigen::Vector2d(q.x, q.y);
+      if (sector({r[0], r[1]}) == s) return {r[0], r[1]};
+    }
+    const Eigen::Vector2d r = fan[guess].inverse() * Eigen::Vector2d(q.x, q.y);
+    return {r[0], r[1]};
+  }
+  // Coordinates in which the triangle around `at` (ideal coordinates) is measured: the plane's
+  // own on the torus; on the hyperbolic polygon Klein's, moved by the boost taking `at` to the
+  // disk's centre, where Klein's metric is Euclidean to first order.
+  Motion measure(Point2 at) const {
+    if (!hyperbolic) return Motion{};
+    const Eigen::Vector2d v(klein * at.x, klein * at.y);
+    const double g = 1 / std::sqrt(1 - v.squaredNorm());
+    Eigen::Matrix3d boost;
+    boost.topLeftCorner<2, 2>() = Eigen::Matrix2d::Identity() + (v.squaredNorm() > 0 ? (g - 1) / v.squaredNorm() : 0.0) * v * v.transpose();
+    boost.topRightCorner<2, 1>() = -g * v;
+    boost.bottomLeftCorner<1, 2>() = -g * v.transpose();
+    boost(2, 2) = g;
+    Eigen::Matrix3d to_klein = Eigen::Matrix3d::Identity();
+    to_klein(0, 0) = to_klein(1, 1) = klein;
+    return {boost * to_klein};
+  }
+  // The polygon's area in the measure above: the unit square's, or 4 pi (g - 1).
+  double area() const { return hyperbolic ? 4 * std::numbers::pi * (dom.genus - 1) : std::abs(cross_sum(ideal.corners)) / 2; }
+  static double cross_sum(const std::vector<Point2>& c) {
+    double a = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) a += cross(c[i], c[(i + 1) % c.size()]);
+    return a;
+  }
   // From p (in the polygon) moved by v across the sides it meets: the end point in the polygon
-  // and the motion W with W(p + v) = that point (the pairings crossed, in order).
-  bool follow(Point2 p, Point2 v, Point2& end, Iso& w) const {
-    w = Iso{};
+  // and the motion W with W(p + v) = that point (the pairings crossed, in order). The motions
+  // keep lines straight, so the rest of the way is the segment to the moved end point.
+  bool follow(Point2 p, Point2 v, Point2& end, Motion& w) const {
+    w = Motion{};
+    Point2 b = p + v;
     std::size_t entered = SIZE_MAX;
     for (int step = 0; step < 32; ++step) {
-      const Point2 b = p + v;
       double first = 2;
       std::size_t side = SIZE_MAX;
       for (std::size_t k = 0; k < sides(); ++k) {
@@ -108,23 +221,23 @@ struct Glued {
         end = b;
         return true;
       }
-      const Iso& s = pairing[side];
-      p = s(p + first * v);
-      v = s.rotate((1 - first) * v);
+      const Motion& s = pairing[side];
+      p = s(p + first * (b - p));
+      b = s(b);
       w = compose(s, w);
-      entered = dom.partner(side);
+      entered = ideal.partner(side);
     }
     return false;
   }
 };
 
-// Where points of the polygon land on the source surface (unit area).
+// Where points of the polygon (ideal coordinates) land on the source surface (unit area).
 struct SourceImage {
   exact::PlanarTriangulation planar;
   exact::PointLocator locator;
   std::vector<Point3> xyz;  // per source disk vertex, scaled
-  Point2 centre;
-  SourceImage(const param::DiskEmbedding& s, double scale, Point2 c) : planar(s.planar()), locator(planar), centre(c) {
+  const Glued glued;
+  SourceImage(const param::DiskEmbedding& s, double scale) : planar(s.planar()), locator(planar), glued(s.domain) {
     for (Vertex v : s.sliced.disk.mesh.vertices()) {
       const Point3& p = s.sliced.disk.mesh.point(v);
       xyz.emplace_back(p.x() * scale, p.y() * scale, p.z() * scale);
@@ -133,7 +246,8 @@ struct SourceImage {
   using Jacobian = Eigen::Matrix<double, 3, 2>;
   // The point of the source at polygon point p, and (if asked) the derivative of that point
   // with respect to p in the source triangle found.
-  bool at(Point2 p, Point3& out, Jacobian* derivative = nullptr) const {
+  bool at(Point2 ideal_point, Point3& out, Jacobian* derivative = nullptr) const {
+    Point2 p = glued.to_domain(ideal_point);
     for (int attempt = 0; attempt < 4; ++attempt) {
       if (const auto l = locator.locate(p)) {
         const auto& t = planar.triangles[l->triangle];
@@ -151,11 +265,11 @@ struct SourceImage {
           Jacobian edges;
           const Vector3 f1 = xyz[t[1]] - xyz[t[0]], f2 = xyz[t[2]] - xyz[t[0]];
           edges << f1.x(), f2.x(), f1.y(), f2.y(), f1.z(), f2.z();
-          *derivative = edges * uv.inverse();
+          *derivative = edges * uv.inverse() * glued.to_domain_jacobian(ideal_point);
         }
         return true;
       }
-      p = p + 1e-12 * (centre - p);  // rounding just outside the border
+      p = p + 1e-12 * (glued.centre - p);  // rounding just outside the border
     }
     return false;
   }
@@ -177,13 +291,12 @@ struct State {
   std::vector<Point2> p;                   // per surface vertex
   std::vector<Point3> image;               // per surface vertex, on the source (unit area)
   std::vector<std::array<Vertex, 3>> corner_vertex;  // per face, counter-clockwise in its chart
-  std::vector<std::array<Iso, 3>> chart;   // per face corner
-  std::vector<std::array<Point2, 3>> pinned_chart;  // per face corner at the base: its fixed chart point
+  std::vector<std::array<Motion, 3>> chart;  // per face corner
   double energy = 0;
 
-  Point2 at(std::size_t f, int i, Vertex base) const {
-    const Vertex v = corner_vertex[f][static_cast<std::size_t>(i)];
-    return v == base ? pinned_chart[f][static_cast<std::size_t>(i)] : chart[f][static_cast<std::size_t>(i)](p[v.idx()]);
+  Point2 at(std::size_t f, int i) const {
+    const std::size_t k = static_cast<std::size_t>(i);
+    return chart[f][k](p[corner_vertex[f][k].idx()]);
   }
 };
 
@@ -232,22 +345,22 @@ struct PieceVertex {
   int out = -1;    // what carries the edge to the next vertex: 0..2 a face edge, 3 + k tile side k
 };
 struct Piece {
-  Iso tile;  // the tile's motion: chart = tile(polygon)
+  Motion tile;  // the tile's motion: chart = tile(polygon)
   std::vector<PieceVertex> vertices;
 };
 
 double polygon_area(const std::vector<PieceVertex>& v) {
-  double a = 0;
-  for (std::size_t i = 0; i < v.size(); ++i) a += cross(v[i].z, v[(i + 1) % v.size()].z);
+  double a = 0;  // from the first vertex: accurate for a small piece far from the origin
+  for (std::size_t i = 1; i + 1 < v.size(); ++i) a += cross(v[i].z - v[0].z, v[i + 1].z - v[0].z);
   return a / 2;
 }
 
 // The face triangle (chart points x) clipped to tile(P), Sutherland-Hodgman with carriers.
-std::vector<PieceVertex> clip(const Glued& g, const std::array<Point2, 3>& x, const Iso& tile) {
+std::vector<PieceVertex> clip(const Glued& g, const std::array<Point2, 3>& x, const Motion& tile) {
   std::vector<PieceVertex> poly;
   for (int i = 0; i < 3; ++i) poly.push_back({x[static_cast<std::size_t>(i)], i, -1, -1, i});
   for (std::size_t k = 0; k < g.sides() && !poly.empty(); ++k) {
-    const Point2 a = tile(g.dom.corner(k)), e = tile(g.dom.corner(k + 1)) - a;
+    const Point2 a = tile(g.ideal.corner(k)), e = tile(g.ideal.corner(k + 1)) - a;
     const double len = std::hypot(e.x, e.y);
     auto inside = [&](Point2 p) { return cross(e, p - a) / len; };
     std::vector<PieceVertex> out;
@@ -334,10 +447,7 @@ bool triangulate_convex(const std::vector<Point2>& p, std::vector<std::array<std
 class Relaxation {
  public:
   explicit Relaxation(const param::DiskEmbedding& e)
-      : e_(e), glued_(e.domain), surface_(e.sliced.surface), base_(e.sliced.base),
-        // genus >= 2: the base stays on the cone point; on the flat torus the corners are a
-        // point like any other and the base moves too
-        pin_(e.domain.genus >= 2 ? e.sliced.base : Mesh::null_vertex()) {}
+      : e_(e), glued_(e.domain), surface_(e.sliced.surface), base_(e.sliced.base) {}
 
   std::string initialize() {
     const Mesh& disk = e_.sliced.disk.mesh;
@@ -349,43 +459,36 @@ class Relaxation {
     s_.p.resize(n);
     for (std::size_t v = 0; v < n; ++v) {
       if (home[v] == UINT32_MAX) return "a vertex has no disk copy";
-      s_.p[v] = e_.uv[home[v]];
+      s_.p[v] = glued_.from_domain(e_.uv[home[v]]);
     }
     for (Face f : disk.faces()) {
       std::array<Vertex, 3> cv{};
-      std::array<Iso, 3> ch{};
-      std::array<Point2, 3> pin{};
+      std::array<Motion, 3> ch{};
       int i = 0;
       for (Halfedge h : disk.halfedges_around_face(disk.halfedge(f))) {
         const Vertex d = disk.target(h);
         const Vertex v = orig[d.idx()];
-        const std::size_t k = static_cast<std::size_t>(i);
+        const std::size_t k = static_cast<std::size_t>(i++);
         cv[k] = v;
-        pin[k] = e_.uv[d.idx()];
-        if (v == base_ && v != pin_ && d.idx() != home[v.idx()]) {
-          // a corner copy of the torus' base: the corners differ by lattice translations
-          const Point2 t = e_.uv[d.idx()] - e_.uv[home[v.idx()]];
-          ch[k] = Iso{1, 0, t.x, t.y};
-        } else if (v != base_ && d.idx() != home[v.idx()]) {
-          const param::BoundaryPlace& at = e_.border[home[v.idx()]];
-          if (!at.on_border()) return "a seam vertex has an interior copy";
+        if (d.idx() == home[v.idx()]) continue;
+        const param::BoundaryPlace& at = e_.border[home[v.idx()]];
+        if (!at.on_border() || !e_.border[d.idx()].on_border()) return "a seam vertex has an interior copy";
+        if (v == base_) {
+          // a corner copy of the base: the group element between the two corners
+          const std::size_t from = static_cast<std::size_t>(at.side), to = static_cast<std::size_t>(e_.border[d.idx()].side);
+          ch[k] = compose(glued_.to_corner[to], glued_.to_corner[from].inverse());
+        } else {
           ch[k] = glued_.pairing[static_cast<std::size_t>(at.side)];
-          if (distance(ch[k](s_.p[v.idx()]), e_.uv[d.idx()]) > 1e-9) return "a seam vertex's copies are not paired by their sides";
         }
-        ++i;
+        if (distance(ch[k](s_.p[v.idx()]), glued_.from_domain(e_.uv[d.idx()])) > 1e-9) return "a seam vertex's copies are not paired by their sides";
       }
       s_.corner_vertex.push_back(cv);
       s_.chart.push_back(ch);
-      s_.pinned_chart.push_back(pin);
     }
     corners_of_.assign(n, {});
     for (std::size_t f = 0; f < s_.corner_vertex.size(); ++f)
       for (int i = 0; i < 3; ++i) corners_of_[s_.corner_vertex[f][static_cast<std::size_t>(i)].idx()].push_back({f, i});
-    unknown_.assign(n, -1);
-    int m = 0;
-    for (std::size_t v = 0; v < n; ++v)
-      if (Vertex(static_cast<Mesh::size_type>(v)) != pin_) unknown_[v] = m++;
-    unknowns_ = m;
+    unknowns_ = static_cast<int>(n);
     return aim(nullptr) ? std::string() : "the embedding has a degenerate triangle";
   }
 
@@ -393,8 +496,8 @@ class Relaxation {
   // cannot be found or the energy is not finite.
   bool aim(const SourceImage* onto) {
     onto_ = onto;
-    const double polygon = std::abs(cross_sum(glued_.dom.corners)) / 2, area = surface_area(surface_);
-    rest_self_ = rest_shapes(surface_, s_, std::sqrt(polygon / area));
+    const double area = surface_area(surface_);
+    rest_self_ = rest_shapes(surface_, s_, std::sqrt(glued_.area() / area));
     rest_onto_ = rest_shapes(surface_, s_, std::sqrt(1.0 / area));
     if (onto) {
       s_.image.resize(s_.p.size());
@@ -433,7 +536,7 @@ class Relaxation {
     if (onto_)
       for (std::size_t v = 0; v < s_.p.size(); ++v) {
         Point3 y;
-        if (unknown_[v] >= 0 && !onto_->at(s_.p[v], y, &M[v])) return false;
+        if (!onto_->at(s_.p[v], y, &M[v])) return false;
       }
     auto add_term = [&](std::size_t f, const Rest& rest, const std::array<Eigen::Vector3d, 3>& y, const std::array<Mat32, 3>& dy, double weight) {
       const auto& cv = s_.corner_vertex[f];
@@ -456,12 +559,10 @@ class Relaxation {
       std::array<Mat32, 3> K;
       for (std::size_t k = 0; k < 3; ++k) K[k] = W * dy[k];
       for (std::size_t a = 0; a < 3; ++a) {
-        const int ui = unknown_[cv[a].idx()];
-        if (ui < 0) continue;
+        const int ui = static_cast<int>(cv[a].idx());
         rhs.segment<2>(2 * ui) -= area * K[a].transpose() * C0 * g[a];
         for (std::size_t b = 0; b < 3; ++b) {
-          const int uj = unknown_[cv[b].idx()];
-          if (uj < 0) continue;
+          const int uj = static_cast<int>(cv[b].idx());
           const Eigen::Matrix2d block = area * g[a].dot(g[b]) * K[a].transpose() * K[b];
           for (int r = 0; r < 2; ++r)
             for (int c = 0; c < 2; ++c) triplets.emplace_back(2 * ui + r, 2 * uj + c, block(r, c));
@@ -475,22 +576,21 @@ class Relaxation {
       const auto& cv = s_.corner_vertex[f];
       std::array<Eigen::Vector3d, 3> y;
       std::array<Mat32, 3> dy;
-      for (int i = 0; i < 3; ++i) {  // in the polygon
-        const std::size_t k = static_cast<std::size_t>(i);
-        const Point2 x = s_.at(f, i, pin_);
-        y[k] = {x.x, x.y, 0};
+      std::array<Point2, 3> x{};
+      for (int i = 0; i < 3; ++i) x[static_cast<std::size_t>(i)] = s_.at(f, i);
+      const Motion measure = glued_.measure((1.0 / 3) * (x[0] + x[1] + x[2]));
+      for (std::size_t k = 0; k < 3; ++k) {  // in the polygon
+        const Point2 z = measure(x[k]);
+        y[k] = {z.x, z.y, 0};
         dy[k].setZero();
-        if (cv[k] != pin_) {
-          const Iso& t = s_.chart[f][k];
-          dy[k] << t.c, -t.s, t.s, t.c, 0, 0;
-        }
+        dy[k].topRows<2>() = measure.jacobian(x[k]) * s_.chart[f][k].jacobian(s_.p[cv[k].idx()]);
       }
       if (!add_term(f, rest_self_, y, dy, (onto_ ? kPolygonWeight : 1.0) / self_area)) return false;
       if (!onto_) continue;
       for (std::size_t k = 0; k < 3; ++k) {  // on the source
         const Point3& q = s_.image[cv[k].idx()];
         y[k] = {q.x(), q.y(), q.z()};
-        dy[k] = unknown_[cv[k].idx()] >= 0 ? M[cv[k].idx()] : Mat32::Zero();
+        dy[k] = M[cv[k].idx()];
       }
       if (!add_term(f, rest_onto_, y, dy, 1.0)) return false;
     }
@@ -508,26 +608,23 @@ class Relaxation {
     const Eigen::VectorXd solution = solver_.solve(rhs);
     if (solver_.info() != Eigen::Success) return false;
     std::vector<Point2> d(s_.p.size());
-    for (std::size_t v = 0; v < s_.p.size(); ++v)
-      if (unknown_[v] >= 0) d[v] = Point2{solution[2 * unknown_[v]], solution[2 * unknown_[v] + 1]};
+    for (std::size_t v = 0; v < s_.p.size(); ++v) d[v] = Point2{solution[2 * v], solution[2 * v + 1]};
 
     // Largest step before a triangle flips in its chart, then halve until the energy goes down.
     double alpha = std::min(1.0, 0.8 * flip_bound(d));
     for (int halvings = 0; halvings < 20; ++halvings, alpha /= 2) {
       std::vector<Point2> p = s_.p;
       std::vector<Point3> image = s_.image;
-      std::vector<Iso> moved(s_.p.size());
+      std::vector<Motion> moved(s_.p.size());
       bool ok = true;
       for (std::size_t v = 0; v < s_.p.size() && ok; ++v) {
-        if (unknown_[v] < 0) continue;
         ok = glued_.follow(s_.p[v], alpha * d[v], p[v], moved[v]) && (!onto_ || onto_->at(p[v], image[v]));
       }
       if (!ok) continue;
       const double e = energy_at(image, &d, alpha);
       if (!(e < s_.energy)) continue;
       for (std::size_t v = 0; v < s_.p.size(); ++v) {
-        if (unknown_[v] < 0) continue;
-        const Iso back = moved[v].inverse();
+        const Motion back = moved[v].inverse();
         for (const auto& [f, i] : corners_of_[v]) s_.chart[f][static_cast<std::size_t>(i)] = compose(s_.chart[f][static_cast<std::size_t>(i)], back);
       }
       s_.p = std::move(p);
@@ -546,7 +643,7 @@ class Relaxation {
     double total = 0, all = 0;
     for (std::size_t f = 0; f < s_.corner_vertex.size(); ++f) {
       std::array<Point2, 3> x{};
-      for (int i = 0; i < 3; ++i) x[static_cast<std::size_t>(i)] = s_.at(f, i, pin_);
+      for (int i = 0; i < 3; ++i) x[static_cast<std::size_t>(i)] = s_.at(f, i);
       const double chart = cross(x[1] - x[0], x[2] - x[0]) / 2;
       if (!(chart > 0)) continue;
       const Point2 c = (1.0 / 3) * (x[0] + x[1] + x[2]);
@@ -571,7 +668,7 @@ class Relaxation {
     for (std::size_t f = 0; f < s_.corner_vertex.size(); ++f) {
       const auto& c = s_.corner_vertex[f];
       std::array<Point2, 3> x{};
-      for (int i = 0; i < 3; ++i) x[static_cast<std::size_t>(i)] = s_.at(f, i, pin_);
+      for (int i = 0; i < 3; ++i) x[static_cast<std::size_t>(i)] = s_.at(f, i);
       Eigen::Matrix2d X;
       X << x[1].x - x[0].x, x[2].x - x[0].x, x[1].y - x[0].y, x[2].y - x[0].y;
       const Vector3 e1 = surface_.point(c[1]) - surface_.point(c[0]), e2 = surface_.point(c[2]) - surface_.point(c[0]);
@@ -596,10 +693,10 @@ class Relaxation {
     }
     for (std::size_t f = 0; f < s_.chart.size(); ++f)
       for (std::size_t k = 0; k < 3; ++k) {
-        Iso& t = s_.chart[f][k];
-        const Point2 moved = lin({t.tx, t.ty}) + lattice[s_.corner_vertex[f][k].idx()];
-        t.tx = moved.x;
-        t.ty = moved.y;
+        Motion& t = s_.chart[f][k];
+        const Point2 moved = lin({t.m(0, 2), t.m(1, 2)}) + lattice[s_.corner_vertex[f][k].idx()];
+        t.m(0, 2) = moved.x;
+        t.m(1, 2) = moved.y;
       }
   }
 
@@ -610,20 +707,19 @@ class Relaxation {
     std::vector<double> shortest(s_.p.size(), std::numeric_limits<double>::infinity());
     for (std::size_t f = 0; f < s_.corner_vertex.size(); ++f)
       for (int i = 0; i < 3; ++i) {
-        const double l = distance(s_.at(f, i, pin_), s_.at(f, (i + 1) % 3, pin_));
+        const double l = distance(s_.at(f, i), s_.at(f, (i + 1) % 3));
         for (int j : {i, (i + 1) % 3}) {
           const std::size_t v = s_.corner_vertex[f][static_cast<std::size_t>(j)].idx();
           shortest[v] = std::min(shortest[v], l);
         }
       }
     for (std::size_t v = 0; v < s_.p.size(); ++v) {
-      if (unknown_[v] < 0) continue;
       const double want = 1e-3 * shortest[v];
       Point2 q = s_.p[v];
       for (std::size_t k = 0; k < glued_.sides(); ++k) {
         const double d = glued_.inside(k, q);
         if (d >= want) continue;
-        const Point2 e = glued_.dom.corner(k + 1) - glued_.dom.corner(k);
+        const Point2 e = glued_.ideal.corner(k + 1) - glued_.ideal.corner(k);
         const double len = std::hypot(e.x, e.y);
         q = q + ((want - d) / len) * Point2{-e.y, e.x};
       }
@@ -631,7 +727,7 @@ class Relaxation {
       bool turns = glued_.to_border(q) < 0.5 * want;
       for (const auto& [f, i] : corners_of_[v]) {
         std::array<Point2, 3> x{};
-        for (int j = 0; j < 3; ++j) x[static_cast<std::size_t>(j)] = j == i ? s_.chart[f][static_cast<std::size_t>(i)](q) : s_.at(f, j, pin_);
+        for (int j = 0; j < 3; ++j) x[static_cast<std::size_t>(j)] = j == i ? s_.chart[f][static_cast<std::size_t>(i)](q) : s_.at(f, j);
         turns = turns || !(cross(x[1] - x[0], x[2] - x[0]) > 0);
       }
       if (!turns) s_.p[v] = q;
@@ -642,30 +738,27 @@ class Relaxation {
   std::optional<param::DiskEmbedding> cut(std::string& problem, std::size_t& crossings) const;
 
  private:
-  static double cross_sum(const std::vector<Point2>& c) {
-    double a = 0;
-    for (std::size_t i = 0; i < c.size(); ++i) a += cross(c[i], c[(i + 1) % c.size()]);
-    return a;
-  }
-
   // The energy with the vertices moved by alpha * d (d null: where they are): against a source
-  // from their images `image` there, in the polygon from the current charts' points moved by
-  // alpha * d (wrapping does not change a chart).
+  // from their images `image` there, in the polygon from the current charts at the points moved
+  // by alpha * d (wrapping does not change a chart).
   double energy_at(const std::vector<Point3>& image, const std::vector<Point2>* d, double alpha) const {
     double self = 0, onto = 0;
     for (std::size_t f = 0; f < s_.corner_vertex.size(); ++f) {
       const auto& c = s_.corner_vertex[f];
       if (onto_) onto += rest_onto_.area[f] * face_energy(rest_onto_, f, image[c[0].idx()], image[c[1].idx()], image[c[2].idx()]);
-      std::array<Point3, 3> y;
+      std::array<Point2, 3> x{};
       for (int i = 0; i < 3; ++i) {
-        const std::size_t k = static_cast<std::size_t>(i);
-        Point2 x = s_.at(f, i, pin_);
-        if (d && c[k] != pin_) x = x + alpha * s_.chart[f][k].rotate((*d)[c[k].idx()]);
-        y[k] = Point3(x.x, x.y, 0);
+        const std::size_t k = static_cast<std::size_t>(i), v = c[k].idx();
+        x[k] = d ? s_.chart[f][k](s_.p[v] + alpha * (*d)[v]) : s_.at(f, i);
       }
       // a chart triangle turned over has no finite energy
-      const double turn = (y[1].x() - y[0].x()) * (y[2].y() - y[0].y()) - (y[1].y() - y[0].y()) * (y[2].x() - y[0].x());
-      if (!(turn > 0)) return std::numeric_limits<double>::infinity();
+      if (!(cross(x[1] - x[0], x[2] - x[0]) > 0)) return std::numeric_limits<double>::infinity();
+      const Motion measure = glued_.measure((1.0 / 3) * (x[0] + x[1] + x[2]));
+      std::array<Point3, 3> y;
+      for (std::size_t k = 0; k < 3; ++k) {
+        const Point2 z = measure(x[k]);
+        y[k] = Point3(z.x, z.y, 0);
+      }
       self += rest_self_.area[f] * face_energy(rest_self_, f, y[0], y[1], y[2]);
     }
     const double polygon = rest_self_total_area();
@@ -684,9 +777,10 @@ class Relaxation {
       std::array<Point2, 3> x{}, dx{};
       for (int i = 0; i < 3; ++i) {
         const std::size_t k = static_cast<std::size_t>(i);
-        x[k] = s_.at(f, i, pin_);
-        const Vertex v = s_.corner_vertex[f][k];
-        dx[k] = v == pin_ ? Point2{} : s_.chart[f][k].rotate(d[v.idx()]);
+        x[k] = s_.at(f, i);
+        const std::size_t v = s_.corner_vertex[f][k].idx();
+        const Eigen::Vector2d m = s_.chart[f][k].jacobian(s_.p[v]) * Eigen::Vector2d(d[v].x, d[v].y);
+        dx[k] = {m[0], m[1]};  // to first order: the energy's check of every chart triangle decides
       }
       const Point2 e1 = x[1] - x[0], e2 = x[2] - x[0], d1 = dx[1] - dx[0], d2 = dx[2] - dx[0];
       const double c0 = cross(e1, e2), c1 = cross(e1, d2) + cross(d1, e2), c2 = cross(d1, d2);
@@ -707,12 +801,11 @@ class Relaxation {
   const param::DiskEmbedding& e_;
   Glued glued_;
   const Mesh& surface_;
-  Vertex base_, pin_;  // pin_: the vertex held on the cone point, or none
+  Vertex base_;
   const SourceImage* onto_ = nullptr;
   State s_;
   Rest rest_self_, rest_onto_;
   std::vector<std::vector<std::pair<std::size_t, int>>> corners_of_;
-  std::vector<int> unknown_;
   int unknowns_ = 0;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
   bool analyzed_ = false;
@@ -726,29 +819,30 @@ std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::s
     return std::nullopt;
   };
   for (std::size_t v = 0; v < n; ++v)
-    if (Vertex(static_cast<Mesh::size_type>(v)) != pin_ && !(glued_.to_border(s_.p[v]) > 1e-10))
+    if (!(glued_.to_border(s_.p[v]) > 1e-10))
       return fail("a relaxed vertex lies on a seam");
 
   // 1. Each face clipped to the tiles it meets in its chart.
   std::vector<std::vector<Piece>> pieces(faces);
   for (std::size_t f = 0; f < faces; ++f) {
     std::array<Point2, 3> x{};
-    for (int i = 0; i < 3; ++i) x[static_cast<std::size_t>(i)] = s_.at(f, i, pin_);
+    for (int i = 0; i < 3; ++i) x[static_cast<std::size_t>(i)] = s_.at(f, i);
     const double area = cross(x[1] - x[0], x[2] - x[0]) / 2;
-    std::vector<Iso> tiles;
-    auto add_tile = [&](const Iso& t) {
-      for (const Iso& u : tiles)
-        if (distance(u(glued_.centre), t(glued_.centre)) < 1e-7 && std::abs(u.c - t.c) + std::abs(u.s - t.s) < 1e-7) return false;
+    std::vector<Motion> tiles;
+    const Point2 mid = 0.5 * (glued_.ideal.corner(0) + glued_.ideal.corner(1)), inner = 0.5 * mid;
+    auto add_tile = [&](const Motion& t) {
+      for (const Motion& u : tiles)
+        if (distance(u(mid), t(mid)) < 1e-7 && distance(u(inner), t(inner)) < 1e-7) return false;
       tiles.push_back(t);
       return true;
     };
     for (int i = 0; i < 3; ++i)
-      if (s_.corner_vertex[f][static_cast<std::size_t>(i)] != pin_) add_tile(s_.chart[f][static_cast<std::size_t>(i)]);
+      add_tile(s_.chart[f][static_cast<std::size_t>(i)]);
     bool covered = false;
-    for (int round = 0; round < 4 && !covered; ++round) {
+    for (std::size_t round = 0; round < glued_.sides() && !covered; ++round) {
       std::vector<Piece> found;
       double sum = 0;
-      for (const Iso& t : tiles) {
+      for (const Motion& t : tiles) {
         std::vector<PieceVertex> poly = clip(glued_, x, t);
         // Points within rounding of a face corner are that corner.
         std::vector<PieceVertex> clean;
@@ -769,7 +863,7 @@ std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::s
         sum += polygon_area(clean);
         found.push_back({t, std::move(clean)});
       }
-      if (std::abs(sum - area) <= 1e-9 * area) {
+      if (std::abs(sum - area) <= 1e-6 * area) {  // (the tiles' sides agree to rounding only)
         pieces[f] = std::move(found);
         covered = true;
         break;
@@ -799,20 +893,19 @@ std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::s
   for (std::size_t f = 0; f < faces; ++f) {
     std::array<std::vector<Seen>, 3> per_edge;
     std::array<Point2, 3> x{};
-    for (int i = 0; i < 3; ++i) x[static_cast<std::size_t>(i)] = s_.at(f, i, pin_);
+    for (int i = 0; i < 3; ++i) x[static_cast<std::size_t>(i)] = s_.at(f, i);
     for (const Piece& pc : pieces[f]) {
-      const Iso back = pc.tile.inverse();
+      const Motion back = pc.tile.inverse();
       for (const PieceVertex& pv : pc.vertices) {
         if (pv.corner >= 0) continue;
         if (pv.side == -2) {
-          if (pin_ != Mesh::null_vertex()) return fail("the cone point lies inside a target triangle");
           if (corner_face != SIZE_MAX && (corner_face != f || distance(corner_at, pv.z) > 1e-9))
             return fail("the polygon's corners meet more than one target triangle");
           corner_face = f;
           corner_at = pv.z;
           continue;
         }
-        const auto [side, s] = seam_place(dom, static_cast<std::size_t>(pv.side), back(pv.z));
+        const auto [side, s] = seam_place(glued_.ideal, static_cast<std::size_t>(pv.side), back(pv.z));
         const std::size_t e0 = static_cast<std::size_t>(pv.edge), e1 = (e0 + 1) % 3;
         const Point2 ex = x[e1] - x[e0];
         double lambda = dot(pv.z - x[e0], ex) / dot(ex, ex);
@@ -826,10 +919,10 @@ std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::s
       std::sort(list.begin(), list.end(), [](const Seen& a, const Seen& b) { return a.lambda < b.lambda; });
       std::vector<Seen> distinct;  // each crossing is seen from the pieces on both of its sides
       for (const Seen& sn : list) {
-        if (!distinct.empty() && std::abs(distinct.back().lambda - sn.lambda) < 1e-9) {
-          if (distinct.back().side != sn.side || std::abs(distinct.back().s - sn.s) > 1e-6) return fail("a seam crossing is seen on two different sides");
+        // (the same point of the same seam; near a corner two seams' crossings may be close)
+        if (!distinct.empty() && std::abs(distinct.back().lambda - sn.lambda) < 1e-5 && distinct.back().side == sn.side &&
+            std::abs(distinct.back().s - sn.s) < 1e-7)
           continue;
-        }
         distinct.push_back(sn);
       }
       const Vertex u = s_.corner_vertex[f][static_cast<std::size_t>(e)], w = s_.corner_vertex[f][static_cast<std::size_t>((e + 1) % 3)];
@@ -848,8 +941,9 @@ std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::s
     first_crossing[edge] = crossings.size();
     for (std::size_t i = 0; i < seen[0].size(); ++i) {
       const Seen &a = seen[0][i], &b = seen[1][i];
-      if (a.side != b.side || std::abs(a.s - b.s) > 1e-6 || std::abs(a.lambda - b.lambda) > 1e-6)
-        return fail("the two triangles of an edge see different seam crossings");
+      // (the side and its parameter are the same from both; the place along the edge is each
+      // chart's own where the charts differ by a projective motion, and in the same order)
+      if (a.side != b.side || std::abs(a.s - b.s) > 1e-6) return fail("the two triangles of an edge see different seam crossings");
       Crossing c;
       c.from = Vertex(edge.first);
       c.to = Vertex(edge.second);
@@ -863,8 +957,8 @@ std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::s
     }
   }
   crossing_count = crossings.size();
-  const std::uint32_t new_base = pin_ != Mesh::null_vertex() ? pin_.idx() : static_cast<std::uint32_t>(n + crossings.size());
-  if (pin_ == Mesh::null_vertex() && corner_face == SIZE_MAX) return fail("the polygon's corners lie in no target triangle's interior");
+  const std::uint32_t new_base = static_cast<std::uint32_t>(n + crossings.size());
+  if (corner_face == SIZE_MAX) return fail("the polygon's corners lie in no target triangle's interior");
 
   // 3. Pieces triangulated in the polygon: surface triangles and their disk copies.
   std::vector<Point3> points;
@@ -880,9 +974,9 @@ std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::s
     for (const auto& [x, share] : w) l.emplace_back(Vertex(static_cast<Mesh::size_type>(x)), share);
     location.push_back(std::move(l));
   }
-  if (pin_ == Mesh::null_vertex()) {
+  {
     std::array<Point2, 3> x{};
-    for (int i = 0; i < 3; ++i) x[static_cast<std::size_t>(i)] = s_.at(corner_face, i, pin_);
+    for (int i = 0; i < 3; ++i) x[static_cast<std::size_t>(i)] = s_.at(corner_face, i);
     const double area = cross(x[1] - x[0], x[2] - x[0]);
     const std::array<double, 3> b{cross(x[1] - corner_at, x[2] - corner_at) / area, cross(x[2] - corner_at, x[0] - corner_at) / area,
                                   cross(x[0] - corner_at, x[1] - corner_at) / area};
@@ -906,7 +1000,7 @@ std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::s
   std::vector<std::pair<std::uint32_t, std::uint32_t>> seam_edges;
   for (std::size_t f = 0; f < faces; ++f) {
     for (const Piece& pc : pieces[f]) {
-      const Iso back = pc.tile.inverse();
+      const Motion back = pc.tile.inverse();
       std::vector<Point2> uv;
       std::vector<DiskKey> keys;
       std::vector<char> seam_next;  // the edge to the next vertex runs along a side
@@ -915,23 +1009,16 @@ std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::s
         Point2 at;
         if (pv.side == -2) {
           std::size_t m = 0;
-          if (!nearest_corner(dom, back(pv.z), m)) return fail("a tile corner is not at a polygon corner");
+          if (!nearest_corner(glued_.ideal, back(pv.z), m)) return fail("a tile corner is not at a polygon corner");
           key.vertex = new_base;
           key.side = static_cast<int>(m);
           at = dom.corner(m);
         } else if (pv.corner >= 0) {
           const Vertex v = s_.corner_vertex[f][static_cast<std::size_t>(pv.corner)];
           key.vertex = v.idx();
-          if (v == pin_) {
-            std::size_t best = 0;
-            if (!nearest_corner(dom, back(pv.z), best)) return fail("the base vertex left the polygon's corners");
-            key.side = static_cast<int>(best);
-            at = dom.corner(best);
-          } else {
-            key.side = -1;
-            at = s_.p[v.idx()];
-            if (distance(back(pv.z), at) > 1e-7) return fail("a target vertex is cut from its own tile");
-          }
+          key.side = -1;
+          at = glued_.to_domain(s_.p[v.idx()]);
+          if (distance(back(pv.z), s_.p[v.idx()]) > 1e-7) return fail("a target vertex is cut from its own tile");
         } else {
           const std::size_t e0 = static_cast<std::size_t>(pv.edge);
           const Vertex u = s_.corner_vertex[f][e0], w = s_.corner_vertex[f][(e0 + 1) % 3];
@@ -939,7 +1026,7 @@ std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::s
           const std::size_t slot = face_edge_slot.at({f, pv.edge});
           const auto& seen = on_edge.at({ends.first, ends.second})[slot];
           const std::size_t k = static_cast<std::size_t>(pv.side);
-          const auto [seam, s] = seam_place(dom, k, back(pv.z));
+          const auto [seam, s] = seam_place(glued_.ideal, k, back(pv.z));
           std::size_t index = SIZE_MAX;
           for (std::size_t i = 0; i < seen.size(); ++i)
             if (std::abs(seen[i].s - s) < 1e-6 && seen[i].side == seam) index = i;
@@ -1089,7 +1176,7 @@ double scale_to_unit_area(const param::DiskEmbedding& e) { return 1 / std::sqrt(
 }  // namespace
 
 double map_energy(const param::DiskEmbedding& source, const param::DiskEmbedding& target) {
-  const SourceImage image(source, scale_to_unit_area(source), Glued(source.domain).centre);
+  const SourceImage image(source, scale_to_unit_area(source));
   Relaxation r(target);
   if (!r.initialize().empty() || !r.aim(&image)) return std::numeric_limits<double>::quiet_NaN();
   return r.map_energy();
@@ -1104,7 +1191,7 @@ std::optional<RelaxedMap> relax_map(const param::DiskEmbedding& source, const pa
     return m;
   };
   // The raw map's energy: the target's embedding against the source's, as they are.
-  const SourceImage raw_source(source, scale_to_unit_area(source), Glued(source.domain).centre);
+  const SourceImage raw_source(source, scale_to_unit_area(source));
   {
     Relaxation raw(target);
     report.status = raw.initialize();
@@ -1121,8 +1208,8 @@ std::optional<RelaxedMap> relax_map(const param::DiskEmbedding& source, const pa
     Relaxation s(source);
     if (s.initialize().empty()) {
       report.source_iterations = iterate(s, options);
-      source_metric = s.flat_metric();
       if (source.domain.genus == 1) {
+        source_metric = s.flat_metric();
         s.aim(nullptr);  // (the rest shapes at unit area for the field)
         source_field = s.area_field(32);
       }
@@ -1141,7 +1228,7 @@ std::optional<RelaxedMap> relax_map(const param::DiskEmbedding& source, const pa
   report.status = t.initialize();
   if (!report.status.empty()) return done(std::nullopt);
   report.target_iterations = iterate(t, options);
-  const SourceImage image(src, scale_to_unit_area(src), Glued(src.domain).centre);
+  const SourceImage image(src, scale_to_unit_area(src));
   // 3. The map, in the class asked for. On the torus, the class is a linear automorphism of the
   //    flat torus applied to the target first: the one given, or each of the candidates whose
   //    flat metrics match best, relaxed in turn, the least energy kept.

@@ -3,12 +3,16 @@
 //
 // The raw map sends the target's canonical loops onto the source's: both disks are mapped
 // harmonically with their borders fixed on the same polygon. Here both meshes move over the
-// polygon seen as the closed flat surface its side pairings glue (a flat torus for genus 1; for
-// g >= 2 a flat surface with one cone point of angle (4g - 2) pi at the corners, an "equivalent
-// flat cone metric" of the hyperbolic 4g-gon's). A vertex may cross a side: it re-enters through
-// the partner side, so the seams no longer constrain the map. Each triangle keeps one chart (its
-// corners' positions are those of their vertices moved by side pairings). For g >= 2 the base
-// vertex stays on the cone point; on the torus it moves like any other.
+// polygon seen as the closed surface its side pairings glue, where the seams are invisible: the
+// flat torus (unit square, translations) for genus 1; for g >= 2 the regular 4g-gon of angle
+// 2 pi / 4g in Klein's model of the hyperbolic plane, glued by its Fuchsian group's isometries
+// (projective maps of the disk, so straight triangles stay straight), a closed hyperbolic
+// surface with no cone point. A vertex may cross a side: it re-enters through the partner side.
+// Each triangle keeps one chart (its corners' positions are those of their vertices moved by
+// deck motions), and every vertex moves, the base included. The polygon's own energy is
+// measured in its metric: Euclidean on the torus, hyperbolic for g >= 2 (each triangle moved
+// by the boost that takes it to the disk's centre, where Klein's metric is Euclidean to first
+// order), so no chart and no seam is preferred.
 //
 // Three stages, each minimizing a symmetric Dirichlet energy by local-global steps (Rabinovich
 // et al., "Scalable locally injective mappings", 2017) with a line search that stops short of
@@ -20,9 +24,12 @@
 // chart triangles the chords do not see flatten). Floating point: nothing here decides topology.
 //
 // The results are cut again along the polygon's sides: every edge the seams cross gets a vertex
-// there (on the edge, so the geometry is unchanged), seam vertices get exact dyadic side
-// parameters, the refined meshes are sliced along the seams and their disks certified as any
-// embedding is (exact/embedding_certificate.h). The caller overlays them exactly, as the raw map.
+// there (on the edge, so the geometry is unchanged), the polygon's corner point becomes a vertex
+// inside the triangle that holds it (the refined mesh's new base), seam vertices get exact dyadic
+// side parameters, the refined meshes are sliced along the seams and their disks certified as
+// any embedding is (exact/embedding_certificate.h). The group acts on the unrounded polygon; the
+// embeddings' corners are rounded to the 2^-20 grid, and the two are matched by a map affine on
+// each triangle of the fan from the centre (side parameters unchanged). The caller overlays them exactly, as the raw map.
 // The homotopy class is kept (every vertex moves continuously, no triangle folds) unless a torus
 // class is applied on purpose; map/ measures f* on the meta-mesh again.
 #include "param/disk_embedding.h"
