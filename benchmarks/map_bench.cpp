@@ -86,7 +86,9 @@ int main(int argc, char** argv) {
     };
     const auto r = bench::in_child([&] {
       const auto t0 = bench::Clock::now();
-      const map::SurfaceMap m = map::map_surfaces(s, t);
+      map::MapOptions o;
+      o.relax = map::MapOptions::Relax::Never;  // the paper's construction (quality_bench times the relaxation)
+      const map::SurfaceMap m = map::map_surfaces(s, t, o);
       return Result{m.timings, bench::seconds_since(t0), m.meta.mesh.number_of_vertices(), m.certificate.valid()};
     });
     if (!r) {

@@ -121,6 +121,13 @@ int run_map(const Arguments& args) {
   if (auto b = args.value("--target-basis")) {
     if (!parse_size(*b, options.target_basis)) throw UsageError("--target-basis expects a non-negative integer, got '" + *b + "'");
   }
+  std::optional<std::size_t> target_base;
+  if (auto b = args.value("--target-base")) {
+    if (!parse_size(*b, value)) throw UsageError("--target-base expects a vertex index, got '" + *b + "'");
+    if (args.value("--homology") || args.value("--homotopy") || args.value("--features"))
+      throw UsageError("--target-base picks the target's loops; it does not combine with --homology, --homotopy or --features");
+    target_base = value;
+  }
   const std::vector<double> morphs = parse_times(args.value("--morph").value_or("0.25,0.5,0.75"));
   options.preview = args.flag("--preview");
   if (args.flag("--relax") && args.flag("--no-relax")) throw UsageError("--relax and --no-relax contradict each other");
@@ -174,6 +181,16 @@ int run_map(const Arguments& args) {
     report_input_error(target_file, "--rotate " + std::to_string(options.rotate) + " is out of range 0.." + std::to_string(limit - 1) +
                                         " for genus " + std::to_string(g0));
     return kExitInvalidInput;
+  }
+  if (target_base) {
+    // The user numbers vertices as in the file; the mesh may have dropped isolated ones.
+    const auto& numbers = meshes[1].input_vertex;
+    const auto it = std::find(numbers.begin(), numbers.end(), *target_base);
+    if (numbers.empty() ? *target_base >= meshes[1].mesh.number_of_vertices() : it == numbers.end()) {
+      report_input_error(target_file, "--target-base " + std::to_string(*target_base) + " is not a vertex of the mesh");
+      return kExitInvalidInput;
+    }
+    options.target_base = mesh::Vertex(static_cast<mesh::Mesh::size_type>(numbers.empty() ? *target_base : static_cast<std::size_t>(it - numbers.begin())));
   }
   const fs::path dir = *out_dir;
   if (!make_output_dir(dir)) return kExitInvalidInput;
@@ -303,12 +320,20 @@ int run_map(const Arguments& args) {
   {
     json h;
     h["mode"] = options.homotopy_auto ? "auto" : wanted ? "requested" : "bases and rotation";
+    // (a vertex of the target as numbered in its file)
+    auto target_vertex_number = [&](std::uint32_t v) { return meshes[1].input_vertex.empty() ? v : static_cast<std::uint32_t>(meshes[1].input_vertex[v]); };
+    if (m.target_base != map::ClassCandidate::kDefaultBase) h["target_base"] = target_vertex_number(m.target_base);
     json list = json::array();
     std::size_t chosen = 0;
     for (std::size_t i = 0; i < m.candidates.size(); ++i) {
       const map::ClassCandidate& cc = m.candidates[i];
-      list.push_back({{"homology_matrix", cc.homology}, {"energy", std::isfinite(cc.energy) ? json(cc.energy) : json(nullptr)}, {"relaxed", cc.relaxed}});
-      if (cc.homology == m.predicted) chosen = i;
+      json c = {{"homology_matrix", cc.homology}, {"energy", std::isfinite(cc.energy) ? json(cc.energy) : json(nullptr)}, {"relaxed", cc.relaxed}};
+      if (cc.target_base != map::ClassCandidate::kDefaultBase) {
+        c["target_base"] = target_vertex_number(cc.target_base);  // map it again: --target-base V --rotate K
+        c["rotate"] = cc.rotate;
+      }
+      list.push_back(std::move(c));
+      if (cc.homology == m.predicted && cc.target_base == m.target_base) chosen = i;
     }
     h["candidates"] = list;
     if (!m.candidates.empty()) h["chosen"] = chosen;
@@ -316,7 +341,7 @@ int run_map(const Arguments& args) {
   }
   {
     const relax::RelaxReport& rr = m.relaxation;
-    j["relaxation"] = {{"requested", !fm && (options.relax == map::MapOptions::Relax::Always || (options.relax == map::MapOptions::Relax::OnTorus && m.genus == 1))},
+    j["relaxation"] = {{"requested", !fm && options.relax == map::MapOptions::Relax::Always},
                        {"relaxed", rr.relaxed},
                        {"status", rr.relaxed ? std::string("relaxed") : fm ? std::string("not relaxed: feature maps are not relaxed yet") : rr.status},
                        {"energy_raw", std::isfinite(rr.energy_before) ? json(rr.energy_before) : json(nullptr)},

@@ -1,5 +1,7 @@
 #include "map/surface_map.h"
 
+#include "map/base_search.h"
+
 #include "mesh/build_mesh.h"
 
 #include "exact/meta_mesh.h"
@@ -246,13 +248,17 @@ bool is_symplectic(const Matrix& f) {
   return true;
 }
 
-topology::BasisSet default_bases(const Mesh& m, std::size_t count) {
+Vertex default_base(const Mesh& m) {
   Vertex best(0);
   for (Vertex v : m.vertices())
     if (m.degree(v) > m.degree(best)) best = v;
+  return best;
+}
+
+topology::BasisSet default_bases(const Mesh& m, std::size_t count) {
   topology::BasisOptions o;
   o.count = count;
-  return topology::canonical_bases(m, best, o);
+  return topology::canonical_bases(m, default_base(m), o);
 }
 
 Matrix predicted_homology(const topology::BasisSet& ss, const topology::BasisSet& ts, std::size_t i, std::size_t j, int k) {
@@ -396,6 +402,14 @@ bool overlay_and_glue(SurfaceMap& out, GluedOverlay& g, std::size_t boundaries) 
 }
 
 
+namespace {
+// --homotopy auto for g >= 2: the target's base searched for (map/base_search.h).
+SurfaceMap map_searching_bases(const Mesh& source, const Mesh& target, const topology::BasisSet& ss, const topology::BasisSet& ts,
+                               const MapOptions& options);
+// The target's loops from options.target_base; f* in the default bases' coordinates.
+SurfaceMap map_from_target_base(const Mesh& target, const topology::BasisSet& ss, const topology::BasisSet& ts, const MapOptions& options);
+}  // namespace
+
 SurfaceMap map_surfaces(const Mesh& source, const Mesh& target, const MapOptions& options) {
   const mesh::TopologyReport rs = mesh::compute_topology_report(source), rt = mesh::compute_topology_report(target);
   if (!rs.boundary_loops.empty() || !rt.boundary_loops.empty())
@@ -408,8 +422,11 @@ SurfaceMap map_surfaces(const Mesh& source, const Mesh& target, const MapOptions
   const topology::BasisSet ss = default_bases(source, options.source_basis + 1);
   const topology::BasisSet ts = default_bases(target, options.target_basis + 1);
   const double bases = seconds_since(t0);
-  SurfaceMap out = map_surfaces(ss, ts, options);
-  out.timings.bases = bases;
+  SurfaceMap out = options.homotopy_auto && rs.genus >= 2 && !options.preview ? map_searching_bases(source, target, ss, ts, options)
+                   : options.target_base && !options.homotopy_auto && *options.target_base != default_base(target)
+                       ? map_from_target_base(target, ss, ts, options)
+                       : map_surfaces(ss, ts, options);
+  out.timings.bases += bases;
   return out;
 }
 
@@ -442,7 +459,7 @@ SurfaceMap embed_and_relax(const topology::BasisSet& ss, const topology::BasisSe
   out.certificate.source_embedding_injective = out.source.certificate.valid();
   out.certificate.target_embedding_injective = out.target.certificate.valid();
   out.timings.embeddings = seconds_since(t0);
-  const bool relax = !options.preview && (options.relax == MapOptions::Relax::Always || (options.relax == MapOptions::Relax::OnTorus && out.genus == 1));
+  const bool relax = !options.preview && options.relax == MapOptions::Relax::Always;
   if (relax) {
     t0 = std::chrono::steady_clock::now();
     if (std::optional<relax::RelaxedMap> relaxed = relax::relax_map(out.source, out.target, options.relaxation, out.relaxation)) {
@@ -454,9 +471,7 @@ SurfaceMap embed_and_relax(const topology::BasisSet& ss, const topology::BasisSe
     }
     out.timings.relax = seconds_since(t0);
   } else {
-    out.relaxation.status = options.preview                                ? "not relaxed: preview"
-                            : options.relax == MapOptions::Relax::Never ? "not relaxed: --no-relax"
-                                                                          : "not relaxed: genus >= 2 is relaxed on request (--relax)";
+    out.relaxation.status = options.preview ? "not relaxed: preview" : "not relaxed: --no-relax";
     if (!options.preview) out.relaxation.energy_before = out.relaxation.energy_after = relax::map_energy(out.source, out.target);
   }
   out.source_input = out.source.sliced.input_location;
@@ -630,5 +645,128 @@ void measure_homology(SurfaceMap& out, const GluedOverlay& glued_overlay, const 
     out.certificate.problem = "the induced map on homology measured on the meta-mesh differs from the prediction";
   out.timings.homology = seconds_since(t0);
 }
+
+
+namespace {
+
+// Right-multiplies an f* by q (coordinates of one target basis to another's).
+Matrix identity_matrix(std::size_t n) {
+  Matrix m(n, std::vector<long>(n, 0));
+  for (std::size_t i = 0; i < n; ++i) m[i][i] = 1;
+  return m;
+}
+
+Matrix in_coordinates(const Matrix& f, const QMatrix& q) { return f.empty() ? f : to_integer(multiply(to_q(f), q)); }
+
+// The default bases' homology coordinates of the target, and bases from other base vertices
+// with the change of coordinates to the default ones.
+struct DefaultCoordinates {
+  topology::TreeCotree tc;
+  topology::HomologyCoordinates hc;
+  QMatrix inverse;  // of the default basis 0's classes
+  DefaultCoordinates(const Mesh& target, const topology::BasisSet& ts)
+      : tc(topology::tree_cotree(target, default_base(target))), hc(target, tc), inverse(map::inverse(to_q(ts.bases.at(0).classes))) {}
+};
+struct Rebased {
+  topology::BasisSet set;
+  QMatrix to_default;  // f* in this set's basis 0 coordinates, times this: in the default ones
+};
+Rebased rebase(const Mesh& target, Vertex v, std::size_t count, const DefaultCoordinates& d) {
+  topology::BasisOptions o;
+  o.count = count;
+  Rebased r{topology::canonical_bases(target, v, o), {}};
+  const Matrix q = to_integer(multiply(to_q(classes_on_input(target, d.hc, r.set, 0)), d.inverse));
+  if (!is_symplectic(q)) throw std::logic_error("map: a basis from another base is not a symplectic change of the default one");
+  r.to_default = to_q(q);
+  return r;
+}
+
+SurfaceMap map_from_target_base(const Mesh& target, const topology::BasisSet& ss, const topology::BasisSet& ts, const MapOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const DefaultCoordinates d(target, ts);
+  const Rebased r = rebase(target, *options.target_base, options.target_basis + 1, d);
+  const double bases = seconds_since(t0);
+  SurfaceMap m = map_surfaces(ss, r.set, options);
+  m.predicted = in_coordinates(m.predicted, r.to_default);
+  m.computed = in_coordinates(m.computed, r.to_default);
+  for (ClassCandidate& c : m.candidates) c.homology = in_coordinates(c.homology, r.to_default);
+  m.target_base = options.target_base->idx();
+  m.timings.bases += bases;
+  return m;
+}
+
+SurfaceMap map_searching_bases(const Mesh& source, const Mesh& target, const topology::BasisSet& ss, const topology::BasisSet& ts,
+                               const MapOptions& options) {
+  const int genus = static_cast<int>(ss.bases.at(0).loops.size() / 2);
+  const auto t0 = std::chrono::steady_clock::now();
+  // The default bases' coordinates, in which every class is reported.
+  const Vertex home = default_base(target);
+  const DefaultCoordinates d(target, ts);
+  std::vector<topology::BasisSet> sets{ts};
+  std::vector<Vertex> bases{home};
+  std::vector<QMatrix> to_default{to_q(identity_matrix(ts.bases.at(0).classes.size()))};
+  constexpr std::size_t kBaseCandidates = 12;
+  for (Vertex v : matching_bases(source, default_base(source), target, kBaseCandidates)) {
+    if (v == home) continue;
+    try {
+      Rebased r = rebase(target, v, 1, d);
+      sets.push_back(std::move(r.set));
+      to_default.push_back(std::move(r.to_default));
+      bases.push_back(v);
+    } catch (const std::exception&) {
+      // a base the basis search cannot start from is skipped (canonical_bases still refuses a
+      // few with a logic_error: "the cut along the loops is not one disk")
+    }
+  }
+  // Every base with every rotation, judged by its raw map's energy.
+  struct Tried {
+    std::size_t set;
+    int rotate;
+    double energy;
+  };
+  std::vector<Tried> tried;
+  const param::DiskEmbedding src = param::embed_disk(param::slice_along_basis(ss, 0), options.embed);
+  for (std::size_t s = 0; s < sets.size(); ++s)
+    for (int k = 0; k < genus; ++k) {
+      const std::vector<Loop> rotated = rotate_loops(sets[s].mesh, sets[s].bases[0].loops, k);
+      const param::DiskEmbedding tgt = param::embed_disk(param::slice_along_loops(sets[s].mesh, sets[s].input_location, sets[s].base, rotated), options.embed);
+      const double e = relax::map_energy(src, tgt);
+      tried.push_back({s, k, std::isfinite(e) ? e : std::numeric_limits<double>::infinity()});
+    }
+  std::stable_sort(tried.begin(), tried.end(), [](const Tried& a, const Tried& b) { return a.energy < b.energy; });
+  const double searched = seconds_since(t0);
+  // The best mapped in full; when it does not stand out (half the next one's energy), the next
+  // one and the default bases' map too, so that auto never ends below a plain map. The least
+  // distortion measured on the meta-mesh is kept.
+  const bool stands_out = tried.size() > 1 && tried[0].energy < 0.5 * tried[1].energy;
+  SurfaceMap out;
+  bool have = false;
+  std::vector<ClassCandidate> listed;
+  for (std::size_t i = 0; i < tried.size(); ++i) {
+    const Tried& t = tried[i];
+    ClassCandidate c{in_coordinates(predicted_homology(ss, sets[t.set], 0, 0, t.rotate), to_default[t.set]), t.energy, false,
+                     static_cast<std::uint32_t>(bases[t.set].idx()), t.rotate};
+    if (i == 0 || (!stands_out && (i == 1 || (t.set == 0 && t.rotate == 0)))) {
+      MapOptions o = options;
+      o.homotopy_auto = false;
+      o.rotate = t.rotate;
+      SurfaceMap m = map_surfaces(ss, sets[t.set], o);
+      m.predicted = in_coordinates(m.predicted, to_default[t.set]);
+      m.computed = in_coordinates(m.computed, to_default[t.set]);
+      m.target_base = c.target_base;
+      c.energy = candidate_energy(m);
+      c.relaxed = m.relaxation.relaxed;
+      if (!have || (m.certificate.valid() && (!out.certificate.valid() || m.distortion.symmetric_dirichlet.mean < out.distortion.symmetric_dirichlet.mean)))
+        out = std::move(m);
+      have = true;
+    }
+    listed.push_back(std::move(c));
+  }
+  out.candidates = std::move(listed);
+  out.timings.bases += searched;
+  return out;
+}
+
+}  // namespace
 
 }  // namespace topomap::map

@@ -34,21 +34,26 @@ struct MapOptions {
   std::size_t source_basis = 0, target_basis = 0;
   param::EmbedOptions embed;
   bool preview = false;             // stop after the embeddings: vertex correspondence only
-  // Relax the map over the glued polygon (relax/relax_map.h): by default on the torus only
-  // (for g >= 2 the relaxed map's cut along the cone point fails often and the base stays
-  // pinned, so it is opt-in); Never: the paper's map as is.
-  enum class Relax { OnTorus, Always, Never } relax = Relax::OnTorus;
+  // Relax the map over the glued polygon (relax/relax_map.h), by default; Never: the paper's
+  // map as is.
+  enum class Relax { Always, Never } relax = Relax::Always;
   relax::RelaxOptions relaxation;   // on the torus, relaxation.torus_class also sets the class
   // Choose the homotopy class too: on the torus among the flat tori's automorphisms whose
   // metrics and area fields match best, for g >= 2 among the rotations; the least energy
   // (relaxed where the map is relaxed) is kept, every candidate listed in SurfaceMap::candidates.
   bool homotopy_auto = false;
+  // Start the target's canonical loops at this vertex instead of the default one (a candidate of
+  // homotopy_auto, say); f* is still reported in the default bases' coordinates.
+  std::optional<mesh::Vertex> target_base;
 };
 
 struct ClassCandidate {
   std::vector<std::vector<long>> homology;  // its f*, in source/target basis 0 coordinates
   double energy = 0;                        // the relaxed map's (relax/relax_map.h), or the raw map's
   bool relaxed = false;
+  std::uint32_t target_base = kDefaultBase; // g >= 2: the target vertex its loops start from (map/base_search.h)
+  int rotate = 0;                           // with that base
+  static constexpr std::uint32_t kDefaultBase = UINT32_MAX;  // the default bases'
 };
 
 struct MetaMesh {
@@ -97,6 +102,9 @@ struct SurfaceMap {
   relax::RelaxReport relaxation;  // relaxation.relaxed: `source` and `target` are the relaxed embeddings
   std::vector<ClassCandidate> candidates;  // with homotopy_auto: the classes tried
   mesh::Distortion distortion;    // of the map source -> target, measured on the meta-mesh
+  // The target vertex the target's loops start from, when searched for (homotopy_auto, g >= 2);
+  // f* (predicted, computed, candidates) is in the default bases' coordinates all the same.
+  std::uint32_t target_base = ClassCandidate::kDefaultBase;
 };
 
 // The target loops relabelled by the rotation tau_K. \pre 0 <= K < (g >= 2 ? g : 4)

@@ -417,6 +417,33 @@ BOOST_AUTO_TEST_CASE(map_homotopy_auto_lists_its_candidates_and_verifies) {
   fs::remove_all(dir);
 }
 
+// Genus 2: the target's base is searched for; every candidate names its base and rotation, and
+// mapping again from the chosen one (--target-base, --rotate) gives the same class, reported in
+// the default bases' coordinates.
+BOOST_AUTO_TEST_CASE(map_homotopy_auto_on_genus_two_names_its_base) {
+  const fs::path dir = fs::temp_directory_path() / ("topomap_map_auto2_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  auto external = [](const std::string& rel) { return "'" + (fs::path(TOPOMAP_EXTERNAL_DATA_DIR) / rel).string() + "'"; };
+  const Run r = topomap("map " + data("double_torus.off") + " " + external("eight.off") + " --homotopy auto --morph 0.5 -o '" + dir.string() + "'");
+  BOOST_TEST_REQUIRE(r.code == 0, r.err);
+  const auto j = nlohmann::json::parse(slurp(dir / "report.json"));
+  BOOST_TEST_REQUIRE(j["homotopy"]["candidates"].size() >= 4u);
+  const auto& chosen = j["homotopy"]["candidates"][j["homotopy"]["chosen"].get<std::size_t>()];
+  BOOST_TEST((chosen["homology_matrix"] == j["homology_matrix_measured"]));
+  for (const auto& c : j["homotopy"]["candidates"]) BOOST_TEST((c.contains("target_base") && c.contains("rotate")));
+  BOOST_TEST(j["certificate"]["valid"].get<bool>());
+  const Run v = topomap("verify '" + dir.string() + "'");
+  BOOST_TEST(v.code == 0, v.out);
+  const fs::path again = dir / "again";
+  const Run a = topomap("map " + data("double_torus.off") + " " + external("eight.off") + " --target-base " + std::to_string(chosen["target_base"].get<long>()) +
+                        " --rotate " + std::to_string(chosen["rotate"].get<int>()) + " --morph 0.5 -o '" + again.string() + "'");
+  BOOST_TEST_REQUIRE(a.code == 0, a.err);
+  const auto k = nlohmann::json::parse(slurp(again / "report.json"));
+  BOOST_TEST((k["homology_matrix_measured"] == chosen["homology_matrix"]));
+  BOOST_TEST(k["certificate"]["valid"].get<bool>());
+  fs::remove_all(dir);
+}
+
 BOOST_AUTO_TEST_CASE(map_refuses_with_one_line) {
   const std::string out = " -o '" + (fs::temp_directory_path() / "topomap_map_refused").string() + "'";
   auto one_error = [](const Run& r) { return r.code == 1 && r.err.find("topomap: error: ") == r.err.rfind("topomap: error: ") && lines(r.err) == 1; };
@@ -437,6 +464,9 @@ BOOST_AUTO_TEST_CASE(map_refuses_with_one_line) {
   BOOST_TEST(usage(topomap("map " + data("torus.off") + " " + data("torus.off") + " --homotopy auto --rotate 1" + out)));
   BOOST_TEST(usage(topomap("map " + data("torus.off") + " " + data("torus.off") + " --homotopy auto --no-relax" + out)));
   BOOST_TEST(usage(topomap("map " + data("torus.off") + " " + data("torus.off") + " --relax --no-relax" + out)));
+  BOOST_TEST(usage(topomap("map " + data("torus.off") + " " + data("torus.off") + " --target-base 3 --homotopy auto" + out)));
+  BOOST_TEST(usage(topomap("map " + data("torus.off") + " " + data("torus.off") + " --target-base x" + out)));
+  BOOST_TEST(one_error(topomap("map " + data("torus.off") + " " + data("torus.off") + " --target-base 999999" + out)));
   BOOST_TEST(topomap("map " + data("torus.off") + " " + data("torus.off")).code == 2);
 }
 

@@ -61,6 +61,8 @@ BOOST_DATA_TEST_CASE(every_pair_maps_for_every_rotation, bdata::make(kPairs), pa
   for (int k = 0; k < (g == 1 ? 4 : g); ++k) {
     map::MapOptions o;
     o.rotate = k;
+    // (the paper's construction for g >= 2, to keep the suite's time: tests/relax relaxes those)
+    if (g >= 2) o.relax = map::MapOptions::Relax::Never;
     const map::SurfaceMap m = map::map_surfaces(ss, ts, o);
     BOOST_TEST_MESSAGE(pair << " rotate " << k << ": " << m.meta.mesh.number_of_vertices() << " meta-vertices");
     BOOST_TEST_REQUIRE(m.certificate.valid(), "rotate " << k << ": " << m.certificate.problem);
@@ -119,6 +121,7 @@ BOOST_AUTO_TEST_CASE(homology_requests_are_realized_by_bases_and_rotations) {
   o.source_basis = c->source_basis;
   o.target_basis = c->target_basis;
   o.rotate = c->rotate;
+  o.relax = map::MapOptions::Relax::Never;
   const map::SurfaceMap m = map::map_surfaces(ss, ts, o);
   BOOST_TEST_REQUIRE(m.certificate.valid(), m.certificate.problem);
   BOOST_TEST((m.computed == f));
@@ -137,6 +140,7 @@ BOOST_AUTO_TEST_CASE(preview_correspondence_agrees_with_the_meta_mesh) {
   const topology::BasisSet ss = map::default_bases(source, 1), ts = map::default_bases(target, 1);
   map::MapOptions o;
   o.rotate = 1;
+  o.relax = map::MapOptions::Relax::Never;  // the preview is the raw map's correspondence
   const map::SurfaceMap m = map::map_surfaces(ss, ts, o);
   BOOST_TEST_REQUIRE(m.certificate.valid(), m.certificate.problem);
   const exact::PlanarTriangulation sp = m.source.planar();

@@ -5,6 +5,7 @@
 
 #include "map/surface_map.h"
 #include "mesh/topology_report.h"
+#include "support/deformed_copy.h"
 #include "support/mesh_fixtures.h"
 
 #include <algorithm>
@@ -42,7 +43,7 @@ BOOST_AUTO_TEST_SUITE(relax_suite)
 BOOST_DATA_TEST_CASE(relaxed_torus_maps_keep_certificate_and_class, bdata::make(kTorusPairs), pair) {
   const mesh::Mesh source = fixtures::load_fixture(pair.source), target = fixtures::load_fixture(pair.target);
   const map::SurfaceMap raw = map::map_surfaces(source, target, options(map::MapOptions::Relax::Never));
-  const map::SurfaceMap relaxed = map::map_surfaces(source, target, options(map::MapOptions::Relax::OnTorus));
+  const map::SurfaceMap relaxed = map::map_surfaces(source, target, options(map::MapOptions::Relax::Always));
   BOOST_TEST_REQUIRE(raw.certificate.valid(), raw.certificate.problem);
   BOOST_TEST_REQUIRE(relaxed.certificate.valid(), relaxed.certificate.problem);
   BOOST_TEST(relaxed.computed == relaxed.predicted);
@@ -74,52 +75,46 @@ BOOST_AUTO_TEST_CASE(any_torus_class_is_realized) {
   }
 }
 
-// A synthetic pair with a known map: the bumpy torus (no symmetry) against a smoothly deformed,
+// Synthetic pairs with a known map: a mesh without symmetry against a smoothly deformed,
 // shuffled copy of itself; --homotopy auto finds the class and the map lands near the truth.
-BOOST_AUTO_TEST_CASE(a_deformed_copy_is_recovered) {
-  const mesh::Mesh a = fixtures::load_fixture({"bumpy_torus.off", false, 1});
-  const std::uint32_t n = static_cast<std::uint32_t>(a.number_of_vertices());
-  std::vector<std::uint32_t> order(n);
-  for (std::uint32_t i = 0; i < n; ++i) order[i] = i;
+// Genus 1 chooses among the flat torus' automorphisms, genus 2 searches the target's base.
+struct Recovery {
+  Fixture mesh;
+  double mean, worst;  // ground-truth error bounds, over the diagonal
+};
+std::ostream& operator<<(std::ostream& o, const Recovery& r) { return o << r.mesh.file; }
+// The goal is a mean of 1% and a maximum of 5%; these pairs measure 1.7% / 4.7% (genus 1)
+// and 1.7% / 6.1% (genus 2): the energy's minimum is not exactly the truth. The test holds on to that.
+const Recovery kRecoveries[] = {{{"bumpy_torus.off", false, 1}, 0.02, 0.05}, {{"bumpy_double_torus.off", false, 2}, 0.02, 0.07}};
+
+BOOST_DATA_TEST_CASE(a_deformed_copy_is_recovered, bdata::make(kRecoveries), r) {
+  const mesh::Mesh a = fixtures::load_fixture(r.mesh);
   const unsigned seed = 7;
   BOOST_TEST_MESSAGE("shuffle seed " << seed);
-  std::mt19937 rng(seed);
-  std::shuffle(order.begin(), order.end(), rng);  // B's vertex i is A's vertex order[i]
-  std::vector<std::uint32_t> position(n);
-  for (std::uint32_t i = 0; i < n; ++i) position[order[i]] = i;
-  mesh::Mesh b;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const mesh::Point3& p = a.point(mesh::Vertex(order[i]));
-    // anisotropic scale, a bend round z and a turn: smooth, orientation preserving
-    const double x = 1.05 * p.x(), y = 0.96 * p.y(), z = 1.02 * p.z(), bend = 0.1 * x;
-    b.add_vertex(mesh::Point3(x * std::cos(bend) - y * std::sin(bend) + 1, x * std::sin(bend) + y * std::cos(bend), z - 2));
-  }
-  for (mesh::Face f : a.faces()) {
-    std::array<mesh::Vertex, 3> v;
-    int k = 0;
-    for (mesh::Vertex x : a.vertices_around_face(a.halfedge(f))) v[static_cast<std::size_t>(k++)] = mesh::Vertex(position[x.idx()]);
-    b.add_face(v[0], v[1], v[2]);
-  }
+  const fixtures::DeformedCopy c = fixtures::deformed_copy(a, seed);
   map::MapOptions o;
   o.homotopy_auto = true;
-  const map::SurfaceMap m = map::map_surfaces(a, b, o);
+  const map::SurfaceMap m = map::map_surfaces(a, c.b, o);
   BOOST_TEST_REQUIRE(m.certificate.valid(), m.certificate.problem);
   BOOST_TEST_REQUIRE(m.relaxation.relaxed, m.relaxation.status);
   BOOST_TEST(m.candidates.size() >= 2u);
   // Each B vertex is a meta-vertex; its place on A against its true preimage.
+  const std::uint32_t n = static_cast<std::uint32_t>(a.number_of_vertices());
   double mean = 0, worst = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
     const mesh::Vertex mv = m.meta.target_vertex_at[i];
-    const double e = std::sqrt(CGAL::squared_distance(m.meta.mesh.point(mv), a.point(mesh::Vertex(order[i])))) / diagonal(a);
+    const double e = std::sqrt(CGAL::squared_distance(m.meta.mesh.point(mv), a.point(mesh::Vertex(c.order[i])))) / diagonal(a);
     mean += e / n;
     worst = std::max(worst, e);
   }
-  BOOST_TEST_MESSAGE("ground-truth error mean " << mean << ", max " << worst << ", symmetric Dirichlet " << m.distortion.symmetric_dirichlet.mean);
-  // The goal is a mean of 1%; this pair measures 1.7% (the energy's minimum is not
-  // exactly the truth), which the test holds on to.
-  BOOST_TEST(mean <= 0.02);
-  BOOST_TEST(worst <= 0.05);
+  BOOST_TEST_MESSAGE(r << ": ground-truth error mean " << mean << ", max " << worst << ", symmetric Dirichlet " << m.distortion.symmetric_dirichlet.mean);
+  BOOST_TEST(mean <= r.mean);
+  BOOST_TEST(worst <= r.worst);
   BOOST_TEST(m.distortion.symmetric_dirichlet.mean <= 1.05);
+  // The class found is reported in the default bases' coordinates: asking for it again with
+  // those bases' search gives a map in the same class when it is among them (f* symplectic always).
+  BOOST_TEST(map::is_symplectic(m.computed));
+  BOOST_TEST(m.computed == m.predicted);
 }
 
 BOOST_AUTO_TEST_CASE(relaxing_is_deterministic) {
@@ -132,17 +127,40 @@ BOOST_AUTO_TEST_CASE(relaxing_is_deterministic) {
   BOOST_TEST(x.relaxation.energy_after == y.relaxation.energy_after);
 }
 
-// Genus 2 on request: relaxed and certified with its class, or the raw map kept, certified,
-// with the reason.
-BOOST_AUTO_TEST_CASE(genus_two_on_request_is_certified_either_way) {
-  const mesh::Mesh source = fixtures::load_fixture({"double_torus.off", false, 2}), target = fixtures::load_fixture({"eight.off", true, 2});
+// Genus >= 2, relaxed by default over the hyperbolic polygon: certified, in the raw map's class,
+// never measuring worse than the raw map. Double torus onto the eight: relaxed, the energy
+// lowered. Triple torus onto the helmet (very different shapes): the relaxed map's energy (target
+// triangles against their images' chords) is lower, but measured on the meta-mesh it is worse,
+// so the raw map stays and the report says why.
+struct HigherGenusPair {
+  Pair pair;
+  bool relaxed;  // expected outcome
+};
+std::ostream& operator<<(std::ostream& o, const HigherGenusPair& p) { return o << p.pair; }
+const HigherGenusPair kHigherGenusPairs[] = {{{{"double_torus.off", false, 2}, {"eight.off", true, 2}}, true},
+                                             {{{"triple_torus.off", false, 3}, {"helmet.off", true, 3}}, false}};
+
+BOOST_DATA_TEST_CASE(higher_genus_maps_are_relaxed_in_their_class, bdata::make(kHigherGenusPairs), p) {
+  const mesh::Mesh source = fixtures::load_fixture(p.pair.source), target = fixtures::load_fixture(p.pair.target);
   const map::SurfaceMap raw = map::map_surfaces(source, target, options(map::MapOptions::Relax::Never));
-  const map::SurfaceMap m = map::map_surfaces(source, target, options(map::MapOptions::Relax::Always));
+  const map::SurfaceMap m = map::map_surfaces(source, target);
   BOOST_TEST_REQUIRE(m.certificate.valid(), m.certificate.problem);
+  BOOST_TEST(m.computed == m.predicted);
   BOOST_TEST(m.computed == raw.computed);
-  if (m.relaxation.relaxed) BOOST_TEST(m.relaxation.energy_after < m.relaxation.energy_before);
-  else BOOST_TEST(!m.relaxation.status.empty());
-  BOOST_TEST_MESSAGE("genus 2: " << (m.relaxation.relaxed ? "relaxed" : m.relaxation.status));
+  BOOST_TEST(m.distortion.symmetric_dirichlet.mean <= raw.distortion.symmetric_dirichlet.mean);
+  BOOST_TEST(m.distortion.collapsed == 0u);
+  BOOST_TEST(m.relaxation.source_relaxed, m.relaxation.source_status);
+  BOOST_TEST(m.relaxation.energy_after < m.relaxation.energy_before);
+  BOOST_TEST(m.relaxation.relaxed == p.relaxed, m.relaxation.status);
+  if (m.relaxation.relaxed) {
+    // The base is not pinned: the seams now cross target edges, and the corner point became a vertex.
+    BOOST_TEST(m.relaxation.seam_crossings > 0u);
+    BOOST_TEST(m.target.sliced.base.idx() >= target.number_of_vertices());
+  } else {
+    BOOST_TEST(m.relaxation.status.find("raw kept") == 0u, m.relaxation.status);
+  }
+  BOOST_TEST_MESSAGE(p << ": " << m.relaxation.status << ", symmetric Dirichlet " << raw.distortion.symmetric_dirichlet.mean << " -> "
+                       << m.distortion.symmetric_dirichlet.mean);
 }
 
 BOOST_AUTO_TEST_SUITE_END()
