@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 
 #include <algorithm>
@@ -599,14 +600,27 @@ class Relaxation {
     for (int u = 0; u < 2 * unknowns_; ++u) triplets.emplace_back(u, u, mu);
     Eigen::SparseMatrix<double> A(2 * unknowns_, 2 * unknowns_);
     A.setFromTriplets(triplets.begin(), triplets.end());
-    if (!analyzed_) {
-      solver_.analyzePattern(A);
-      analyzed_ = true;
+    Eigen::VectorXd solution;
+    if (unknowns_ <= kDirectUnknowns) {
+      if (!analyzed_) {
+        solver_.analyzePattern(A);
+        analyzed_ = true;
+      }
+      solver_.factorize(A);
+      if (solver_.info() != Eigen::Success) return false;
+      solution = solver_.solve(rhs);
+      if (solver_.info() != Eigen::Success) return false;
+    } else {
+      // Large meshes: conjugate gradients from the last step's direction. The step only needs
+      // to be a descent direction (the line search decides), so a loose tolerance does.
+      iterative_.setTolerance(1e-3);
+      iterative_.setMaxIterations(200);
+      iterative_.compute(A);
+      if (last_.size() != rhs.size()) last_ = Eigen::VectorXd::Zero(rhs.size());
+      solution = iterative_.solveWithGuess(rhs, last_);
+      if (!solution.allFinite() || !(solution.dot(rhs) > 0)) return false;
+      last_ = solution;
     }
-    solver_.factorize(A);
-    if (solver_.info() != Eigen::Success) return false;
-    const Eigen::VectorXd solution = solver_.solve(rhs);
-    if (solver_.info() != Eigen::Success) return false;
     std::vector<Point2> d(s_.p.size());
     for (std::size_t v = 0; v < s_.p.size(); ++v) d[v] = Point2{solution[2 * v], solution[2 * v + 1]};
 
@@ -807,8 +821,13 @@ class Relaxation {
   Rest rest_self_, rest_onto_;
   std::vector<std::vector<std::pair<std::size_t, int>>> corners_of_;
   int unknowns_ = 0;
+  // Up to this many vertices each step's system is factorized; above, it is
+  // solved by conjugate gradients (the factorization was two thirds of the time at 25k).
+  static constexpr int kDirectUnknowns = 10000;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
   bool analyzed_ = false;
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> iterative_;
+  Eigen::VectorXd last_;
 };
 
 std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::size_t& crossing_count) const {
