@@ -117,9 +117,14 @@ BOOST_DATA_TEST_CASE(a_deformed_copy_is_recovered, bdata::make(kRecoveries), r) 
   BOOST_TEST(m.computed == m.predicted);
 }
 
-BOOST_AUTO_TEST_CASE(relaxing_is_deterministic) {
-  const mesh::Mesh source = fixtures::load_fixture({"torus.off", false, 1}), target = fixtures::load_fixture({"elk.off", true, 1});
+// The same inputs give the same map twice, to the bit (torus and, over the hyperbolic polygon,
+// genus 2).
+const Pair kDeterminismPairs[] = {{{"torus.off", false, 1}, {"elk.off", true, 1}}, {{"double_torus.off", false, 2}, {"eight.off", true, 2}}};
+
+BOOST_DATA_TEST_CASE(relaxing_is_deterministic, bdata::make(kDeterminismPairs), pair) {
+  const mesh::Mesh source = fixtures::load_fixture(pair.source), target = fixtures::load_fixture(pair.target);
   const map::SurfaceMap x = map::map_surfaces(source, target), y = map::map_surfaces(source, target);
+  BOOST_TEST_REQUIRE(x.relaxation.relaxed, x.relaxation.status);
   BOOST_TEST_REQUIRE(x.meta.mesh.number_of_vertices() == y.meta.mesh.number_of_vertices());
   bool same = x.meta.target_position == y.meta.target_position;
   for (mesh::Vertex v : x.meta.mesh.vertices()) same = same && x.meta.mesh.point(v) == y.meta.mesh.point(v);
