@@ -329,8 +329,7 @@ int run_map(const Arguments& args) {
       const map::ClassCandidate& cc = m.candidates[i];
       json c = {{"homology_matrix", cc.homology}, {"energy", std::isfinite(cc.energy) ? json(cc.energy) : json(nullptr)}, {"relaxed", cc.relaxed}};
       if (cc.target_base != map::ClassCandidate::kDefaultBase) {
-        c["target_base"] = target_vertex_number(cc.target_base);  // map it again: --target-base V --target-basis J --rotate K
-        c["target_basis"] = cc.target_basis;
+        c["target_base"] = target_vertex_number(cc.target_base);  // map it again: --target-base V --rotate K
         c["rotate"] = cc.rotate;
       }
       list.push_back(std::move(c));

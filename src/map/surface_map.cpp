@@ -697,50 +697,44 @@ SurfaceMap map_searching_bases(const Mesh& source, const Mesh& target, const top
   const Vertex home = default_base(target);
   const DefaultCoordinates d(target, ts);
   // One canonical basis per base (two were tried: on the symmetric double torus no second basis
-  // came closer, and the search took twice as long).
-  constexpr std::size_t kBaseCandidates = 12, kBasesPerBase = 1;
-  std::vector<topology::BasisSet> sets;
-  std::vector<Vertex> bases;
-  std::vector<QMatrix> to_default;
-  std::vector<Vertex> tried_bases{home};
-  for (Vertex v : matching_bases(source, default_base(source), target, kBaseCandidates))
-    if (v != home) tried_bases.push_back(v);
-  for (Vertex v : tried_bases)
-    for (std::size_t count = kBasesPerBase; count >= 1; --count) {
-      try {
-        Rebased r = rebase(target, v, count, d);
-        sets.push_back(std::move(r.set));
-        to_default.push_back(std::move(r.to_default));
-        bases.push_back(v);
-        break;
-      } catch (const std::exception&) {
-        // fewer bases from there, or a base the basis search cannot start from (canonical_bases
-        // still refuses a few with a logic_error: "the cut along the loops is not one disk")
-      }
+  // came closer, and the search took twice as long). The default base's is `ts` itself.
+  constexpr std::size_t kBaseCandidates = 12;
+  std::vector<topology::BasisSet> sets{ts};
+  std::vector<Vertex> bases{home};
+  std::vector<QMatrix> to_default{multiply(to_q(ts.bases.at(0).classes), d.inverse)};  // the identity
+  for (Vertex v : matching_bases(source, default_base(source), target, kBaseCandidates)) {
+    if (v == home) continue;
+    try {
+      Rebased r = rebase(target, v, 1, d);
+      sets.push_back(std::move(r.set));
+      to_default.push_back(std::move(r.to_default));
+      bases.push_back(v);
+    } catch (const std::exception&) {
+      // a base the basis search cannot start from is skipped (canonical_bases still refuses a
+      // few with a logic_error: "the cut along the loops is not one disk")
     }
-  if (sets.empty()) return map_surfaces(ss, ts, options);
+  }
   // Every base with every rotation, judged by its raw map's energy.
   struct Tried {
-    std::size_t set, basis;
+    std::size_t set;
     int rotate;
     double energy;
   };
   std::vector<Tried> tried;
   const param::DiskEmbedding src = param::embed_disk(param::slice_along_basis(ss, 0), options.embed);
   for (std::size_t s = 0; s < sets.size(); ++s)
-    for (std::size_t j = 0; j < sets[s].bases.size(); ++j)
-      for (int k = 0; k < genus; ++k) {
-        const std::vector<Loop> rotated = rotate_loops(sets[s].mesh, sets[s].bases[j].loops, k);
-        const param::DiskEmbedding tgt = param::embed_disk(param::slice_along_loops(sets[s].mesh, sets[s].input_location, sets[s].base, rotated), options.embed);
-        const double e = relax::map_energy(src, tgt);
-        tried.push_back({s, j, k, std::isfinite(e) ? e : std::numeric_limits<double>::infinity()});
-      }
+    for (int k = 0; k < genus; ++k) {
+      const std::vector<Loop> rotated = rotate_loops(sets[s].mesh, sets[s].bases[0].loops, k);
+      const param::DiskEmbedding tgt = param::embed_disk(param::slice_along_loops(sets[s].mesh, sets[s].input_location, sets[s].base, rotated), options.embed);
+      const double e = relax::map_energy(src, tgt);
+      tried.push_back({s, k, std::isfinite(e) ? e : std::numeric_limits<double>::infinity()});
+    }
   std::stable_sort(tried.begin(), tried.end(), [](const Tried& a, const Tried& b) { return a.energy < b.energy; });
   const double searched = seconds_since(t0);
   std::vector<ClassCandidate> listed;
   for (const Tried& t : tried)
-    listed.push_back({in_coordinates(predicted_homology(ss, sets[t.set], 0, t.basis, t.rotate), to_default[t.set]), t.energy, false,
-                      static_cast<std::uint32_t>(bases[t.set].idx()), t.rotate, t.basis});
+    listed.push_back({in_coordinates(predicted_homology(ss, sets[t.set], 0, 0, t.rotate), to_default[t.set]), t.energy, false,
+                      static_cast<std::uint32_t>(bases[t.set].idx()), t.rotate});
   // The best mapped in full. When it does not stand out (half the energy of the best of another
   // class), that one and the default bases' map are mapped too, so that auto never ends below a
   // plain map. The least distortion measured on the meta-mesh is kept.
@@ -751,11 +745,10 @@ SurfaceMap map_searching_bases(const Mesh& source, const Mesh& target, const top
   bool have = false;
   for (std::size_t i = 0; i < tried.size(); ++i) {
     const Tried& t = tried[i];
-    if (!(i == 0 || (!stands_out && (i == rival || (bases[t.set] == home && t.basis == 0 && t.rotate == 0))))) continue;
+    if (!(i == 0 || (!stands_out && (i == rival || (t.set == 0 && t.rotate == 0))))) continue;
     MapOptions o = options;
     o.homotopy_auto = false;
     o.rotate = t.rotate;
-    o.target_basis = t.basis;
     SurfaceMap m = map_surfaces(ss, sets[t.set], o);
     m.predicted = in_coordinates(m.predicted, to_default[t.set]);
     m.computed = in_coordinates(m.computed, to_default[t.set]);

@@ -52,8 +52,7 @@ struct ClassCandidate {
   double energy = 0;                        // the relaxed map's (relax/relax_map.h), or the raw map's
   bool relaxed = false;
   std::uint32_t target_base = kDefaultBase; // g >= 2: the target vertex its loops start from (map/base_search.h)
-  int rotate = 0;                           // with that base, and its basis
-  std::size_t target_basis = 0;
+  int rotate = 0;                           // with that base
   static constexpr std::uint32_t kDefaultBase = UINT32_MAX;  // the default bases'
 };
 

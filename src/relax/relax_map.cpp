@@ -81,7 +81,8 @@ struct Glued {
   double klein = 1;                 // ideal coordinates times this are Klein's
   std::vector<Motion> pairing;      // side k onto its partner, parameter t -> 1 - t
   std::vector<Motion> to_corner;    // per corner k: the group element taking corner 0 to it
-  std::vector<Eigen::Matrix2d> fan; // per sector: ideal -> rounded
+  Eigen::Matrix3d to_klein = Eigen::Matrix3d::Identity();  // ideal coordinates -> Klein's (genus >= 2)
+  std::vector<Eigen::Matrix2d> fan, fan_inverse;  // per sector: ideal -> rounded, and back
   Point2 centre;
 
   explicit Glued(const param::PolygonDomain& d) : dom(d), ideal(d), hyperbolic(d.genus >= 2) {
@@ -96,8 +97,8 @@ struct Glued {
       // circumradius tanh R with cosh R = cot(pi / n) cot(angle / 2), the angle 2 pi / n
       const double c = 1 / std::tan(pi / nn);
       klein = std::sqrt(1 - 1 / (c * c * c * c));
-      Eigen::Matrix3d to_klein = Eigen::Matrix3d::Identity(), from_klein = Eigen::Matrix3d::Identity();
       to_klein(0, 0) = to_klein(1, 1) = klein;
+      Eigen::Matrix3d from_klein = Eigen::Matrix3d::Identity();
       from_klein(0, 0) = from_klein(1, 1) = 1 / klein;
       for (std::size_t k = 0; k < n; ++k) {
         const std::size_t q = d.partner(k);
@@ -118,6 +119,7 @@ struct Glued {
       from << ideal.corner(k).x, ideal.corner(k + 1).x, ideal.corner(k).y, ideal.corner(k + 1).y;
       to << d.corner(k).x - centre.x, d.corner(k + 1).x - centre.x, d.corner(k).y - centre.y, d.corner(k + 1).y - centre.y;
       fan.push_back(to * from.inverse());
+      fan_inverse.push_back(fan.back().inverse());
     }
     // corner 0 is the start of side 0; pairing k takes corner k to corner partner(k) + 1 and
     // corner k + 1 to corner partner(k): walk the corners' cycle
@@ -169,10 +171,10 @@ struct Glued {
     // the sector of the rounded point's angle, or a neighbour (the two fans differ by rounding)
     const std::size_t guess = sector(q), n = sides();
     for (std::size_t s : {guess, (guess + 1) % n, (guess + n - 1) % n}) {
-      const Eigen::Vector2d r = fan[s].inverse() * Eigen::Vector2d(q.x, q.y);
+      const Eigen::Vector2d r = fan_inverse[s] * Eigen::Vector2d(q.x, q.y);
       if (sector({r[0], r[1]}) == s) return {r[0], r[1]};
     }
-    const Eigen::Vector2d r = fan[guess].inverse() * Eigen::Vector2d(q.x, q.y);
+    const Eigen::Vector2d r = fan_inverse[guess] * Eigen::Vector2d(q.x, q.y);
     return {r[0], r[1]};
   }
   // Coordinates in which the triangle around `at` (ideal coordinates) is measured: the plane's
@@ -187,8 +189,6 @@ struct Glued {
     boost.topRightCorner<2, 1>() = -g * v;
     boost.bottomLeftCorner<1, 2>() = -g * v.transpose();
     boost(2, 2) = g;
-    Eigen::Matrix3d to_klein = Eigen::Matrix3d::Identity();
-    to_klein(0, 0) = to_klein(1, 1) = klein;
     return {boost * to_klein};
   }
   // The polygon's area in the measure above: the unit square's, or 4 pi (g - 1).
@@ -489,7 +489,6 @@ class Relaxation {
     corners_of_.assign(n, {});
     for (std::size_t f = 0; f < s_.corner_vertex.size(); ++f)
       for (int i = 0; i < 3; ++i) corners_of_[s_.corner_vertex[f][static_cast<std::size_t>(i)].idx()].push_back({f, i});
-    unknowns_ = static_cast<int>(n);
     return aim(nullptr) ? std::string() : "the embedding has a degenerate triangle";
   }
 
@@ -524,8 +523,9 @@ class Relaxation {
   bool step() {
     const std::size_t faces = s_.corner_vertex.size();
     std::vector<Eigen::Triplet<double>> triplets;
-    triplets.reserve(faces * 36 + 2 * static_cast<std::size_t>(unknowns_));
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * unknowns_);
+    const int unknowns = static_cast<int>(s_.p.size());  // every vertex moves
+    triplets.reserve(faces * 36 + 2 * s_.p.size());
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * unknowns);
     double diagonal = 0;
     // The energy's local model: each corner's point y (its chart point, or its vertex's image on
     // the source) moves with its vertex as y + M delta; a face's Jacobian J = sum_i y_i g_i^T
@@ -596,12 +596,12 @@ class Relaxation {
       if (!add_term(f, rest_onto_, y, dy, 1.0)) return false;
     }
     // A small proximal term keeps the system definite (and the step local).
-    const double mu = 1e-6 * diagonal / std::max(1, 2 * unknowns_);
-    for (int u = 0; u < 2 * unknowns_; ++u) triplets.emplace_back(u, u, mu);
-    Eigen::SparseMatrix<double> A(2 * unknowns_, 2 * unknowns_);
+    const double mu = 1e-6 * diagonal / std::max(1, 2 * unknowns);
+    for (int u = 0; u < 2 * unknowns; ++u) triplets.emplace_back(u, u, mu);
+    Eigen::SparseMatrix<double> A(2 * unknowns, 2 * unknowns);
     A.setFromTriplets(triplets.begin(), triplets.end());
     Eigen::VectorXd solution;
-    if (unknowns_ <= kDirectUnknowns) {
+    if (s_.p.size() <= kDirectVertices) {
       if (!analyzed_) {
         solver_.analyzePattern(A);
         analyzed_ = true;
@@ -820,10 +820,9 @@ class Relaxation {
   State s_;
   Rest rest_self_, rest_onto_;
   std::vector<std::vector<std::pair<std::size_t, int>>> corners_of_;
-  int unknowns_ = 0;
   // Up to this many vertices each step's system is factorized; above, it is
   // solved by conjugate gradients (the factorization was two thirds of the time at 25k).
-  static constexpr int kDirectUnknowns = 10000;
+  static constexpr std::size_t kDirectVertices = 10000;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
   bool analyzed_ = false;
   Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> iterative_;

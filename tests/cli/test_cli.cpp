@@ -430,14 +430,13 @@ BOOST_AUTO_TEST_CASE(map_homotopy_auto_on_genus_two_names_its_base) {
   BOOST_TEST_REQUIRE(j["homotopy"]["candidates"].size() >= 4u);
   const auto& chosen = j["homotopy"]["candidates"][j["homotopy"]["chosen"].get<std::size_t>()];
   BOOST_TEST((chosen["homology_matrix"] == j["homology_matrix_measured"]));
-  for (const auto& c : j["homotopy"]["candidates"]) BOOST_TEST((c.contains("target_base") && c.contains("target_basis") && c.contains("rotate")));
+  for (const auto& c : j["homotopy"]["candidates"]) BOOST_TEST((c.contains("target_base") && c.contains("rotate")));
   BOOST_TEST(j["certificate"]["valid"].get<bool>());
   const Run v = topomap("verify '" + dir.string() + "'");
   BOOST_TEST(v.code == 0, v.out);
   const fs::path again = dir / "again";
   const Run a = topomap("map " + data("double_torus.off") + " " + external("eight.off") + " --target-base " + std::to_string(chosen["target_base"].get<long>()) +
-                        " --target-basis " + std::to_string(chosen["target_basis"].get<int>()) + " --rotate " + std::to_string(chosen["rotate"].get<int>()) +
-                        " --morph 0.5 -o '" + again.string() + "'");
+                        " --rotate " + std::to_string(chosen["rotate"].get<int>()) + " --morph 0.5 -o '" + again.string() + "'");
   BOOST_TEST_REQUIRE(a.code == 0, a.err);
   const auto k = nlohmann::json::parse(slurp(again / "report.json"));
   BOOST_TEST((k["homology_matrix_measured"] == chosen["homology_matrix"]));
