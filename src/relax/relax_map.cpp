@@ -1,5 +1,7 @@
 #include "relax/relax_map.h"
 
+#include "relax/local_global.h"
+
 #include "exact/point_locator.h"
 #include "mesh/build_mesh.h"
 #include "mesh/distortion.h"
@@ -301,36 +303,11 @@ struct State {
   }
 };
 
-struct Rest {
-  std::vector<std::array<Vector3, 2>> edges;  // per face, unit-area target edges from corner 0
-  std::vector<Eigen::Matrix2d> inverse;        // per face, inverse of the flattened edge matrix
-  std::vector<double> area;
-};
-
-Rest rest_shapes(const Mesh& t, const State& s, double scale) {
-  Rest r;
-  for (std::size_t f = 0; f < s.corner_vertex.size(); ++f) {
-    const auto& c = s.corner_vertex[f];
-    const Vector3 e1 = (t.point(c[1]) - t.point(c[0])) * scale, e2 = (t.point(c[2]) - t.point(c[0])) * scale;
-    const double l1 = std::sqrt(e1.squared_length());
-    const double twice = std::sqrt(CGAL::cross_product(e1, e2).squared_length());
-    Eigen::Matrix2d m;
-    m << l1, (e1 * e2) / l1, 0, twice / l1;
-    r.edges.push_back({e1, e2});
-    r.inverse.push_back(m.inverse());
-    r.area.push_back(twice / 2);
-  }
-  return r;
-}
-
 // The weight of the parameterization's own energy beside the map's: small, but a barrier
 // against chart triangles that flatten where the images' chords do not see it (a long thin
 // triangle over a curved part of the source).
 constexpr double kPolygonWeight = 0.05;
 
-double face_energy(const Rest& r, std::size_t f, const Point3& y0, const Point3& y1, const Point3& y2) {
-  return mesh::symmetric_dirichlet(mesh::stretch_invariants(r.edges[f][0], r.edges[f][1], y1 - y0, y2 - y0));
-}
 
 
 
@@ -497,8 +474,8 @@ class Relaxation {
   bool aim(const SourceImage* onto) {
     onto_ = onto;
     const double area = surface_area(surface_);
-    rest_self_ = rest_shapes(surface_, s_, std::sqrt(glued_.area() / area));
-    rest_onto_ = rest_shapes(surface_, s_, std::sqrt(1.0 / area));
+    rest_self_ = rest_shapes(surface_, s_.corner_vertex, std::sqrt(glued_.area() / area));
+    rest_onto_ = rest_shapes(surface_, s_.corner_vertex, std::sqrt(1.0 / area));
     if (onto) {
       s_.image.resize(s_.p.size());
       for (std::size_t v = 0; v < s_.p.size(); ++v)
@@ -522,57 +499,19 @@ class Relaxation {
   // One local-global step and its line search; false when it could not lower the energy.
   bool step() {
     const std::size_t faces = s_.corner_vertex.size();
-    std::vector<Eigen::Triplet<double>> triplets;
-    const int unknowns = static_cast<int>(s_.p.size());  // every vertex moves
-    triplets.reserve(faces * 36 + 2 * s_.p.size());
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * unknowns);
-    double diagonal = 0;
+    step_.begin(s_.p.size());
     // The energy's local model: each corner's point y (its chart point, or its vertex's image on
     // the source) moves with its vertex as y + M delta; a face's Jacobian J = sum_i y_i g_i^T
     // (3 x 2; its third row zero in the plane) is then linear in the moves, and the local-global
     // weights W of symmetric Dirichlet make the step a reweighted least-squares one with the
     // energy's gradient.
-    using Mat32 = Eigen::Matrix<double, 3, 2>;
     std::vector<Mat32> M(onto_ ? s_.p.size() : 0);
     if (onto_)
       for (std::size_t v = 0; v < s_.p.size(); ++v) {
         Point3 y;
         if (!onto_->at(s_.p[v], y, &M[v])) return false;
       }
-    auto add_term = [&](std::size_t f, const Rest& rest, const std::array<Eigen::Vector3d, 3>& y, const std::array<Mat32, 3>& dy, double weight) {
-      const auto& cv = s_.corner_vertex[f];
-      const Eigen::Matrix2d& D = rest.inverse[f];
-      const Eigen::Vector2d g1 = D.row(0).transpose(), g2 = D.row(1).transpose();
-      const std::array<Eigen::Vector2d, 3> g{-g1 - g2, g1, g2};
-      Mat32 J = Mat32::Zero();
-      for (std::size_t k = 0; k < 3; ++k) J += y[k] * g[k].transpose();
-      Eigen::JacobiSVD<Mat32> svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
-      const Mat32 U = svd.matrixU().leftCols<2>();
-      const Eigen::Matrix2d V = svd.matrixV();
-      const Eigen::Vector2d sv = svd.singularValues();
-      if (!(sv[1] > 0)) return false;
-      Eigen::Vector2d w;
-      for (int i = 0; i < 2; ++i) w[i] = std::sqrt((sv[i] + 1) * (sv[i] * sv[i] + 1) / (sv[i] * sv[i] * sv[i]));
-      const Eigen::Vector3d normal = U.col(0).cross(U.col(1));
-      const Eigen::Matrix3d W = U * w.asDiagonal() * U.transpose() + w.maxCoeff() * normal * normal.transpose();
-      const Mat32 C0 = W * (J - U * V.transpose());
-      const double area = weight * rest.area[f];
-      std::array<Mat32, 3> K;
-      for (std::size_t k = 0; k < 3; ++k) K[k] = W * dy[k];
-      for (std::size_t a = 0; a < 3; ++a) {
-        const int ui = static_cast<int>(cv[a].idx());
-        rhs.segment<2>(2 * ui) -= area * K[a].transpose() * C0 * g[a];
-        for (std::size_t b = 0; b < 3; ++b) {
-          const int uj = static_cast<int>(cv[b].idx());
-          const Eigen::Matrix2d block = area * g[a].dot(g[b]) * K[a].transpose() * K[b];
-          for (int r = 0; r < 2; ++r)
-            for (int c = 0; c < 2; ++c) triplets.emplace_back(2 * ui + r, 2 * uj + c, block(r, c));
-          if (a == b) diagonal += block.trace();
-        }
-      }
-      return true;
-    };
-    const double self_area = rest_self_total_area();
+    const double self_area = rest_self_.total_area();
     for (std::size_t f = 0; f < faces; ++f) {
       const auto& cv = s_.corner_vertex[f];
       std::array<Eigen::Vector3d, 3> y;
@@ -586,41 +525,17 @@ class Relaxation {
         dy[k].setZero();
         dy[k].topRows<2>() = measure.jacobian(x[k]) * s_.chart[f][k].jacobian(s_.p[cv[k].idx()]);
       }
-      if (!add_term(f, rest_self_, y, dy, (onto_ ? kPolygonWeight : 1.0) / self_area)) return false;
+      if (!step_.add(cv, rest_self_, f, y, dy, (onto_ ? kPolygonWeight : 1.0) / self_area)) return false;
       if (!onto_) continue;
       for (std::size_t k = 0; k < 3; ++k) {  // on the source
         const Point3& q = s_.image[cv[k].idx()];
         y[k] = {q.x(), q.y(), q.z()};
         dy[k] = M[cv[k].idx()];
       }
-      if (!add_term(f, rest_onto_, y, dy, 1.0)) return false;
+      if (!step_.add(cv, rest_onto_, f, y, dy, 1.0)) return false;
     }
-    // A small proximal term keeps the system definite (and the step local).
-    const double mu = 1e-6 * diagonal / std::max(1, 2 * unknowns);
-    for (int u = 0; u < 2 * unknowns; ++u) triplets.emplace_back(u, u, mu);
-    Eigen::SparseMatrix<double> A(2 * unknowns, 2 * unknowns);
-    A.setFromTriplets(triplets.begin(), triplets.end());
     Eigen::VectorXd solution;
-    if (s_.p.size() <= kDirectVertices) {
-      if (!analyzed_) {
-        solver_.analyzePattern(A);
-        analyzed_ = true;
-      }
-      solver_.factorize(A);
-      if (solver_.info() != Eigen::Success) return false;
-      solution = solver_.solve(rhs);
-      if (solver_.info() != Eigen::Success) return false;
-    } else {
-      // Large meshes: conjugate gradients from the last step's direction. The step only needs
-      // to be a descent direction (the line search decides), so a loose tolerance does.
-      iterative_.setTolerance(1e-3);
-      iterative_.setMaxIterations(200);
-      iterative_.compute(A);
-      if (last_.size() != rhs.size()) last_ = Eigen::VectorXd::Zero(rhs.size());
-      solution = iterative_.solveWithGuess(rhs, last_);
-      if (!solution.allFinite() || !(solution.dot(rhs) > 0)) return false;
-      last_ = solution;
-    }
+    if (!step_.solve(solution)) return false;
     std::vector<Point2> d(s_.p.size());
     for (std::size_t v = 0; v < s_.p.size(); ++v) d[v] = Point2{solution[2 * v], solution[2 * v + 1]};
 
@@ -775,14 +690,8 @@ class Relaxation {
       }
       self += rest_self_.area[f] * face_energy(rest_self_, f, y[0], y[1], y[2]);
     }
-    const double polygon = rest_self_total_area();
+    const double polygon = rest_self_.total_area();
     return onto_ ? onto + kPolygonWeight * self / polygon : self / polygon;
-  }
-
-  double rest_self_total_area() const {
-    double a = 0;
-    for (double x : rest_self_.area) a += x;
-    return a;
   }
 
   double flip_bound(const std::vector<Point2>& d) const {
@@ -818,15 +727,9 @@ class Relaxation {
   Vertex base_;
   const SourceImage* onto_ = nullptr;
   State s_;
-  Rest rest_self_, rest_onto_;
+  RestShapes rest_self_, rest_onto_;
   std::vector<std::vector<std::pair<std::size_t, int>>> corners_of_;
-  // Up to this many vertices each step's system is factorized; above, it is
-  // solved by conjugate gradients (the factorization was two thirds of the time at 25k).
-  static constexpr std::size_t kDirectVertices = 10000;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
-  bool analyzed_ = false;
-  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> iterative_;
-  Eigen::VectorXd last_;
+  LocalGlobalStep step_;
 };
 
 std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::size_t& crossing_count) const {

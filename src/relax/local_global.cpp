@@ -1,0 +1,106 @@
+#include "relax/local_global.h"
+
+#include "mesh/distortion.h"
+
+#include <cmath>
+
+namespace topomap::relax {
+
+double RestShapes::total_area() const {
+  double a = 0;
+  for (double x : area) a += x;
+  return a;
+}
+
+RestShapes rest_shapes(const mesh::Mesh& m, const std::vector<std::array<mesh::Vertex, 3>>& corners, double scale) {
+  RestShapes r;
+  r.edges.reserve(corners.size());
+  r.inverse.reserve(corners.size());
+  r.area.reserve(corners.size());
+  for (const auto& c : corners) {
+    const mesh::Vector3 e1 = (m.point(c[1]) - m.point(c[0])) * scale, e2 = (m.point(c[2]) - m.point(c[0])) * scale;
+    const double l1 = std::sqrt(e1.squared_length());
+    const double twice = std::sqrt(CGAL::cross_product(e1, e2).squared_length());
+    Eigen::Matrix2d flat;
+    flat << l1, (e1 * e2) / l1, 0, twice / l1;
+    r.edges.push_back({e1, e2});
+    r.inverse.push_back(flat.inverse());
+    r.area.push_back(twice / 2);
+  }
+  return r;
+}
+
+double face_energy(const RestShapes& r, std::size_t f, const mesh::Point3& y0, const mesh::Point3& y1, const mesh::Point3& y2) {
+  return mesh::symmetric_dirichlet(mesh::stretch_invariants(r.edges[f][0], r.edges[f][1], y1 - y0, y2 - y0));
+}
+
+void LocalGlobalStep::begin(std::size_t vertices) {
+  vertices_ = vertices;
+  triplets_.clear();
+  rhs_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(2 * vertices));
+  diagonal_ = 0;
+}
+
+bool LocalGlobalStep::add(const std::array<mesh::Vertex, 3>& cv, const RestShapes& rest, std::size_t f, const std::array<Eigen::Vector3d, 3>& y,
+                          const std::array<Mat32, 3>& dy, double weight) {
+  const Eigen::Matrix2d& D = rest.inverse[f];
+  const Eigen::Vector2d g1 = D.row(0).transpose(), g2 = D.row(1).transpose();
+  const std::array<Eigen::Vector2d, 3> g{-g1 - g2, g1, g2};
+  Mat32 J = Mat32::Zero();
+  for (std::size_t k = 0; k < 3; ++k) J += y[k] * g[k].transpose();
+  Eigen::JacobiSVD<Mat32> svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Mat32 U = svd.matrixU().leftCols<2>();
+  const Eigen::Matrix2d V = svd.matrixV();
+  const Eigen::Vector2d sv = svd.singularValues();
+  if (!(sv[1] > 0)) return false;
+  Eigen::Vector2d w;
+  for (int i = 0; i < 2; ++i) w[i] = std::sqrt((sv[i] + 1) * (sv[i] * sv[i] + 1) / (sv[i] * sv[i] * sv[i]));
+  const Eigen::Vector3d normal = U.col(0).cross(U.col(1));
+  const Eigen::Matrix3d W = U * w.asDiagonal() * U.transpose() + w.maxCoeff() * normal * normal.transpose();
+  const Mat32 C0 = W * (J - U * V.transpose());
+  const double area = weight * rest.area[f];
+  std::array<Mat32, 3> K;
+  for (std::size_t k = 0; k < 3; ++k) K[k] = W * dy[k];
+  for (std::size_t a = 0; a < 3; ++a) {
+    const int ui = static_cast<int>(cv[a].idx());
+    rhs_.segment<2>(2 * ui) -= area * K[a].transpose() * C0 * g[a];
+    for (std::size_t b = 0; b < 3; ++b) {
+      const int uj = static_cast<int>(cv[b].idx());
+      const Eigen::Matrix2d block = area * g[a].dot(g[b]) * K[a].transpose() * K[b];
+      for (int r = 0; r < 2; ++r)
+        for (int c = 0; c < 2; ++c) triplets_.emplace_back(2 * ui + r, 2 * uj + c, block(r, c));
+      if (a == b) diagonal_ += block.trace();
+    }
+  }
+  return true;
+}
+
+bool LocalGlobalStep::solve(Eigen::VectorXd& solution) {
+  const int unknowns = static_cast<int>(2 * vertices_);
+  const double mu = 1e-6 * diagonal_ / std::max(1, unknowns);
+  for (int u = 0; u < unknowns; ++u) triplets_.emplace_back(u, u, mu);
+  Eigen::SparseMatrix<double> A(unknowns, unknowns);
+  A.setFromTriplets(triplets_.begin(), triplets_.end());
+  if (vertices_ <= kDirectVertices) {
+    if (!analyzed_) {
+      direct_.analyzePattern(A);
+      analyzed_ = true;
+    }
+    direct_.factorize(A);
+    if (direct_.info() != Eigen::Success) return false;
+    solution = direct_.solve(rhs_);
+    return direct_.info() == Eigen::Success;
+  }
+  // Large meshes: conjugate gradients from the last step's direction. The step only needs to
+  // be a descent direction (the line search decides), so a loose tolerance does.
+  iterative_.setTolerance(1e-3);
+  iterative_.setMaxIterations(200);
+  iterative_.compute(A);
+  if (last_.size() != rhs_.size()) last_ = Eigen::VectorXd::Zero(rhs_.size());
+  solution = iterative_.solveWithGuess(rhs_, last_);
+  if (!solution.allFinite() || !(solution.dot(rhs_) > 0)) return false;
+  last_ = solution;
+  return true;
+}
+
+}  // namespace topomap::relax

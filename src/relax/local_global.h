@@ -1,0 +1,66 @@
+#pragma once
+// The relaxation core both relaxations share (the glued polygon of genus >= 1, relax_map.h, and
+// the sphere of genus 0, sphere_map.h): one local-global step of the symmetric Dirichlet energy
+// (Rabinovich et al., "Scalable locally injective mappings", 2017).
+//
+// A mesh moves; each of its vertices has two unknowns (a move in its chart, or in its tangent
+// plane). Each energy term is a triangle with a rest shape (a mesh triangle at some scale) and
+// its current corners y_k in space, each moving with its vertex as y_k + dy_k delta (dy_k the
+// 3 x 2 derivative). The triangle's Jacobian is then linear in the moves, and the local-global
+// weights of symmetric Dirichlet make the step a reweighted least-squares one that descends
+// the energy. What the step means (charts, images on another surface) and the line search that
+// keeps triangles from folding belong to the caller. Floating point: nothing here decides topology.
+#include "mesh/mesh_types.h"
+
+#include <Eigen/Dense>
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+
+#include <array>
+#include <vector>
+
+namespace topomap::relax {
+
+using Mat32 = Eigen::Matrix<double, 3, 2>;
+
+// Per face, its rest triangle: the mesh triangle (corners as given) times `scale`.
+struct RestShapes {
+  std::vector<std::array<mesh::Vector3, 2>> edges;  // edges from corner 0
+  std::vector<Eigen::Matrix2d> inverse;             // inverse of the flattened edge matrix
+  std::vector<double> area;
+  double total_area() const;
+};
+RestShapes rest_shapes(const mesh::Mesh& m, const std::vector<std::array<mesh::Vertex, 3>>& corners, double scale);
+
+// Symmetric Dirichlet of face f's rest triangle onto the triangle y0 y1 y2 (infinite when that
+// one is flat).
+double face_energy(const RestShapes& r, std::size_t f, const mesh::Point3& y0, const mesh::Point3& y1, const mesh::Point3& y2);
+
+class LocalGlobalStep {
+ public:
+  // Starts a step for `vertices` moving vertices (2 unknowns each).
+  void begin(std::size_t vertices);
+  // Adds face f's term, weighted by weight times its rest area; false when its triangle is flat.
+  bool add(const std::array<mesh::Vertex, 3>& corners, const RestShapes& rest, std::size_t f, const std::array<Eigen::Vector3d, 3>& y,
+           const std::array<Mat32, 3>& dy, double weight);
+  // The moves (2 per vertex) that minimize the model, with a small proximal term that keeps the
+  // system definite and the step local. A factorization up to kDirectVertices vertices (its
+  // pattern analysed once), conjugate gradients from the last step's moves above. False when
+  // the solve failed.
+  bool solve(Eigen::VectorXd& moves);
+
+  static constexpr std::size_t kDirectVertices = 10000;
+
+ private:
+  std::size_t vertices_ = 0;
+  std::vector<Eigen::Triplet<double>> triplets_;
+  Eigen::VectorXd rhs_;
+  double diagonal_ = 0;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> direct_;
+  bool analyzed_ = false;
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> iterative_;
+  Eigen::VectorXd last_;
+};
+
+}  // namespace topomap::relax
