@@ -50,7 +50,7 @@ bool make_output_dir(const fs::path& dir) {
   return true;
 }
 
-std::optional<ClosedMesh> read_closed_mesh(const std::string& file) {
+std::optional<ClosedMesh> read_closed_mesh(const std::string& file, bool genus_zero) {
   ClosedMesh m;
   std::optional<mesh::LoadedMesh> loaded = read_mesh(file);
   if (!loaded) return std::nullopt;
@@ -60,8 +60,8 @@ std::optional<ClosedMesh> read_closed_mesh(const std::string& file) {
     report_input_error(file, "surfaces with boundary are mapped through their features");
     return std::nullopt;
   }
-  if (m.report.genus == 0) {
-    report_input_error(file, "genus-0 meshes need feature curves");
+  if (m.report.genus == 0 && !genus_zero) {
+    report_input_error(file, "genus-0 meshes are mapped by 'topomap map' (this command needs genus >= 1)");
     return std::nullopt;
   }
   return m;

@@ -27,7 +27,8 @@ bool make_output_dir(const std::filesystem::path& dir);
 
 // Reads `file` (warnings to stderr) and checks that it is a closed mesh of genus >= 1; reports the
 // problem in one line and returns nullopt otherwise.
-std::optional<ClosedMesh> read_closed_mesh(const std::string& file);
+// genus_zero: closed genus-0 meshes are accepted too (topomap map maps them on the sphere).
+std::optional<ClosedMesh> read_closed_mesh(const std::string& file, bool genus_zero = false);
 
 // Whether two paths name the same existing file.
 bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);

@@ -162,12 +162,17 @@ int run_map(const Arguments& args) {
       boundaries[i] = r.boundary_loops.size();
       continue;
     }
-    std::optional<ClosedMesh> closed = read_closed_mesh(files[i]);
+    std::optional<ClosedMesh> closed = read_closed_mesh(files[i], true);
     if (!closed) return kExitInvalidInput;
     meshes[i] = std::move(closed->loaded);
     genus[i] = closed->report.genus;
   }
   const long g0 = genus[0], g1 = genus[1];
+  if (!feature_file && g0 == 0 && !args.flag("--sphere")) {
+    report_input_error(files[0], "genus 0 with no feature file: give --features FILE (see the README), or --sphere for the experimental map on the sphere");
+    return kExitInvalidInput;
+  }
+  if (feature_file && args.flag("--sphere")) throw UsageError("--sphere maps genus 0 without features; it does not combine with --features");
   if (feature_file && boundaries[0] != boundaries[1]) {
     report_input_error(target_file, std::to_string(boundaries[1]) + " boundary loops differ from the source's " + std::to_string(boundaries[0]));
     return kExitInvalidInput;

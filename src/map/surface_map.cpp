@@ -408,6 +408,44 @@ SurfaceMap map_searching_bases(const Mesh& source, const Mesh& target, const top
                                const MapOptions& options);
 // The target's loops from options.target_base; f* in the default bases' coordinates.
 SurfaceMap map_from_target_base(const Mesh& target, const topology::BasisSet& ss, const topology::BasisSet& ts, const MapOptions& options);
+
+// Genus 0: both meshes on the sphere, the map relaxed there, cut along one tetrahedron onto a
+// hexagon and overlaid as any other pair. H1 is trivial: f* is the empty matrix, and the
+// meta-mesh certified as genus 0 is what makes that so.
+SurfaceMap map_genus_zero(const Mesh& source, const Mesh& target, const MapOptions& options) {
+  if (options.rotate != 0) throw std::invalid_argument("--rotate has no meaning for genus 0");
+  SurfaceMap out;
+  out.genus = 0;
+  relax::SphereOptions so;
+  so.relax = options.relax != MapOptions::Relax::Never;
+  so.max_iterations = options.relaxation.max_iterations;
+  so.tolerance = options.relaxation.tolerance;
+  relax::SphereReport report;
+  relax::SphereMap sm = relax::map_spheres(source, target, so, report);
+  out.source = std::move(sm.source);
+  out.target = std::move(sm.target);
+  out.source_input = out.source.sliced.input_location;
+  out.target_input = out.target.sliced.input_location;
+  out.certificate.source_embedding_injective = out.source.certificate.valid();
+  out.certificate.target_embedding_injective = out.target.certificate.valid();
+  out.timings.relax = report.seconds;
+  relax::RelaxReport& r = out.relaxation;
+  r.relaxed = report.relaxed;
+  r.status = report.relaxed ? "" : "not asked (--no-relax)";
+  r.energy_before = report.energy_before;
+  r.energy_after = report.energy_after;
+  r.source_iterations = report.source_iterations;
+  r.target_iterations = report.target_iterations;
+  r.iterations = report.iterations;
+  r.source_relaxed = report.relaxed;
+  r.seconds = report.seconds;
+  out.sphere = report;
+  if (options.preview) return out;
+  GluedOverlay glued;
+  if (!overlay_and_glue(out, glued, 0)) return out;
+  out.certificate.homology_matches_prediction = out.certificate.metamesh_manifold;
+  return out;
+}
 }  // namespace
 
 SurfaceMap map_surfaces(const Mesh& source, const Mesh& target, const MapOptions& options) {
@@ -416,7 +454,7 @@ SurfaceMap map_surfaces(const Mesh& source, const Mesh& target, const MapOptions
     throw std::invalid_argument("surfaces with boundary are mapped through their features");
   if (rs.genus != rt.genus)
     throw std::invalid_argument("genus differs: source " + std::to_string(rs.genus) + ", target " + std::to_string(rt.genus));
-  if (rs.genus < 1) throw std::invalid_argument("genus-0 meshes need feature curves");
+  if (rs.genus == 0) return map_genus_zero(source, target, options);
   check_rotation(static_cast<int>(rs.genus), options.rotate);
   const auto t0 = std::chrono::steady_clock::now();
   const topology::BasisSet ss = default_bases(source, options.source_basis + 1);

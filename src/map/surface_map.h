@@ -18,6 +18,7 @@
 #include "mesh/distortion.h"
 #include "param/disk_embedding.h"
 #include "relax/relax_map.h"
+#include "relax/sphere_map.h"
 
 #include <array>
 #include <memory>
@@ -100,6 +101,7 @@ struct SurfaceMap {
   MapCertificate certificate;
   MapTimings timings;
   relax::RelaxReport relaxation;  // relaxation.relaxed: `source` and `target` are the relaxed embeddings
+  std::optional<relax::SphereReport> sphere;  // genus 0: the map was made on the sphere (relax/sphere_map.h)
   std::vector<ClassCandidate> candidates;  // with homotopy_auto: the classes tried
   mesh::Distortion distortion;    // of the map source -> target, measured on the meta-mesh
   // The target vertex the target's loops start from, when searched for (homotopy_auto, g >= 2);
@@ -112,7 +114,9 @@ std::vector<topology::Loop> rotate_loops(const mesh::Mesh& m, const std::vector<
 // Symplectic check of a 2g x 2g integer matrix in the paper's form (rows a1, b1, ...): F J F^T = J.
 bool is_symplectic(const Matrix& f);
 
-// \pre both closed, connected, oriented, same genus >= 1. Throws std::invalid_argument for
+// \pre both closed, connected, oriented, same genus. Genus 0 is mapped on the sphere
+// (relax/sphere_map.h: no bases, no rotation, f* empty; options.relax Never keeps the
+// harmonic embeddings, only turned into place). Throws std::invalid_argument for
 // unequal genus or a bad rotation, std::runtime_error when a stage fails (with its reason).
 SurfaceMap map_surfaces(const mesh::Mesh& source, const mesh::Mesh& target, const MapOptions& options = {});
 

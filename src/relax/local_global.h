@@ -39,6 +39,14 @@ double face_energy(const RestShapes& r, std::size_t f, const mesh::Point3& y0, c
 
 class LocalGlobalStep {
  public:
+  LocalGlobalStep() = default;
+  // A copy starts afresh (solvers are not copied; the next solve analyses again).
+  LocalGlobalStep(const LocalGlobalStep&) {}
+  LocalGlobalStep& operator=(const LocalGlobalStep&) {
+    analyzed_ = false;
+    last_.resize(0);
+    return *this;
+  }
   // Starts a step for `vertices` moving vertices (2 unknowns each).
   void begin(std::size_t vertices);
   // Adds face f's term, weighted by weight times its rest area; false when its triangle is flat.

@@ -176,7 +176,7 @@ BOOST_AUTO_TEST_CASE(basis_refuses_what_it_cannot_map) {
   const std::string out = "-o '" + (fs::temp_directory_path() / "topomap_basis_refused").string() + "'";
   const Run sphere = topomap("basis " + data("bad/isolated_vertex.off") + " " + out);  // a tetrahedron
   BOOST_TEST(sphere.code == 1);
-  BOOST_TEST(sphere.err.find("genus-0 meshes need feature curves") != std::string::npos);
+  BOOST_TEST(sphere.err.find("this command needs genus >= 1") != std::string::npos);
   const Run open = topomap("basis " + data("edge_cases/open_square.off") + " " + out);
   BOOST_TEST(open.code == 1);
   BOOST_TEST(open.err.find("surfaces with boundary are mapped through their features") != std::string::npos);
@@ -473,6 +473,32 @@ BOOST_AUTO_TEST_CASE(map_refuses_with_one_line) {
 namespace {
 std::string external(const std::string& rel) { return "'" + (fs::path(TOPOMAP_EXTERNAL_DATA_DIR) / rel).string() + "'"; }
 }  // namespace
+
+// Closed genus 0 with no feature file: refused with a way out, or mapped on the sphere with
+// --sphere (certified, verified; the distortion is reported, not yet low).
+BOOST_AUTO_TEST_CASE(map_genus_zero_without_features_on_the_sphere) {
+  const fs::path dir = fs::temp_directory_path() / ("topomap_sphere_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const Run refused = topomap("map " + external("cow.off") + " " + external("bull.off") + " -o '" + dir.string() + "'");
+  BOOST_TEST(refused.code == 1);
+  BOOST_TEST(refused.err.find("--sphere") != std::string::npos, refused.err);
+  BOOST_TEST(std::count(refused.err.begin(), refused.err.end(), '\n') == 1);
+  BOOST_TEST(topomap("map " + external("cow.off") + " " + external("bull.off") + " --sphere --features " + data("features/cow_bull.json") +
+                     " -o '" + dir.string() + "'").code == 2);
+  const Run r = topomap("map " + external("cow.off") + " " + external("bull.off") + " --sphere --morph 0.5 -o '" + dir.string() + "'");
+  BOOST_TEST_REQUIRE(r.code == 0, r.err);
+  const auto j = nlohmann::json::parse(slurp(dir / "report.json"));
+  BOOST_TEST(j["genus"].get<int>() == 0);
+  BOOST_TEST(j["certificate"]["valid"].get<bool>());
+  BOOST_TEST(j["certificate"]["contains_every_vertex"].get<bool>());
+  BOOST_TEST(j["metamesh"]["euler_characteristic"].get<int>() == 2);
+  BOOST_TEST(j["relaxation"]["relaxed"].get<bool>());
+  BOOST_TEST(j["relaxation"]["energy_relaxed"].get<double>() <= j["relaxation"]["energy_raw"].get<double>());
+  BOOST_TEST(j["distortion"]["symmetric_dirichlet"]["mean"].get<double>() >= 1.0);
+  const Run v = topomap("verify '" + dir.string() + "'");
+  BOOST_TEST(v.code == 0, v.out << v.err);
+  fs::remove_all(dir);
+}
 
 BOOST_AUTO_TEST_CASE(map_with_features_aligns_them_and_verifies) {
   const fs::path dir = fs::temp_directory_path() / ("topomap_features_" + std::to_string(::getpid()));

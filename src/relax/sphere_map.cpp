@@ -1,0 +1,1214 @@
+#include "relax/sphere_map.h"
+
+#include "mesh/build_mesh.h"
+#include "relax/local_global.h"
+#include "topology/cut_mesh.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <queue>
+#include <stdexcept>
+
+namespace topomap::relax {
+namespace {
+
+using mesh::Face;
+using mesh::Halfedge;
+using mesh::Mesh;
+using mesh::Point3;
+using mesh::Vertex;
+using Vec3 = Eigen::Vector3d;
+using Location = topology::InputLocation;
+
+double det3(const Vec3& a, const Vec3& b, const Vec3& c) { return a.dot(b.cross(c)); }
+Vec3 vec(const Point3& p) { return {p.x(), p.y(), p.z()}; }
+Point3 point(const Vec3& v) { return Point3(v[0], v[1], v[2]); }
+
+std::vector<std::array<Vertex, 3>> face_corners(const Mesh& m) {
+  std::vector<std::array<Vertex, 3>> c(m.number_of_faces());
+  for (Face f : m.faces()) {
+    int i = 0;
+    for (Halfedge h : m.halfedges_around_face(m.halfedge(f))) c[f.idx()][static_cast<std::size_t>(i++)] = m.target(h);
+  }
+  return c;
+}
+
+double surface_area(const Mesh& m) {
+  double a = 0;
+  for (const auto& c : face_corners(m)) a += std::sqrt(CGAL::cross_product(m.point(c[1]) - m.point(c[0]), m.point(c[2]) - m.point(c[0])).squared_length()) / 2;
+  return a;
+}
+
+// An orthonormal basis of the tangent plane at x (unit).
+Mat32 tangent_basis(const Vec3& x) {
+  const Vec3 a = std::abs(x[0]) < 0.8 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
+  const Vec3 t1 = (a - a.dot(x) * x).normalized(), t2 = x.cross(t1);
+  Mat32 b;
+  b.col(0) = t1;
+  b.col(1) = t2;
+  return b;
+}
+
+// --- shortest paths for the star cut ---------------------------------------------------------
+
+struct PathTree {
+  std::vector<double> distance;
+  std::vector<Halfedge> via;  // the halfedge each vertex was reached by
+};
+
+PathTree shortest_paths(const Mesh& m, const std::vector<Vertex>& from, const std::vector<char>& blocked) {
+  PathTree t{std::vector<double>(m.number_of_vertices(), std::numeric_limits<double>::infinity()),
+             std::vector<Halfedge>(m.number_of_vertices(), Mesh::null_halfedge())};
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  for (Vertex v : from) {
+    t.distance[v.idx()] = 0;
+    queue.push({0, v.idx()});
+  }
+  while (!queue.empty()) {
+    const auto [d, u] = queue.top();
+    queue.pop();
+    if (d > t.distance[u]) continue;
+    for (Halfedge in : m.halfedges_around_target(m.halfedge(Vertex(u)))) {
+      const Halfedge h = m.opposite(in);
+      const Vertex w = m.target(h);
+      if (blocked[w.idx()]) continue;
+      const double nd = d + std::sqrt(CGAL::squared_distance(m.point(Vertex(u)), m.point(w)));
+      if (nd < t.distance[w.idx()]) {
+        t.distance[w.idx()] = nd;
+        t.via[w.idx()] = h;
+        queue.push({nd, w.idx()});
+      }
+    }
+  }
+  return t;
+}
+
+Vertex farthest(const PathTree& t) {
+  std::size_t best = 0;
+  for (std::size_t v = 0; v < t.distance.size(); ++v)
+    if (std::isfinite(t.distance[v]) && t.distance[v] > t.distance[best]) best = v;
+  return Vertex(static_cast<Mesh::size_type>(best));
+}
+
+// --- the flat tetrahedron: a regular hexagon whose corners alternate between one apex (three
+// copies) and the three other corners, folded along its long diagonals -------------------------
+
+struct Net {
+  std::array<exact::Point2, 6> corner;
+  std::array<Vec3, 6> tetra;               // per hexagon corner, its tetrahedron corner (unit)
+  std::array<std::array<int, 3>, 4> face;  // hexagon corners of each triangle, counter-clockwise
+  std::array<bool, 6> apex{};
+
+  // `apex[k]`: corner k is a copy of the apex; the others are the three remaining corners, in
+  // counter-clockwise order. `turn` places the tetrahedron.
+  Net(const std::vector<exact::Point2>& hexagon, const std::array<bool, 6>& is_apex, const Eigen::Matrix3d& turn) : apex(is_apex) {
+    std::vector<int> rim;
+    int f = 0;
+    for (int k = 0; k < 6; ++k) {
+      corner[static_cast<std::size_t>(k)] = hexagon[static_cast<std::size_t>(k)];
+      if (!apex[static_cast<std::size_t>(k)]) rim.push_back(k);
+    }
+    if (rim.size() != 3) throw std::logic_error("sphere: the hexagon does not alternate");
+    const double r = std::sqrt(8.0) / 3;
+    for (int i = 0; i < 3; ++i) {
+      // clockwise seen from the apex, so the far face reads counter-clockwise from outside
+      const double a = -2 * std::numbers::pi * i / 3;
+      tetra[static_cast<std::size_t>(rim[static_cast<std::size_t>(i)])] = turn * Vec3(r * std::cos(a), r * std::sin(a), -1.0 / 3);
+    }
+    for (int k = 0; k < 6; ++k)
+      if (apex[static_cast<std::size_t>(k)]) {
+        tetra[static_cast<std::size_t>(k)] = turn * Vec3(0, 0, 1);
+        face[static_cast<std::size_t>(f++)] = {(k + 5) % 6, k, (k + 1) % 6};
+      }
+    face[3] = {rim[0], rim[1], rim[2]};
+  }
+
+  const Vec3& t(int k) const { return tetra[static_cast<std::size_t>(k)]; }
+  const exact::Point2& c(int k) const { return corner[static_cast<std::size_t>(k)]; }
+
+  // The hexagon point onto the sphere: affinely onto the tetrahedron's face, then from the centre.
+  Vec3 to_sphere(const exact::Point2& p) const {
+    int best = 0;
+    double best_min = -std::numeric_limits<double>::infinity();
+    std::array<double, 3> bary{};
+    for (int i = 0; i < 4; ++i) {
+      const auto& f = face[static_cast<std::size_t>(i)];
+      const exact::Point2 a = c(f[0]), b = c(f[1]), q = c(f[2]);
+      const double area = (b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x);
+      const double l1 = ((q.x - b.x) * (p.y - b.y) - (q.y - b.y) * (p.x - b.x)) / area;
+      const double l2 = ((a.x - q.x) * (p.y - q.y) - (a.y - q.y) * (p.x - q.x)) / area;
+      const double l0 = 1 - l1 - l2;
+      const double mn = std::min({l0, l1, l2});
+      if (mn > best_min) {
+        best_min = mn;
+        best = i;
+        bary = {l1, l2, l0};
+      }
+    }
+    const auto& f = face[static_cast<std::size_t>(best)];
+    return (bary[0] * t(f[0]) + bary[1] * t(f[1]) + bary[2] * t(f[2])).normalized();
+  }
+
+  // Which face's cone holds direction p (-1 when none, to rounding).
+  int region(const Vec3& p) const {
+    for (int i = 0; i < 4; ++i) {
+      const auto& f = face[static_cast<std::size_t>(i)];
+      if (det3(t(f[0]), t(f[1]), p) >= 0 && det3(t(f[1]), t(f[2]), p) >= 0 && det3(t(f[2]), t(f[0]), p) >= 0) return i;
+    }
+    return -1;
+  }
+
+  // Direction p (in face i's cone) onto the hexagon: central projection onto the face, then affinely.
+  exact::Point2 to_hexagon(int i, const Vec3& p) const {
+    const auto& f = face[static_cast<std::size_t>(i)];
+    Vec3 n(det3(p, t(f[1]), t(f[2])), det3(t(f[0]), p, t(f[2])), det3(t(f[0]), t(f[1]), p));
+    n /= n.sum();
+    return {n[0] * c(f[0]).x + n[1] * c(f[1]).x + n[2] * c(f[2]).x, n[0] * c(f[0]).y + n[1] * c(f[1]).y + n[2] * c(f[2]).y};
+  }
+};
+
+// --- 1. a bijective embedding on the sphere ---------------------------------------------------
+
+struct Spherical {
+  Mesh surface;                  // the input with the star cut's chords split (geometry unchanged)
+  std::vector<Location> input_location;
+  std::vector<Vec3> x;           // per surface vertex, unit
+};
+
+// A few triangles can come out turned over on the sphere (slivers where the map's scale
+// changes fast). Greedy repair: a vertex of a turned triangle moves towards the mean of its
+// neighbours (Tutte's point, on the sphere) when that turns fewer of its own triangles over,
+// and never otherwise; sweeps until none is left or nothing improves.
+std::size_t untangle(const Mesh& m, std::vector<Vec3>& x) {
+  std::vector<std::vector<std::array<Vertex, 3>>> star(m.number_of_vertices());
+  for (const auto& c : face_corners(m))
+    for (Vertex v : c) star[v.idx()].push_back(c);
+  auto turned_at = [&](Vertex v) {
+    std::size_t bad = 0;
+    for (const auto& c : star[v.idx()]) bad += det3(x[c[0].idx()], x[c[1].idx()], x[c[2].idx()]) > 0 ? 0 : 1;
+    return bad;
+  };
+  std::size_t left = 0;
+  for (int sweep = 0; sweep < 100; ++sweep) {
+    std::vector<char> bad(m.number_of_vertices(), 0);
+    left = 0;
+    for (const auto& c : face_corners(m))
+      if (!(det3(x[c[0].idx()], x[c[1].idx()], x[c[2].idx()]) > 0)) {
+        ++left;
+        for (Vertex v : c) {
+          bad[v.idx()] = 1;
+          for (Vertex w : m.vertices_around_target(m.halfedge(v))) bad[w.idx()] = 1;
+        }
+      }
+    if (left == 0) return 0;
+    bool moved = false;
+    for (Vertex v : m.vertices()) {
+      if (!bad[v.idx()]) continue;
+      Vec3 sum = Vec3::Zero();
+      for (Vertex w : m.vertices_around_target(m.halfedge(v))) sum += x[w.idx()];
+      if (!(sum.norm() > 1e-300)) continue;
+      const Vec3 mean = sum.normalized(), old = x[v.idx()];
+      const std::size_t before = turned_at(v);
+      if (before == 0) continue;
+      for (double t : {1.0, 0.5, 0.25}) {
+        x[v.idx()] = (old + t * (mean - old)).normalized();
+        if (turned_at(v) < before) {
+          moved = true;
+          break;
+        }
+        x[v.idx()] = old;
+      }
+    }
+    if (!moved) break;
+  }
+  return left;
+}
+
+// The mesh without the star of one vertex of highest degree, mapped harmonically (mean value
+// weights) into the unit disk with its rim on the circle, then onto the sphere by inverse
+// stereographic projection (smooth and conformal, so small triangles stay positive), the
+// vertex itself at the pole.
+std::optional<Spherical> stereographic_sphere(const Mesh& m, Vertex pole, param::Weights weights) {
+  std::vector<std::uint32_t> index(m.number_of_vertices(), UINT32_MAX);
+  std::vector<Vertex> original;
+  std::vector<Point3> points;
+  for (Vertex v : m.vertices())
+    if (v != pole) {
+      index[v.idx()] = static_cast<std::uint32_t>(original.size());
+      original.push_back(v);
+      points.push_back(m.point(v));
+    }
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  for (const auto& c : face_corners(m))
+    if (c[0] != pole && c[1] != pole && c[2] != pole) triangles.push_back({index[c[0].idx()], index[c[1].idx()], index[c[2].idx()]});
+  mesh::BuiltMesh disk = mesh::build_manifold_mesh(points, triangles);
+  if (!disk.ok()) return std::nullopt;
+  // the rim: the pole's neighbours, in the order the disk's border runs
+  std::vector<Vertex> rim;
+  Halfedge start = Mesh::null_halfedge();
+  for (Halfedge h : disk.mesh.halfedges())
+    if (disk.mesh.is_border(h)) {
+      start = h;
+      break;
+    }
+  if (start == Mesh::null_halfedge()) return std::nullopt;
+  for (Halfedge h = start;;) {
+    rim.push_back(disk.mesh.target(h));
+    h = disk.mesh.next(h);
+    if (h == start) break;
+    if (rim.size() > disk.mesh.number_of_vertices()) return std::nullopt;
+  }
+  std::vector<char> fixed(disk.mesh.number_of_vertices(), 0);
+  std::vector<exact::Point2> border(disk.mesh.number_of_vertices());
+  // border halfedges run clockwise round the disk: the rim goes on the circle that way
+  for (std::size_t i = 0; i < rim.size(); ++i) {
+    const double a = -2 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(rim.size());
+    fixed[rim[i].idx()] = 1;
+    border[rim[i].idx()] = {std::cos(a), std::sin(a)};
+  }
+  std::vector<exact::Point2> uv;
+  if (weights == param::Weights::Cotangent) {
+    // Cotangent weights, each kept above a small share of the mean: positive, so the map is
+    // an embedding in the plane (Floater), and still nearly conformal (little crowding).
+    const Mesh& d = disk.mesh;
+    std::vector<std::uint32_t> unknown(d.number_of_vertices(), UINT32_MAX);
+    std::uint32_t count = 0;
+    for (Vertex v : d.vertices())
+      if (!fixed[v.idx()]) unknown[v.idx()] = count++;
+    std::map<std::pair<std::uint32_t, std::uint32_t>, double> w;
+    double sum = 0;
+    for (Face f : d.faces()) {
+      std::array<Vertex, 3> c{};
+      int i = 0;
+      for (Halfedge h : d.halfedges_around_face(d.halfedge(f))) c[static_cast<std::size_t>(i++)] = d.target(h);
+      for (std::size_t k = 0; k < 3; ++k) {
+        const Vertex o = c[k], a = c[(k + 1) % 3], b = c[(k + 2) % 3];
+        const mesh::Vector3 u = d.point(a) - d.point(o), v = d.point(b) - d.point(o);
+        const double cot = (u * v) / std::max(1e-300, std::sqrt(CGAL::cross_product(u, v).squared_length()));
+        w[{std::min(a.idx(), b.idx()), std::max(a.idx(), b.idx())}] += cot / 2;
+        sum += std::abs(cot) / 2;
+      }
+    }
+    const double floor = 0.05 * sum / static_cast<double>(w.size());
+    std::vector<Eigen::Triplet<double>> t;
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(count, 2);
+    for (const auto& [e, we] : w) {
+      const double x = std::max(we, floor);
+      const std::uint32_t a = e.first, b = e.second;
+      for (auto [p, q] : {std::pair{a, b}, std::pair{b, a}}) {
+        if (unknown[p] == UINT32_MAX) continue;
+        t.emplace_back(static_cast<int>(unknown[p]), static_cast<int>(unknown[p]), x);
+        if (unknown[q] != UINT32_MAX) t.emplace_back(static_cast<int>(unknown[p]), static_cast<int>(unknown[q]), -x);
+        else {
+          rhs(unknown[p], 0) += x * border[q].x;
+          rhs(unknown[p], 1) += x * border[q].y;
+        }
+      }
+    }
+    Eigen::SparseMatrix<double> A(count, count);
+    A.setFromTriplets(t.begin(), t.end());
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
+    if (ldlt.info() != Eigen::Success) return std::nullopt;
+    const Eigen::MatrixXd xy = ldlt.solve(rhs);
+    uv = border;
+    for (Vertex v : d.vertices())
+      if (unknown[v.idx()] != UINT32_MAX) uv[v.idx()] = {xy(unknown[v.idx()], 0), xy(unknown[v.idx()], 1)};
+  } else {
+    const param::HarmonicSolver solver(disk.mesh, fixed);
+    uv = solver.solve(border);
+  }
+  Spherical s;
+  s.surface = m;
+  for (Vertex v : m.vertices()) s.input_location.push_back({{v, 1.0}});
+  s.x.assign(m.number_of_vertices(), Vec3(0, 0, 1));
+  // scaled so that half the vertices land on each hemisphere
+  std::vector<double> radius;
+  for (const exact::Point2& p : uv) radius.push_back(std::hypot(p.x, p.y));
+  std::nth_element(radius.begin(), radius.begin() + static_cast<std::ptrdiff_t>(radius.size() / 2), radius.end());
+  const double scale = 1 / std::max(1e-300, radius[radius.size() / 2]);
+  for (std::size_t i = 0; i < original.size(); ++i) {
+    const double u = scale * uv[i].x, v = scale * uv[i].y, r2 = u * u + v * v;
+    s.x[original[i].idx()] = Vec3(2 * u, 2 * v, r2 - 1) / (1 + r2);
+  }
+  // seen from outside the projection reverses the plane's orientation: mirror if it did
+  double total = 0;
+  for (const auto& c : face_corners(m)) total += det3(s.x[c[0].idx()], s.x[c[1].idx()], s.x[c[2].idx()]);
+  if (total < 0)
+    for (Vec3& p : s.x) p[1] = -p[1];
+  return s;
+}
+
+Spherical initial_sphere(const Mesh& m) {
+  // Poles tried: the vertex of highest degree, then farthest-point samples; the first whose
+  // embedding has (after untangling) no triangle turned over.
+  std::vector<Vertex> poles{*m.vertices().begin()};
+  for (Vertex v : m.vertices())
+    if (m.degree(v) > m.degree(poles[0])) poles[0] = v;
+  const std::vector<char> none(m.number_of_vertices(), 0);
+  while (poles.size() < 6) poles.push_back(farthest(shortest_paths(m, poles, none)));
+  std::optional<Spherical> fewest;
+  std::size_t fewest_left = SIZE_MAX;
+  // Cotangent weights first (the conformal map: far less crowding, but it may fold), then mean
+  // value weights (an embedding in the plane).
+  for (int pass = 0; pass < 2 * static_cast<int>(poles.size()) && fewest_left != 0; ++pass) {
+    const Vertex pole = poles[static_cast<std::size_t>(pass) % poles.size()];
+    std::optional<Spherical> s;
+    try {
+      s = stereographic_sphere(m, pole, pass < static_cast<int>(poles.size()) ? param::Weights::Cotangent : param::Weights::MeanValue);
+    } catch (const std::exception&) {
+      continue;  // a cotangent system that is not positive definite
+    }
+    if (!s) continue;
+    const std::size_t left = untangle(s->surface, s->x);
+    if (left < fewest_left) {
+      fewest_left = left;
+      fewest = std::move(s);
+    }
+  }
+  if (fewest && fewest_left == 0) return std::move(*fewest);
+  // The star: an apex and three tips, farthest-point samples, joined by disjoint shortest paths.
+  const std::size_t n = m.number_of_vertices();
+  std::vector<char> open(n, 0);
+  std::vector<Vertex> samples{farthest(shortest_paths(m, {Vertex(0)}, open))};
+  while (samples.size() < 4) samples.push_back(farthest(shortest_paths(m, samples, open)));
+  // The four become cone points of the folded net, where the sphere opens each one's fan to
+  // twice its angle there: a fan of few triangles would turn over. Each sample moves to the
+  // vertex of highest degree within two rings.
+  for (Vertex& v : samples) {
+    Vertex best = v;
+    std::vector<Vertex> near{v};
+    for (Vertex w : m.vertices_around_target(m.halfedge(v)))
+      for (Vertex u : m.vertices_around_target(m.halfedge(w))) near.push_back(u);
+    for (Vertex u : near)
+      if (m.degree(u) > m.degree(best)) best = u;
+    v = best;
+  }
+  // Each later path keeps one vertex clear of the earlier ones (beyond the apex's ring), so
+  // that two paths cannot touch and wall a region off; the apex is tried at each sample.
+  std::optional<std::pair<Vertex, std::vector<topology::Loop>>> star;
+  for (int clearance = 1; clearance >= 0 && !star; --clearance)
+    for (std::size_t first = 0; first < 4 && !star; ++first) {
+      const Vertex apex = samples[first];
+      std::vector<Vertex> tips;
+      for (std::size_t j = 0; j < 4; ++j)
+        if (j != first) tips.push_back(samples[j]);
+      std::vector<char> ring(n, 0), blocked(n, 0);
+      ring[apex.idx()] = 1;
+      for (Vertex w : m.vertices_around_target(m.halfedge(apex))) ring[w.idx()] = 1;
+      std::vector<topology::Loop> paths;
+      for (std::size_t i = 0; i < 3; ++i) {
+        std::vector<char> b = blocked;
+        for (std::size_t j = 0; j < 3; ++j)
+          if (j != i) b[tips[j].idx()] = 1;
+        const PathTree t = shortest_paths(m, {apex}, b);
+        if (!std::isfinite(t.distance[tips[i].idx()])) break;
+        topology::Loop path;
+        for (Vertex v = tips[i]; v != apex; v = m.source(t.via[v.idx()])) path.push_back(t.via[v.idx()]);
+        std::reverse(path.begin(), path.end());
+        for (Halfedge h : path) {
+          const Vertex v = m.target(h);
+          blocked[v.idx()] = 1;
+          if (clearance && !ring[v.idx()])
+            for (Vertex w : m.vertices_around_target(m.halfedge(v)))
+              if (!ring[w.idx()]) blocked[w.idx()] = 1;
+        }
+        paths.push_back(std::move(path));
+      }
+      if (paths.size() == 3) star.emplace(apex, std::move(paths));
+    }
+  if (!star) throw std::runtime_error("sphere: no room on the mesh for three disjoint paths from one vertex");
+  std::vector<Location> identity;
+  for (Vertex v : m.vertices()) identity.push_back({{v, 1.0}});
+  // The disk goes onto the tetrahedron's net itself, a triangle with the apex's copies at its
+  // corners and the tips at its sides' midpoints, by the harmonic map with that border (mean
+  // value weights: convex border, so an embedding). Each of the net's four triangles is then
+  // similar to a face of the tetrahedron, and only the fold bends a triangle across it.
+  param::SlicedSurface sl = param::slice_along_paths(m, identity, star->second);
+  if (sl.sides.size() != 6) throw std::logic_error("sphere: the star cut is not a hexagon");
+  std::array<bool, 6> is_apex{};
+  for (std::size_t k = 0; k < 6; ++k) is_apex[k] = sl.disk.original_vertex[sl.sides[k].vertices.front().idx()] == sl.base;
+  std::vector<exact::Point2> net_corner(6);
+  for (std::size_t k = 0, i = 0; k < 6; ++k)
+    if (is_apex[k]) {
+      const double a = std::numbers::pi / 2 + 2 * std::numbers::pi * static_cast<double>(i++) / 3;
+      net_corner[k] = {std::cos(a), std::sin(a)};
+    }
+  for (std::size_t k = 0; k < 6; ++k)
+    if (!is_apex[k]) {
+      const exact::Point2 &a = net_corner[(k + 5) % 6], &b = net_corner[(k + 1) % 6];
+      net_corner[k] = {(a.x + b.x) / 2, (a.y + b.y) / 2};
+    }
+  const Mesh& disk = sl.disk.mesh;
+  std::vector<char> fixed(disk.number_of_vertices(), 0);
+  std::vector<exact::Point2> border(disk.number_of_vertices());
+  for (std::size_t k = 0; k < 6; ++k) {
+    const exact::Point2 &a = net_corner[k], &b = net_corner[(k + 1) % 6];
+    for (std::size_t i = 0; i < sl.sides[k].vertices.size(); ++i) {
+      const double t = static_cast<double>(sl.sides[k].parameters[i]) / static_cast<double>(param::kParameterOne);
+      const Vertex d = sl.sides[k].vertices[i];
+      fixed[d.idx()] = 1;
+      border[d.idx()] = {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
+    }
+  }
+  const param::HarmonicSolver solver(disk, fixed);
+  const std::vector<exact::Point2> uv = solver.solve(border);
+  const Net net(net_corner, is_apex, Eigen::Matrix3d::Identity());
+  Spherical s;
+  s.surface = sl.surface;
+  s.input_location = sl.input_location;
+  s.x.assign(s.surface.number_of_vertices(), Vec3::Zero());
+  for (Vertex d : disk.vertices()) s.x[sl.disk.original_vertex[d.idx()].idx()] = net.to_sphere(uv[d.idx()]);
+  untangle(s.surface, s.x);
+  return s;
+}
+
+// --- where sphere points land on the source --------------------------------------------------
+
+class SourceSphere {
+ public:
+  SourceSphere(const Mesh& m, const std::vector<Vec3>& x, double scale) : corners_(face_corners(m)), x_(x) {
+    for (Vertex v : m.vertices()) p_.push_back(scale * vec(m.point(v)));
+    // across each face's edge k (corner k -> k + 1): the face on the other side
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> by_edge;
+    for (std::size_t f = 0; f < corners_.size(); ++f)
+      for (std::size_t k = 0; k < 3; ++k) by_edge[{corners_[f][k].idx(), corners_[f][(k + 1) % 3].idx()}] = static_cast<std::uint32_t>(f);
+    across_.resize(corners_.size());
+    for (std::size_t f = 0; f < corners_.size(); ++f)
+      for (std::size_t k = 0; k < 3; ++k) across_[f][k] = by_edge.at({corners_[f][(k + 1) % 3].idx(), corners_[f][k].idx()});
+    // a coarse grid of directions (cube map), each cell naming a face near it, to start walks from
+    grid_.assign(6 * kGrid * kGrid, UINT32_MAX);
+    for (std::size_t f = 0; f < corners_.size(); ++f) {
+      const Vec3 c = x_[corners_[f][0].idx()] + x_[corners_[f][1].idx()] + x_[corners_[f][2].idx()];
+      grid_[cell(c)] = static_cast<std::uint32_t>(f);
+    }
+  }
+
+  // The face whose cone holds y, walking from `face` (UINT32_MAX: from the grid), and the
+  // barycentric weights of y's central projection onto it.
+  bool locate(const Vec3& y, std::uint32_t& face, Vec3& bary) const {
+    if (face == UINT32_MAX || face >= corners_.size()) face = grid_[cell(y)];
+    if (face == UINT32_MAX) face = 0;
+    for (std::size_t steps = 0; steps < 4 * corners_.size() + 16; ++steps) {
+      const auto& c = corners_[face];
+      const Vec3 &a = x_[c[0].idx()], &b = x_[c[1].idx()], &q = x_[c[2].idx()];
+      const std::array<double, 3> s{det3(a, b, y), det3(b, q, y), det3(q, a, y)};
+      const std::size_t worst = static_cast<std::size_t>(std::min_element(s.begin(), s.end()) - s.begin());
+      if (s[worst] >= 0) {
+        bary = Vec3(s[1], s[2], s[0]) / (s[0] + s[1] + s[2]);
+        return std::isfinite(bary[0]);
+      }
+      // across the edge y is most clearly beyond, but not always (a walk can circle)
+      const std::size_t k = (steps % 7 == 6) ? (worst + 1 + (s[(worst + 1) % 3] < 0 ? 0 : 1)) % 3 : worst;
+      face = across_[face][s[k] < 0 ? k : worst];
+    }
+    // the walk circled (or y sits on an edge or a vertex, where rounding leaves every face a
+    // little negative): the face y is least outside of
+    double best = -std::numeric_limits<double>::infinity();
+    for (std::size_t f = 0; f < corners_.size(); ++f) {
+      const auto& c = corners_[f];
+      const Vec3 &a = x_[c[0].idx()], &b = x_[c[1].idx()], &q = x_[c[2].idx()];
+      const std::array<double, 3> s{det3(a, b, y), det3(b, q, y), det3(q, a, y)};
+      const double low = std::min({s[0], s[1], s[2]});
+      if (low <= best) continue;
+      best = low;
+      face = static_cast<std::uint32_t>(f);
+      const Vec3 w = Vec3(std::max(0.0, s[1]), std::max(0.0, s[2]), std::max(0.0, s[0]));
+      bary = w / w.sum();
+    }
+    return best > -1e-12 && std::isfinite(bary[0]);
+  }
+
+  // The source point at sphere point y and (if asked) its derivative in y.
+  bool at(const Vec3& y, std::uint32_t& hint, Vec3& out, Eigen::Matrix3d* derivative = nullptr) const {
+    Vec3 b = Vec3::Zero();
+    if (!locate(y, hint, b)) return false;
+    const auto& c = corners_[hint];
+    out = b[0] * p_[c[0].idx()] + b[1] * p_[c[1].idx()] + b[2] * p_[c[2].idx()];
+    if (derivative) {
+      const Vec3 &a = x_[c[0].idx()], &bb = x_[c[1].idx()], &q = x_[c[2].idx()];
+      const std::array<Vec3, 3> grad{bb.cross(q), q.cross(a), a.cross(bb)};
+      const Vec3 weights(y.dot(grad[0]), y.dot(grad[1]), y.dot(grad[2]));
+      const double sum = weights.sum();
+      const Vec3 gsum = grad[0] + grad[1] + grad[2];
+      derivative->setZero();
+      for (std::size_t k = 0; k < 3; ++k)
+        *derivative += p_[c[k].idx()] * ((grad[k] * sum - weights[static_cast<Eigen::Index>(k)] * gsum) / (sum * sum)).transpose();
+    }
+    return true;
+  }
+
+ private:
+  static constexpr std::size_t kGrid = 24;
+  static std::size_t cell(const Vec3& d) {
+    int axis = 0;
+    for (int i = 1; i < 3; ++i)
+      if (std::abs(d[i]) > std::abs(d[axis])) axis = i;
+    const double m = std::abs(d[axis]);
+    const double u = d[(axis + 1) % 3] / m, v = d[(axis + 2) % 3] / m;
+    auto idx = [](double t) { return std::min(kGrid - 1, static_cast<std::size_t>(std::max(0.0, (t + 1) / 2 * kGrid))); };
+    return ((static_cast<std::size_t>(axis) * 2 + (d[axis] < 0 ? 1 : 0)) * kGrid + idx(u)) * kGrid + idx(v);
+  }
+  std::vector<std::array<Vertex, 3>> corners_;
+  std::vector<Vec3> x_, p_;
+  std::vector<std::array<std::uint32_t, 3>> across_;
+  std::vector<std::uint32_t> grid_;
+};
+
+// --- 2 and 4. one mesh moving on the sphere --------------------------------------------------
+
+constexpr double kSelfWeight = 0.05;  // the barrier share of the mesh's own sphere energy beside the map's
+
+class SphereMover {
+ public:
+  SphereMover(const Mesh& m, std::vector<Vec3> x) : corners_(face_corners(m)), x_(std::move(x)) {
+    const double area = surface_area(m);
+    self_ = rest_shapes(m, corners_, std::sqrt(4 * std::numbers::pi / area));
+    onto_rest_ = rest_shapes(m, corners_, std::sqrt(1 / area));
+    self_total_ = self_.total_area();
+    hint_.assign(x_.size(), UINT32_MAX);
+  }
+
+  bool aim(const SourceSphere* onto) {
+    onto_ = onto;
+    image_.resize(x_.size());
+    if (onto_ && !images(x_, image_, hint_)) return false;
+    energy_ = energy_at(x_, image_);
+    return std::isfinite(energy_);
+  }
+
+  double energy() const { return energy_; }
+  double map_energy() const {
+    double e = 0;
+    for (std::size_t f = 0; f < corners_.size(); ++f) e += onto_rest_.area[f] * face_energy(onto_rest_, f, corner(image_, f, 0), corner(image_, f, 1), corner(image_, f, 2));
+    return e;
+  }
+  const std::vector<Vec3>& positions() const { return x_; }
+  std::size_t turned() const {
+    std::size_t bad = 0;
+    for (const auto& c : corners_) bad += det3(x_[c[0].idx()], x_[c[1].idx()], x_[c[2].idx()]) > 0 ? 0 : 1;
+    return bad;
+  }
+  void turn(const Eigen::Matrix3d& r) {
+    for (Vec3& p : x_) p = (r * p).normalized();
+    hint_.assign(x_.size(), UINT32_MAX);
+  }
+
+  // Capped map energy of some target faces (a cheap look at a rotation).
+  double sampled_energy(const Eigen::Matrix3d& r, const std::vector<std::size_t>& faces, std::vector<std::uint32_t>& hint) const {
+    double sum = 0, weight = 0;
+    for (std::size_t f : faces) {
+      std::array<Point3, 3> y;
+      bool ok = true;
+      for (std::size_t k = 0; k < 3 && ok; ++k) {
+        Vec3 q = Vec3::Zero();
+        const std::uint32_t v = corners_[f][k].idx();
+        ok = onto_->at(r * x_[v], hint[v], q);
+        y[k] = point(q);
+      }
+      const double e = ok ? face_energy(onto_rest_, f, y[0], y[1], y[2]) : kCap;
+      sum += onto_rest_.area[f] * std::min(kCap, std::isfinite(e) ? e : kCap);
+      weight += onto_rest_.area[f];
+    }
+    return sum / weight;
+  }
+  std::size_t faces() const { return corners_.size(); }
+
+  bool step() {
+    const std::size_t n = x_.size();
+    step_.begin(n);
+    std::vector<Mat32> basis(n);
+    for (std::size_t v = 0; v < n; ++v) basis[v] = tangent_basis(x_[v]);
+    std::vector<Mat32> image_basis(onto_ ? n : 0);
+    if (onto_)
+      for (std::size_t v = 0; v < n; ++v) {
+        Vec3 q;
+        Eigen::Matrix3d d;
+        if (!onto_->at(x_[v], hint_[v], q, &d)) return false;
+        image_basis[v] = d * basis[v];
+      }
+    for (std::size_t f = 0; f < corners_.size(); ++f) {
+      const auto& cv = corners_[f];
+      std::array<Eigen::Vector3d, 3> y;
+      std::array<Mat32, 3> dy;
+      for (std::size_t k = 0; k < 3; ++k) {
+        y[k] = x_[cv[k].idx()];
+        dy[k] = basis[cv[k].idx()];
+      }
+      if (!step_.add(cv, self_, f, y, dy, (onto_ ? kSelfWeight : 1.0) / self_total_)) return false;
+      if (!onto_) continue;
+      for (std::size_t k = 0; k < 3; ++k) {
+        y[k] = image_[cv[k].idx()];
+        dy[k] = image_basis[cv[k].idx()];
+      }
+      if (!step_.add(cv, onto_rest_, f, y, dy, 1.0)) return false;
+    }
+    Eigen::VectorXd solution;
+    if (!step_.solve(solution)) return false;
+    std::vector<Vec3> d(n);
+    for (std::size_t v = 0; v < n; ++v) d[v] = basis[v] * solution.segment<2>(static_cast<Eigen::Index>(2 * v));
+    double alpha = std::min(1.0, 0.8 * turn_bound(d));
+    for (int halvings = 0; halvings < 20; ++halvings, alpha /= 2) {
+      std::vector<Vec3> x(n);
+      for (std::size_t v = 0; v < n; ++v) x[v] = (x_[v] + alpha * d[v]).normalized();
+      std::vector<Vec3> image(n);
+      std::vector<std::uint32_t> hint = hint_;
+      if (onto_ && !images(x, image, hint)) continue;
+      const double e = energy_at(x, image);
+      if (!(e < energy_)) continue;
+      x_ = std::move(x);
+      image_ = std::move(image);
+      hint_ = std::move(hint);
+      energy_ = e;
+      return true;
+    }
+    return false;
+  }
+
+ private:
+  static constexpr double kCap = 50;
+  static Point3 corner(const std::vector<Vec3>& at, const std::array<Vertex, 3>& c, std::size_t k) { return point(at[c[k].idx()]); }
+  Point3 corner(const std::vector<Vec3>& at, std::size_t f, std::size_t k) const { return corner(at, corners_[f], k); }
+
+  bool images(const std::vector<Vec3>& x, std::vector<Vec3>& image, std::vector<std::uint32_t>& hint) const {
+    for (std::size_t v = 0; v < x.size(); ++v)
+      if (!onto_->at(x[v], hint[v], image[v])) return false;
+    return true;
+  }
+
+  double energy_at(const std::vector<Vec3>& x, const std::vector<Vec3>& image) const {
+    double self = 0, onto = 0;
+    for (std::size_t f = 0; f < corners_.size(); ++f) {
+      const auto& c = corners_[f];
+      if (!(det3(x[c[0].idx()], x[c[1].idx()], x[c[2].idx()]) > 0)) return std::numeric_limits<double>::infinity();
+      self += self_.area[f] * face_energy(self_, f, corner(x, c, 0), corner(x, c, 1), corner(x, c, 2));
+      if (onto_) onto += onto_rest_.area[f] * face_energy(onto_rest_, f, corner(image, c, 0), corner(image, c, 1), corner(image, c, 2));
+    }
+    return onto_ ? onto + kSelfWeight * self / self_total_ : self / self_total_;
+  }
+
+  // The largest step before a triangle turns over on the sphere: det(x + t d) is a cubic in t
+  // (normalizing scales each corner by a positive factor, which keeps the sign); its first
+  // positive root, found by sampling and bisection.
+  double turn_bound(const std::vector<Vec3>& d) const {
+    double bound = std::numeric_limits<double>::infinity();
+    for (const auto& c : corners_) {
+      const Vec3 &a0 = x_[c[0].idx()], &a1 = x_[c[1].idx()], &a2 = x_[c[2].idx()];
+      const Vec3 &b0 = d[c[0].idx()], &b1 = d[c[1].idx()], &b2 = d[c[2].idx()];
+      const double k0 = det3(a0, a1, a2), k1 = det3(b0, a1, a2) + det3(a0, b1, a2) + det3(a0, a1, b2),
+                   k2 = det3(a0, b1, b2) + det3(b0, a1, b2) + det3(b0, b1, a2), k3 = det3(b0, b1, b2);
+      auto at = [&](double t) { return k0 + t * (k1 + t * (k2 + t * k3)); };
+      constexpr int kSamples = 16;
+      double lo = 0;
+      for (int i = 1; i <= kSamples; ++i) {
+        const double t = 2.0 * i / kSamples;
+        if (at(t) > 0) {
+          lo = t;
+          continue;
+        }
+        double hi = t;
+        for (int it = 0; it < 30; ++it) {
+          const double mid = (lo + hi) / 2;
+          (at(mid) > 0 ? lo : hi) = mid;
+        }
+        bound = std::min(bound, lo);
+        break;
+      }
+    }
+    return bound;
+  }
+
+  std::vector<std::array<Vertex, 3>> corners_;
+  std::vector<Vec3> x_, image_;
+  std::vector<std::uint32_t> hint_;
+  RestShapes self_, onto_rest_;
+  double self_total_ = 1;
+  const SourceSphere* onto_ = nullptr;
+  double energy_ = 0;
+  LocalGlobalStep step_;
+};
+
+int iterate(SphereMover& r, int max_iterations, double tolerance) {
+  int done = 0;
+  while (done < max_iterations) {
+    const double before = r.energy();
+    if (!r.step()) break;
+    ++done;
+    if (before - r.energy() < tolerance * before) break;
+  }
+  return done;
+}
+
+// --- 3. rotations ------------------------------------------------------------------------------
+
+Eigen::Matrix3d axis_angle(const Vec3& axis, double angle) { return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix(); }
+
+// Rotations covering SO(3): where the pole goes (Fibonacci points) times turns about it.
+std::vector<Eigen::Matrix3d> rotation_cover(int poles, int turns) {
+  std::vector<Eigen::Matrix3d> out;
+  const double golden = std::numbers::pi * (3 - std::sqrt(5.0));
+  for (int i = 0; i < poles; ++i) {
+    const double z = 1 - 2 * (i + 0.5) / poles, r = std::sqrt(1 - z * z);
+    const Vec3 pole(r * std::cos(golden * i), r * std::sin(golden * i), z);
+    const Vec3 axis = Vec3(0, 0, 1).cross(pole);
+    const Eigen::Matrix3d to = axis.norm() < 1e-12 ? Eigen::Matrix3d::Identity() : axis_angle(axis, std::acos(std::clamp(pole[2], -1.0, 1.0)));
+    for (int k = 0; k < turns; ++k) out.push_back(axis_angle(pole, 2 * std::numbers::pi * k / turns) * to);
+  }
+  return out;
+}
+
+double rotation_angle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  return std::acos(std::clamp(((a.transpose() * b).trace() - 1) / 2, -1.0, 1.0));
+}
+
+// --- 5. cutting along a tetrahedron ----------------------------------------------------------
+
+// The tetrahedron: corner 0 the apex, 1..3 the others; its edges' planes through the centre.
+struct Tetrahedron {
+  std::array<Vec3, 4> corner;
+  std::array<std::array<int, 2>, 6> edge{{{0, 1}, {0, 2}, {0, 3}, {1, 2}, {2, 3}, {3, 1}}};  // 0..2: the seams
+  int edge_of(int a, int b) const {
+    for (int e = 0; e < 6; ++e)
+      if ((edge[static_cast<std::size_t>(e)][0] == a && edge[static_cast<std::size_t>(e)][1] == b) ||
+          (edge[static_cast<std::size_t>(e)][0] == b && edge[static_cast<std::size_t>(e)][1] == a))
+        return e;
+    return -1;
+  }
+  // The corner two edges share (-1 when none).
+  int shared(int e, int f) const {
+    for (int a : edge[static_cast<std::size_t>(e)])
+      for (int b : edge[static_cast<std::size_t>(f)])
+        if (a == b) return a;
+    return -1;
+  }
+};
+
+// A vertex of a face's piece: a face corner, where a face edge crosses a tetrahedron edge's
+// plane, or a tetrahedron corner inside the face.
+struct Key {
+  int kind = 0;  // 0 corner, 1 crossing, 2 cone
+  std::uint32_t a = 0, b = 0;  // corner: a; crossing: the edge a < b; cone: a = tetrahedron corner
+  int plane = -1;              // crossing: the tetrahedron edge
+  auto tie() const { return std::tie(kind, a, b, plane); }
+  bool operator<(const Key& o) const { return tie() < o.tie(); }
+  bool operator==(const Key& o) const { return tie() == o.tie(); }
+};
+
+class TetrahedronCut {
+ public:
+  TetrahedronCut(const Mesh& m, const std::vector<Location>& location, const std::vector<Vec3>& x, const Eigen::Matrix3d& turn)
+      : m_(m), location_(location), x_(x), corners_(face_corners(m)), dom_(param::word_domain({1, -1, 2, -2, 3, -3})),
+        net_(dom_.corners, {true, false, true, false, true, false}, turn) {
+    // net corners: 0, 2, 4 the apex; 1, 3, 5 tetrahedron corners 1, 2, 3
+    tet_.corner = {net_.t(0), net_.t(1), net_.t(3), net_.t(5)};
+    for (int e = 0; e < 6; ++e) normal_[static_cast<std::size_t>(e)] = tet_.corner[static_cast<std::size_t>(tet_.edge[static_cast<std::size_t>(e)][0])].cross(tet_.corner[static_cast<std::size_t>(tet_.edge[static_cast<std::size_t>(e)][1])]);
+    // each net face's tetrahedron corners and its planes (oriented so the face is on the positive side)
+    for (int i = 0; i < 4; ++i) {
+      const auto& f = net_.face[static_cast<std::size_t>(i)];
+      for (int k = 0; k < 3; ++k) region_corner_[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)] = tetra_corner_of(f[static_cast<std::size_t>(k)]);
+    }
+  }
+
+  std::optional<param::DiskEmbedding> run(std::string& problem, std::size_t& added) {
+    auto fail = [&](const std::string& why) {
+      problem = why;
+      return std::nullopt;
+    };
+    // Nothing may sit on or next to the tetrahedron's planes, corners or crossings.
+    for (const Vec3& p : x_)
+      for (const Vec3& n : normal_)
+        if (std::abs(n.dot(p)) < 1e-9) return fail("a vertex lies on a cut plane");
+    std::vector<std::array<std::uint32_t, 3>> triangles;
+    std::vector<int> triangle_region;
+    for (std::size_t f = 0; f < corners_.size(); ++f)
+      for (int r = 0; r < 4; ++r) {
+        std::vector<Key> piece;
+        if (!clip(f, r, piece)) return fail("a piece of a triangle is degenerate");
+        if (piece.size() < 3) continue;
+        std::vector<std::uint32_t> ids;
+        for (const Key& k : piece) ids.push_back(id_of(k, f));
+        for (std::size_t i = 1; i + 1 < ids.size(); ++i) {
+          triangles.push_back({ids[0], ids[i], ids[i + 1]});
+          triangle_region.push_back(r);
+        }
+      }
+    if (!problem_.empty()) return fail(problem_);
+    added = points_.size() - m_.number_of_vertices();
+    mesh::BuiltMesh built = mesh::build_manifold_mesh(points_, triangles);
+    if (!built.ok()) return fail("the refined surface is not a surface: " + built.problem);
+    param::SlicedSurface sliced;
+    sliced.surface = std::move(built.mesh);
+    const Mesh& rs = sliced.surface;
+    std::vector<char> cut(rs.number_of_edges(), 0);
+    for (Mesh::Edge_index e : rs.edges()) {
+      const std::uint32_t a = rs.vertex(e, 0).idx(), b = rs.vertex(e, 1).idx();
+      for (int s = 0; s < 3; ++s) cut[e.idx()] = cut[e.idx()] || (key_on_plane(keys_[a], s) && key_on_plane(keys_[b], s));
+    }
+    sliced.disk = topology::cut_along_edges(rs, cut);
+    const Mesh& disk = sliced.disk.mesh;
+    if (disk.number_of_faces() != triangles.size()) return fail("the cut lost faces");
+    std::vector<exact::Point2> uv(disk.number_of_vertices());
+    std::vector<int> region(disk.number_of_vertices(), -1);
+    for (Face f : disk.faces())
+      for (Vertex d : disk.vertices_around_face(disk.halfedge(f))) region[d.idx()] = triangle_region[f.idx()];
+    std::vector<std::vector<std::pair<std::int64_t, Vertex>>> along(6);
+    std::array<Vertex, 6> corner_copy;
+    corner_copy.fill(Mesh::null_vertex());
+    for (Vertex d : disk.vertices()) {
+      const int r = region[d.idx()];
+      if (r < 0) return fail("a disk vertex belongs to no face");
+      const std::uint32_t v = sliced.disk.original_vertex[d.idx()].idx();
+      const Key& key = keys_[v];
+      const Vec3 p = sphere_[v];
+      if (key.kind == 2) {  // a tetrahedron corner: a polygon corner
+        const int t = static_cast<int>(key.a);
+        int k = -1;
+        for (int i = 0; i < 3; ++i) {
+          const int hc = net_.face[static_cast<std::size_t>(r)][static_cast<std::size_t>(i)];
+          if (tetra_corner_of(hc) == t) k = hc;
+        }
+        if (k < 0 || corner_copy[static_cast<std::size_t>(k)] != Mesh::null_vertex()) return fail("a polygon corner has no single copy");
+        corner_copy[static_cast<std::size_t>(k)] = d;
+        uv[d.idx()] = dom_.corners[static_cast<std::size_t>(k)];
+        along[static_cast<std::size_t>(k)].emplace_back(0, d);
+        continue;
+      }
+      if (key.kind == 1 && key.plane < 3 && disk.is_border(d)) {  // on a seam
+        const int side = seam_side(r, key.plane);
+        if (side < 0) return fail("a seam vertex lies off its face");
+        const std::int64_t j = side % 2 == 0 ? parameter_[v] : param::kParameterOne - parameter_[v];
+        uv[d.idx()] = dom_.side_point(static_cast<std::size_t>(side), j);
+        along[static_cast<std::size_t>(side)].emplace_back(j, d);
+        continue;
+      }
+      if (disk.is_border(d)) return fail("a vertex off the seams is on the border");
+      uv[d.idx()] = net_.to_hexagon(r, p);
+    }
+    sliced.sides.resize(6);
+    for (std::size_t k = 0; k < 6; ++k) {
+      if (corner_copy[k] == Mesh::null_vertex()) return fail("a polygon corner has no copy");
+      std::sort(along[k].begin(), along[k].end());
+      param::DiskSide& side = sliced.sides[k];
+      side.letter = dom_.letters[k];
+      side.loop = static_cast<std::size_t>(std::abs(side.letter) - 1);
+      side.forward = side.letter > 0;
+      for (const auto& [t, d] : along[k]) {
+        if (!side.parameters.empty() && side.parameters.back() >= t) return fail("two seam vertices share a side parameter");
+        side.vertices.push_back(d);
+        side.parameters.push_back(t);
+      }
+      side.vertices.push_back(corner_copy[(k + 1) % 6]);
+      side.parameters.push_back(param::kParameterOne);
+    }
+    sliced.loops.resize(3);
+    for (const param::DiskSide& side : sliced.sides) {
+      if (!side.forward) continue;
+      topology::Loop loop;
+      for (std::size_t i = 0; i + 1 < side.vertices.size(); ++i) {
+        const Halfedge h = rs.halfedge(sliced.disk.original_vertex[side.vertices[i].idx()], sliced.disk.original_vertex[side.vertices[i + 1].idx()]);
+        if (h == Mesh::null_halfedge()) return fail("a seam is not an edge path");
+        loop.push_back(h);
+      }
+      sliced.loops[side.loop] = std::move(loop);
+    }
+    sliced.input_location = std::move(refined_location_);
+    sliced.base = sliced.disk.original_vertex[corner_copy[0].idx()];
+    sliced.word = dom_.letters;
+    param::DiskEmbedding e;
+    e.sliced = std::move(sliced);
+    e.domain = dom_;
+    e.uv = std::move(uv);
+    e.border = param::border_places(e.sliced);
+    e.certificate = exact::certify_embedding(e.planar(), dom_.corners, param::boundary_constraints(e.sliced));
+    if (!e.certificate.valid()) return fail("the cut embedding failed its certificate: " + e.certificate.describe());
+    return e;
+  }
+
+ private:
+  int tetra_corner_of(int hexagon_corner) const { return hexagon_corner % 2 == 0 ? 0 : (hexagon_corner + 1) / 2; }
+  // The hexagon side a seam (tetrahedron edge 0..2, apex to corner s + 1) has in face r.
+  int seam_side(int r, int seam) const {
+    const auto& f = net_.face[static_cast<std::size_t>(r)];
+    for (int i = 0; i < 3; ++i) {
+      const int a = f[static_cast<std::size_t>(i)], b = f[static_cast<std::size_t>((i + 1) % 3)];
+      if ((b - a + 6) % 6 != 1) continue;  // a long diagonal: a fold
+      if (tet_.edge_of(tetra_corner_of(a), tetra_corner_of(b)) == seam) return a;
+    }
+    return -1;
+  }
+
+  // Whether a key lies on a tetrahedron edge's plane by construction.
+  bool key_on_plane(const Key& k, int plane) const {
+    if (k.kind == 1) return k.plane == plane;
+    if (k.kind == 2) {
+      const auto& e = tet_.edge[static_cast<std::size_t>(plane)];
+      return e[0] == static_cast<int>(k.a) || e[1] == static_cast<int>(k.a);
+    }
+    return false;
+  }
+  // Whether a key lies on the face edge u w.
+  static bool on_edge(const Key& k, std::uint32_t u, std::uint32_t w) {
+    if (k.kind == 0) return k.a == u || k.a == w;
+    if (k.kind == 1) return k.a == std::min(u, w) && k.b == std::max(u, w);
+    return false;
+  }
+
+  // The crossing's parameter along u -> w (u < w) on plane `plane`.
+  double crossing_t(std::uint32_t u, std::uint32_t w, int plane) const {
+    const Vec3& n = normal_[static_cast<std::size_t>(plane)];
+    const double su = n.dot(x_[u]), sw = n.dot(x_[w]);
+    return su / (su - sw);
+  }
+  // A key's point in face f's chord plane (corner, crossing, or a tetrahedron corner's ray there).
+  Vec3 chord_point(const Key& k, std::size_t f) const {
+    if (k.kind == 0) return x_[k.a];
+    if (k.kind == 1) {
+      const double t = crossing_t(k.a, k.b, k.plane);
+      return (1 - t) * x_[k.a] + t * x_[k.b];
+    }
+    const auto& c = corners_[f];
+    const Vec3 &a = x_[c[0].idx()], &b = x_[c[1].idx()], &q = x_[c[2].idx()];
+    const Vec3 n = (b - a).cross(q - a);
+    const Vec3& t = tet_.corner[k.a];
+    return t * (n.dot(a) / n.dot(t));
+  }
+
+  // Sutherland-Hodgman of face f's chord triangle against face r's three planes, with keys.
+  bool clip(std::size_t f, int r, std::vector<Key>& piece) const {
+    const auto& c = corners_[f];
+    piece.clear();
+    for (std::size_t k = 0; k < 3; ++k) piece.push_back({0, c[k].idx(), 0, -1});
+    const auto& rc = region_corner_[static_cast<std::size_t>(r)];
+    for (int i = 0; i < 3 && !piece.empty(); ++i) {
+      const int a = rc[static_cast<std::size_t>(i)], b = rc[static_cast<std::size_t>((i + 1) % 3)];
+      const int plane = tet_.edge_of(a, b);
+      const double sign = tet_.edge[static_cast<std::size_t>(plane)][0] == a ? 1.0 : -1.0;  // face r on the positive side
+      const Vec3 n = sign * normal_[static_cast<std::size_t>(plane)];
+      std::vector<int> side(piece.size());
+      for (std::size_t j = 0; j < piece.size(); ++j) {
+        if (key_on_plane(piece[j], plane)) {
+          side[j] = 0;
+          continue;
+        }
+        const double s = n.dot(chord_point(piece[j], f));
+        if (std::abs(s) < 1e-12) return false;
+        side[j] = s > 0 ? 1 : -1;
+      }
+      std::vector<Key> out;
+      for (std::size_t j = 0; j < piece.size(); ++j) {
+        const std::size_t next = (j + 1) % piece.size();
+        if (side[j] >= 0) out.push_back(piece[j]);
+        if (side[j] * side[next] >= 0) continue;
+        // where segment j -> next meets the plane: on a face edge, a crossing; on an earlier
+        // plane, the tetrahedron corner the two planes share
+        const Key &p = piece[j], &q = piece[next];
+        bool placed = false;
+        for (std::size_t e = 0; e < 3 && !placed; ++e) {
+          const std::uint32_t u = c[e].idx(), w = c[(e + 1) % 3].idx();
+          if (on_edge(p, u, w) && on_edge(q, u, w)) {
+            out.push_back({1, std::min(u, w), std::max(u, w), plane});
+            placed = true;
+          }
+        }
+        for (int m = 0; m < 6 && !placed; ++m)
+          if (m != plane && key_on_plane(p, m) && key_on_plane(q, m)) {
+            const int t = tet_.shared(m, plane);
+            if (t < 0) return false;
+            out.push_back({2, static_cast<std::uint32_t>(t), 0, -1});
+            placed = true;
+          }
+        if (!placed) return false;
+      }
+      piece = std::move(out);
+    }
+    // a piece with a repeated key is degenerate
+    for (std::size_t j = 0; j < piece.size(); ++j)
+      if (piece[j] == piece[(j + 1) % piece.size()]) return false;
+    return true;
+  }
+
+  std::uint32_t id_of(const Key& k, std::size_t f) {
+    if (keys_.empty()) {
+      for (Vertex v : m_.vertices()) {
+        keys_.push_back({0, v.idx(), 0, -1});
+        points_.push_back(m_.point(v));
+        sphere_.push_back(x_[v.idx()]);
+        parameter_.push_back(0);
+        refined_location_.push_back(location_[v.idx()]);
+      }
+    }
+    if (k.kind == 0) return k.a;
+    const auto it = index_.find(k);
+    if (it != index_.end()) return it->second;
+    const std::uint32_t id = static_cast<std::uint32_t>(points_.size());
+    index_[k] = id;
+    keys_.push_back(k);
+    Location loc;
+    auto add = [&](const Location& l, double w) {
+      for (const auto& [v, lw] : l) loc.emplace_back(v, w * lw);
+    };
+    if (k.kind == 1) {
+      const double t = crossing_t(k.a, k.b, k.plane);
+      if (!(t > 1e-9 && t < 1 - 1e-9)) problem_ = "a crossing lies at a vertex";
+      const Point3 &pa = m_.point(Vertex(k.a)), &pb = m_.point(Vertex(k.b));
+      points_.push_back(Point3((1 - t) * pa.x() + t * pb.x(), (1 - t) * pa.y() + t * pb.y(), (1 - t) * pa.z() + t * pb.z()));
+      add(location_[k.a], 1 - t);
+      add(location_[k.b], t);
+      sphere_.push_back(((1 - t) * x_[k.a] + t * x_[k.b]).normalized());
+      std::int64_t j = 0;
+      if (k.plane < 3) {  // a seam: its parameter from the apex
+        const Vec3 p = sphere_.back();
+        const double from_apex = p.cross(tet_.corner[0]).norm(), to_tip = p.cross(tet_.corner[static_cast<std::size_t>(k.plane + 1)]).norm();
+        j = std::llround(from_apex / (from_apex + to_tip) * static_cast<double>(param::kParameterOne));
+        if (j <= 0 || j >= param::kParameterOne) problem_ = "a seam crossing lies at a corner";
+      }
+      parameter_.push_back(j);
+    } else {
+      const auto& c = corners_[f];
+      const Vec3& t = tet_.corner[k.a];
+      Vec3 b(det3(t, x_[c[1].idx()], x_[c[2].idx()]), det3(x_[c[0].idx()], t, x_[c[2].idx()]), det3(x_[c[0].idx()], x_[c[1].idx()], t));
+      b /= b.sum();
+      if (b.minCoeff() < 1e-7) problem_ = "a tetrahedron corner lies next to an edge";
+      double px = 0, py = 0, pz = 0;
+      for (std::size_t i = 0; i < 3; ++i) {
+        const Point3& q = m_.point(c[i]);
+        px += b[static_cast<Eigen::Index>(i)] * q.x();
+        py += b[static_cast<Eigen::Index>(i)] * q.y();
+        pz += b[static_cast<Eigen::Index>(i)] * q.z();
+        add(location_[c[i].idx()], b[static_cast<Eigen::Index>(i)]);
+      }
+      points_.push_back(Point3(px, py, pz));
+      sphere_.push_back(t);
+      parameter_.push_back(0);
+    }
+    // merge repeated input vertices
+    std::map<Vertex, double> merged;
+    for (const auto& [v, w] : loc) merged[v] += w;
+    refined_location_.emplace_back(merged.begin(), merged.end());
+    return id;
+  }
+
+  const Mesh& m_;
+  const std::vector<Location>& location_;
+  const std::vector<Vec3>& x_;
+  std::vector<std::array<Vertex, 3>> corners_;
+  param::PolygonDomain dom_;
+  Net net_;
+  Tetrahedron tet_;
+  std::array<Vec3, 6> normal_;
+  std::array<std::array<int, 3>, 4> region_corner_;
+  std::map<Key, std::uint32_t> index_;
+  std::vector<Key> keys_;
+  std::vector<Point3> points_;
+  std::vector<Vec3> sphere_;
+  std::vector<std::int64_t> parameter_;
+  std::vector<Location> refined_location_;
+  std::string problem_;
+};
+
+// A rotation from a fixed sequence (the same every run): the k-th tetrahedron tried.
+Eigen::Matrix3d tetrahedron_turn(std::size_t k) {
+  const double a = 0.7 + 1.3 * static_cast<double>(k), b = 0.3 + 2.1 * static_cast<double>(k), c = 1.1 + 0.9 * static_cast<double>(k);
+  return axis_angle(Vec3(1, 0, 0), a) * axis_angle(Vec3(0, 1, 0), b) * axis_angle(Vec3(0, 0, 1), c);
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+SphereMap map_spheres(const mesh::Mesh& source, const mesh::Mesh& target, const SphereOptions& options, SphereReport& report) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Spherical s = initial_sphere(source), t = initial_sphere(target);
+  SphereMover ms(s.surface, s.x), mt(t.surface, t.x);
+  if (ms.turned() || mt.turned()) throw std::runtime_error("sphere: the folded hexagon turned " + std::to_string(ms.turned() + mt.turned()) + " triangles over");
+  if (!ms.aim(nullptr) || !mt.aim(nullptr)) throw std::runtime_error("sphere: an embedding has a flat triangle");
+  report.source_energy_before = ms.energy();
+  if (options.relax) {
+    report.source_iterations = iterate(ms, options.max_iterations, options.tolerance);
+    report.target_iterations = iterate(mt, options.max_iterations, options.tolerance);
+  }
+  report.source_energy_after = ms.energy();
+  const SourceSphere image(s.surface, ms.positions(), 1 / std::sqrt(surface_area(s.surface)));
+  if (!mt.aim(&image)) throw std::runtime_error("sphere: the target's images cannot be found on the source");
+
+  // The rotation: a cover of SO(3), judged on sampled target faces, the best refined.
+  std::vector<std::size_t> sample;
+  const std::size_t stride = std::max<std::size_t>(1, mt.faces() / 1500);
+  for (std::size_t f = 0; f < mt.faces(); f += stride) sample.push_back(f);
+  std::vector<std::uint32_t> hint(t.surface.number_of_vertices(), UINT32_MAX);
+  std::vector<std::pair<double, Eigen::Matrix3d>> scored;
+  for (const Eigen::Matrix3d& r : rotation_cover(60, 16)) {
+    std::fill(hint.begin(), hint.end(), UINT32_MAX);
+    scored.emplace_back(mt.sampled_energy(r, sample, hint), r);
+  }
+  report.rotations_tried = scored.size();
+  std::sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::pair<double, Eigen::Matrix3d>> candidates;
+  for (const auto& [e, r] : scored) {
+    bool distinct = true;
+    for (const auto& c : candidates) distinct = distinct && rotation_angle(c.second, r) > 0.6;
+    if (distinct) candidates.emplace_back(e, r);
+    if (candidates.size() == static_cast<std::size_t>(std::max(1, options.rotation_candidates))) break;
+  }
+  for (auto& [e, r] : candidates)  // refine each by small turns about the axes
+    for (double step = 0.12; step > 0.01; step /= 2)
+      for (bool better = true; better;) {
+        better = false;
+        for (int axis = 0; axis < 3; ++axis)
+          for (double sign : {-1.0, 1.0}) {
+            const Eigen::Matrix3d q = axis_angle(Vec3::Unit(axis), sign * step) * r;
+            std::fill(hint.begin(), hint.end(), UINT32_MAX);
+            const double eq = mt.sampled_energy(q, sample, hint);
+            ++report.rotations_tried;
+            if (eq < e) {
+              e = eq;
+              r = q;
+              better = true;
+            }
+          }
+      }
+  std::optional<SphereMover> best;
+  double best_energy = std::numeric_limits<double>::infinity();
+  for (const auto& [e, r] : candidates) {
+    SphereMover trial = mt;
+    trial.turn(r);
+    if (!trial.aim(&image)) continue;
+    const double before = trial.map_energy();
+    int done = options.relax ? iterate(trial, options.trial_iterations, options.tolerance) : 0;
+    if (trial.map_energy() < best_energy) {
+      best_energy = trial.map_energy();
+      report.energy_before = before;
+      report.iterations = done;
+      best = std::move(trial);
+    }
+  }
+  if (!best) throw std::runtime_error("sphere: no rotation gave the target images on the source");
+  if (options.relax) report.iterations += iterate(*best, options.max_iterations, options.tolerance);
+  report.energy_after = best->map_energy();
+  report.relaxed = options.relax;
+  if (best->turned()) throw std::logic_error("sphere: a target triangle turned over");
+
+  // Cut both along one tetrahedron, turned until both cuts certify.
+  for (std::size_t k = 0; k < 12; ++k) {
+    ++report.cut_attempts;
+    std::string why;
+    TetrahedronCut cs(s.surface, s.input_location, ms.positions(), tetrahedron_turn(k));
+    std::optional<param::DiskEmbedding> es = cs.run(why, report.source_added);
+    if (!es) continue;
+    TetrahedronCut ct(t.surface, t.input_location, best->positions(), tetrahedron_turn(k));
+    std::optional<param::DiskEmbedding> et = ct.run(why, report.target_added);
+    if (!et) continue;
+    report.seconds = seconds_since(t0);
+    return SphereMap{std::move(*es), std::move(*et)};
+  }
+  throw std::runtime_error("sphere: no tetrahedron cut both embeddings into certified disks");
+}
+
+}  // namespace topomap::relax

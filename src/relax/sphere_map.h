@@ -1,0 +1,65 @@
+#pragma once
+// Maps between two closed genus-0 surfaces with no feature to constrain them: both meshes move
+// on the unit sphere, where nothing is cut, and the map between them is relaxed there.
+//
+// 1. Each mesh gets a bijective embedding on the sphere. It is cut along a star of three
+//    shortest paths from one vertex to three others (farthest-point samples), the disk is
+//    embedded harmonically on a regular hexagon (param/, certified), and the hexagon, folded
+//    along its three long diagonals, is a flat tetrahedron: each of its four triangles is sent
+//    onto a face of a regular tetrahedron and projected from the centre onto the sphere.
+// 2. Each embedding is evened out: its own symmetric Dirichlet energy (mesh triangle against
+//    its chord triangle on the sphere) is lowered by the local-global steps of
+//    relax/local_global.h, every vertex moving in its tangent plane, with a line search that
+//    stops short of the first triangle to turn over on the sphere. Even embeddings leave only
+//    the sphere's rotations free (the energy pays for the Moebius stretch).
+// 3. The rotation: the target's sphere is turned by the rotations of a fixed set covering
+//    SO(3), each judged by the map's energy on sampled target triangles (each against the
+//    triangle its corners' images span on the source, capped), the best few refined, relaxed
+//    briefly, and the best relaxed on.
+// 4. The map is relaxed: the target's vertices move on the source's sphere, each target
+//    triangle measured against its images' chord triangle on the source (both at unit area),
+//    plus a small share of its own sphere energy as a barrier, never letting a triangle turn.
+// 5. Both results are cut along one regular tetrahedron's edges, seen from the centre (the
+//    same for both; turned until no vertex lies near them): every edge they cross gets a
+//    vertex there (on the edge, geometry unchanged), its corners become vertices inside the
+//    triangles that hold them, the three edges from one corner are the seams, and the four
+//    faces go onto the hexagon again. Each triangle then lies in one face, where the central
+//    projection is projective, so it stays straight; seam vertices get exact dyadic side
+//    parameters, and each disk is certified as any embedding (exact/embedding_certificate.h).
+//    The caller overlays them exactly.
+// Floating point throughout: the certificates decide.
+#include "param/disk_embedding.h"
+
+#include <string>
+
+namespace topomap::relax {
+
+struct SphereOptions {
+  bool relax = true;          // false: the harmonic embeddings as they are, only the rotation chosen
+  int max_iterations = 200;   // per stage
+  double tolerance = 1e-4;    // stop a stage when an iteration lowers the energy by less than this fraction
+  int rotation_candidates = 3;
+  int trial_iterations = 8;   // per candidate before the best goes on
+};
+
+struct SphereReport {
+  bool relaxed = false;
+  int source_iterations = 0, target_iterations = 0, iterations = 0;
+  double source_energy_before = 0, source_energy_after = 0;  // evening out the source's embedding
+  double energy_before = 0;   // the map's, at the rotation chosen, before relaxing it
+  double energy_after = 0;
+  std::size_t rotations_tried = 0;
+  std::size_t cut_attempts = 0;                    // tetrahedra tried before both cuts certified
+  std::size_t source_added = 0, target_added = 0;  // vertices the cut added to each surface
+  double seconds = 0;
+};
+
+struct SphereMap {
+  param::DiskEmbedding source, target;  // on the same hexagon; input_location onto each input mesh
+};
+
+// \pre both closed, connected, oriented, genus 0. Throws std::runtime_error naming the stage
+// that failed.
+SphereMap map_spheres(const mesh::Mesh& source, const mesh::Mesh& target, const SphereOptions& options, SphereReport& report);
+
+}  // namespace topomap::relax
