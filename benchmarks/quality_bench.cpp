@@ -11,7 +11,8 @@
 // the true preimage to the B vertex over B's bounding-box diagonal: mean, p95, max), the map's
 // mean and p95 symmetric Dirichlet energy (report.json, checked here as well), the truth's own,
 // the meta-mesh over the combined input vertices, f*, time and peak memory of the command.
-// Pairs: the bundled bumpy torus (no symmetry), torus (rotationally symmetric: its truth cannot
+// Pairs: libcgal-demo's cow and homer (genus 0, no features: mapped on the sphere; no auto
+// mode, genus 0 has one class), the bundled bumpy torus (no symmetry), torus (rotationally symmetric: its truth cannot
 // be told from its shape), bumpy double torus, double and triple torus, libcgal-demo's elk, and the
 // bumpy torus at ~25k + ~25k vertices (the speed goal's size).
 // Usage: quality_bench [--csv FILE] [--work DIR] [--topomap PATH] [--only NAME]
@@ -282,9 +283,12 @@ int main(int argc, char** argv) {
     std::string name, path;
     std::size_t vertices;             // of B
     std::size_t source_vertices = 0;  // A remeshed to this many first (0: A as it is)
+    bool genus_zero = false;
   };
   const std::string data = TOPOMAP_DATA_DIR, external = TOPOMAP_EXTERNAL_DATA_DIR;
-  const std::vector<Source> sources = {{"bumpy_torus", data + "/bumpy_torus.off", 4000},
+  const std::vector<Source> sources = {{"cow", external + "/cow.off", 3000, 0, true},
+                                       {"homer", external + "/homer.off", 4000, 0, true},
+                                       {"bumpy_torus", data + "/bumpy_torus.off", 4000},
                                        {"torus", data + "/torus.off", 4000},
                                        {"elk", external + "/elk.off", 3000},
                                        {"bumpy_double", data + "/bumpy_double_torus.off", 5000},
@@ -331,6 +335,7 @@ int main(int argc, char** argv) {
       std::cout << s.name << ": preimages checked, worst " << worst / diagonal(p->b) << " of the diagonal\n";
     }
     for (const std::string mode : {"raw", "relaxed", "auto"}) {
+      if (mode == "auto" && s.genus_zero) continue;  // genus 0 has one class
       const fs::path dir = work / (s.name + "_" + mode);
       std::vector<std::string> cmd = {topomap_binary, "map", a.string(), b.string(), "-o", dir.string(), "--morph", "0.5"};
       if (mode == "raw") cmd.push_back("--no-relax");

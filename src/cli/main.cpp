@@ -69,8 +69,7 @@ const std::vector<Command>& commands() {
          {"--preview", "", "quick look: vertex correspondence (correspondence.csv) and colours, no meta-mesh"},
          {"--homotopy", "auto", "choose the homotopy class: the least distorted relaxed map among the likely classes"},
          {"--relax", "", "relax the map in its class over the glued polygon (the default; kept for scripts)"},
-         {"--no-relax", "", "keep the paper's construction: no relaxation over the glued polygon"},
-         {"--sphere", "", "closed genus 0 with no feature file (experimental): both meshes on the sphere, certified, distortion still high"}}},
+         {"--no-relax", "", "keep the paper's construction: no relaxation over the glued polygon (genus 0 without features: the two evened sphere embeddings, turned into place, the map not relaxed)"}}},
        run_map},
       {{"verify",
         "Re-check what `topomap map` wrote, independently of the code that wrote it.\n"

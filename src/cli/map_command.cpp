@@ -168,11 +168,7 @@ int run_map(const Arguments& args) {
     genus[i] = closed->report.genus;
   }
   const long g0 = genus[0], g1 = genus[1];
-  if (!feature_file && g0 == 0 && !args.flag("--sphere")) {
-    report_input_error(files[0], "genus 0 with no feature file: give --features FILE (see the README), or --sphere for the experimental map on the sphere");
-    return kExitInvalidInput;
-  }
-  if (feature_file && args.flag("--sphere")) throw UsageError("--sphere maps genus 0 without features; it does not combine with --features");
+
   if (feature_file && boundaries[0] != boundaries[1]) {
     report_input_error(target_file, std::to_string(boundaries[1]) + " boundary loops differ from the source's " + std::to_string(boundaries[0]));
     return kExitInvalidInput;

@@ -437,7 +437,8 @@ SurfaceMap map_genus_zero(const Mesh& source, const Mesh& target, const MapOptio
   r.source_iterations = report.source_iterations;
   r.target_iterations = report.target_iterations;
   r.iterations = report.iterations;
-  r.source_relaxed = report.relaxed;
+  r.source_relaxed = true;  // both embeddings are evened out in either mode
+  r.source_status = "evened";
   r.seconds = report.seconds;
   out.sphere = report;
   if (options.preview) return out;

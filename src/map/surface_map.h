@@ -115,8 +115,8 @@ std::vector<topology::Loop> rotate_loops(const mesh::Mesh& m, const std::vector<
 bool is_symplectic(const Matrix& f);
 
 // \pre both closed, connected, oriented, same genus. Genus 0 is mapped on the sphere
-// (relax/sphere_map.h: no bases, no rotation, f* empty; options.relax Never keeps the
-// harmonic embeddings, only turned into place). Throws std::invalid_argument for
+// (relax/sphere_map.h: no bases, no rotation, f* empty; options.relax Never skips relaxing
+// the map itself: the two evened sphere embeddings turned into place). Throws std::invalid_argument for
 // unequal genus or a bad rotation, std::runtime_error when a stage fails (with its reason).
 SurfaceMap map_surfaces(const mesh::Mesh& source, const mesh::Mesh& target, const MapOptions& options = {});
 

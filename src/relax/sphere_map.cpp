@@ -12,6 +12,7 @@
 #include <numbers>
 #include <optional>
 #include <queue>
+#include <random>
 #include <stdexcept>
 
 namespace topomap::relax {
@@ -132,29 +133,6 @@ struct Net {
   const Vec3& t(int k) const { return tetra[static_cast<std::size_t>(k)]; }
   const exact::Point2& c(int k) const { return corner[static_cast<std::size_t>(k)]; }
 
-  // The hexagon point onto the sphere: affinely onto the tetrahedron's face, then from the centre.
-  Vec3 to_sphere(const exact::Point2& p) const {
-    int best = 0;
-    double best_min = -std::numeric_limits<double>::infinity();
-    std::array<double, 3> bary{};
-    for (int i = 0; i < 4; ++i) {
-      const auto& f = face[static_cast<std::size_t>(i)];
-      const exact::Point2 a = c(f[0]), b = c(f[1]), q = c(f[2]);
-      const double area = (b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x);
-      const double l1 = ((q.x - b.x) * (p.y - b.y) - (q.y - b.y) * (p.x - b.x)) / area;
-      const double l2 = ((a.x - q.x) * (p.y - q.y) - (a.y - q.y) * (p.x - q.x)) / area;
-      const double l0 = 1 - l1 - l2;
-      const double mn = std::min({l0, l1, l2});
-      if (mn > best_min) {
-        best_min = mn;
-        best = i;
-        bary = {l1, l2, l0};
-      }
-    }
-    const auto& f = face[static_cast<std::size_t>(best)];
-    return (bary[0] * t(f[0]) + bary[1] * t(f[1]) + bary[2] * t(f[2])).normalized();
-  }
-
   // Which face's cone holds direction p (-1 when none, to rounding).
   int region(const Vec3& p) const {
     for (int i = 0; i < 4; ++i) {
@@ -179,6 +157,7 @@ struct Spherical {
   Mesh surface;                  // the input with the star cut's chords split (geometry unchanged)
   std::vector<Location> input_location;
   std::vector<Vec3> x;           // per surface vertex, unit
+  double spread = 0;             // area-weighted mean |log| of sphere area over surface area (both at unit total)
 };
 
 // A few triangles can come out turned over on the sphere (slivers where the map's scale
@@ -189,11 +168,22 @@ std::size_t untangle(const Mesh& m, std::vector<Vec3>& x) {
   std::vector<std::vector<std::array<Vertex, 3>>> star(m.number_of_vertices());
   for (const auto& c : face_corners(m))
     for (Vertex v : c) star[v.idx()].push_back(c);
-  auto turned_at = [&](Vertex v) {
+  // a vertex's star: triangles turned over, and the smallest determinant (to be raised)
+  auto quality = [&](Vertex v) {
     std::size_t bad = 0;
-    for (const auto& c : star[v.idx()]) bad += det3(x[c[0].idx()], x[c[1].idx()], x[c[2].idx()]) > 0 ? 0 : 1;
-    return bad;
+    double low = std::numeric_limits<double>::infinity();
+    for (const auto& c : star[v.idx()]) {
+      const double d = det3(x[c[0].idx()], x[c[1].idx()], x[c[2].idx()]);
+      bad += d > 0 ? 0 : 1;
+      low = std::min(low, d);
+    }
+    return std::pair<std::size_t, double>(bad, low);
   };
+  auto better = [](const std::pair<std::size_t, double>& a, const std::pair<std::size_t, double>& b) {
+    return a.first < b.first || (a.first == b.first && a.second > b.second);
+  };
+  std::mt19937 random(7);  // fixed: the same repair every run
+  std::uniform_real_distribution<double> uniform(0, 1);
   std::size_t left = 0;
   for (int sweep = 0; sweep < 100; ++sweep) {
     std::vector<char> bad(m.number_of_vertices(), 0);
@@ -211,19 +201,37 @@ std::size_t untangle(const Mesh& m, std::vector<Vec3>& x) {
     for (Vertex v : m.vertices()) {
       if (!bad[v.idx()]) continue;
       Vec3 sum = Vec3::Zero();
-      for (Vertex w : m.vertices_around_target(m.halfedge(v))) sum += x[w.idx()];
+      std::vector<Vec3> ring;
+      for (Vertex w : m.vertices_around_target(m.halfedge(v))) {
+        sum += x[w.idx()];
+        ring.push_back(x[w.idx()]);
+      }
       if (!(sum.norm() > 1e-300)) continue;
       const Vec3 mean = sum.normalized(), old = x[v.idx()];
-      const std::size_t before = turned_at(v);
-      if (before == 0) continue;
-      for (double t : {1.0, 0.5, 0.25}) {
-        x[v.idx()] = (old + t * (mean - old)).normalized();
-        if (turned_at(v) < before) {
-          moved = true;
-          break;
-        }
-        x[v.idx()] = old;
+      // candidates: towards the neighbours' mean, and between the mean and each neighbour
+      std::vector<Vec3> tries{mean, (old + mean).normalized(), (3 * old + mean).normalized()};
+      for (const Vec3& w : ring) {
+        tries.push_back((mean + w).normalized());
+        tries.push_back((3 * mean + w).normalized());
       }
+      // and points of the ring's hull at random (the star's kernel, where it has one, is in it)
+      for (int k = 0; k < 48; ++k) {
+        Vec3 p = Vec3::Zero();
+        for (const Vec3& w : ring) p += -std::log(std::max(1e-12, uniform(random))) * w;
+        tries.push_back(p.normalized());
+      }
+      auto best = quality(v);
+      Vec3 best_at = old;
+      for (const Vec3& t : tries) {
+        x[v.idx()] = t;
+        const auto q = quality(v);
+        if (better(q, best)) {
+          best = q;
+          best_at = t;
+        }
+      }
+      x[v.idx()] = best_at;
+      moved = moved || best_at != old;
     }
     if (!moved) break;
   }
@@ -234,7 +242,13 @@ std::size_t untangle(const Mesh& m, std::vector<Vec3>& x) {
 // weights) into the unit disk with its rim on the circle, then onto the sphere by inverse
 // stereographic projection (smooth and conformal, so small triangles stay positive), the
 // vertex itself at the pole.
-std::optional<Spherical> stereographic_sphere(const Mesh& m, Vertex pole, param::Weights weights) {
+// How strongly the weights follow the area ratio: exp(clamp(gain * log ratio)) per round.
+struct Reweighting {
+  double gain, clamp;
+  int rounds;
+};
+
+std::optional<Spherical> stereographic_sphere(const Mesh& m, Vertex pole, param::Weights weights, const Reweighting& reweighting) {
   std::vector<std::uint32_t> index(m.number_of_vertices(), UINT32_MAX);
   std::vector<Vertex> original;
   std::vector<Point3> points;
@@ -272,34 +286,50 @@ std::optional<Spherical> stereographic_sphere(const Mesh& m, Vertex pole, param:
     fixed[rim[i].idx()] = 1;
     border[rim[i].idx()] = {std::cos(a), std::sin(a)};
   }
-  std::vector<exact::Point2> uv;
-  if (weights == param::Weights::Cotangent) {
-    // Cotangent weights, each kept above a small share of the mean: positive, so the map is
-    // an embedding in the plane (Floater), and still nearly conformal (little crowding).
-    const Mesh& d = disk.mesh;
-    std::vector<std::uint32_t> unknown(d.number_of_vertices(), UINT32_MAX);
-    std::uint32_t count = 0;
-    for (Vertex v : d.vertices())
-      if (!fixed[v.idx()]) unknown[v.idx()] = count++;
-    std::map<std::pair<std::uint32_t, std::uint32_t>, double> w;
-    double sum = 0;
-    for (Face f : d.faces()) {
-      std::array<Vertex, 3> c{};
-      int i = 0;
-      for (Halfedge h : d.halfedges_around_face(d.halfedge(f))) c[static_cast<std::size_t>(i++)] = d.target(h);
-      for (std::size_t k = 0; k < 3; ++k) {
-        const Vertex o = c[k], a = c[(k + 1) % 3], b = c[(k + 2) % 3];
-        const mesh::Vector3 u = d.point(a) - d.point(o), v = d.point(b) - d.point(o);
-        const double cot = (u * v) / std::max(1e-300, std::sqrt(CGAL::cross_product(u, v).squared_length()));
-        w[{std::min(a.idx(), b.idx()), std::max(a.idx(), b.idx())}] += cot / 2;
-        sum += std::abs(cot) / 2;
-      }
+  // Positive weights per edge (cotangent weights kept above a small share of their mean, or
+  // uniform), so each solve is an embedding in the plane (Floater). Conformal maps still crowd
+  // protrusions into tiny areas on the sphere, which the sphere's relaxation cannot undo in
+  // double precision; so the weights are reweighted a few times by the area each edge's
+  // triangles get on the sphere against their area on the surface (stretch minimization in
+  // the manner of Yoshizawa, Belyaev and Seidel 2004): a crowded edge's weight drops, and its
+  // region opens up. Every solve is still an embedding.
+  const Mesh& d = disk.mesh;
+  std::vector<std::uint32_t> unknown(d.number_of_vertices(), UINT32_MAX);
+  std::uint32_t count = 0;
+  for (Vertex v : d.vertices())
+    if (!fixed[v.idx()]) unknown[v.idx()] = count++;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, double> w;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::uint32_t>> faces_of;
+  const auto dc = face_corners(d);
+  double sum = 0;
+  for (std::size_t f = 0; f < dc.size(); ++f) {
+    const auto& c = dc[f];
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Vertex o = c[k], a = c[(k + 1) % 3], b = c[(k + 2) % 3];
+      const mesh::Vector3 u = d.point(a) - d.point(o), v = d.point(b) - d.point(o);
+      const double cot = weights == param::Weights::Uniform ? 1.0 : (u * v) / std::max(1e-300, std::sqrt(CGAL::cross_product(u, v).squared_length()));
+      const std::pair<std::uint32_t, std::uint32_t> e{std::min(a.idx(), b.idx()), std::max(a.idx(), b.idx())};
+      w[e] += cot / 2;
+      faces_of[e].push_back(static_cast<std::uint32_t>(f));
+      sum += std::abs(cot) / 2;
     }
-    const double floor = 0.05 * sum / static_cast<double>(w.size());
+  }
+  const double floor = 0.05 * sum / static_cast<double>(w.size());
+  for (auto& [e, we] : w) we = std::max(we, floor);
+  std::vector<double> surface(dc.size());
+  double surface_total = 0;
+  for (std::size_t f = 0; f < dc.size(); ++f) {
+    surface[f] = std::sqrt(CGAL::cross_product(d.point(dc[f][1]) - d.point(dc[f][0]), d.point(dc[f][2]) - d.point(dc[f][0])).squared_length());
+    surface_total += surface[f];
+  }
+  std::vector<exact::Point2> uv;
+  std::vector<Vec3> on_sphere(d.number_of_vertices());
+  std::vector<exact::Point2> best_uv;
+  double best_spread = std::numeric_limits<double>::infinity();
+  for (int round = 0;; ++round) {
     std::vector<Eigen::Triplet<double>> t;
     Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(count, 2);
-    for (const auto& [e, we] : w) {
-      const double x = std::max(we, floor);
+    for (const auto& [e, x] : w) {
       const std::uint32_t a = e.first, b = e.second;
       for (auto [p, q] : {std::pair{a, b}, std::pair{b, a}}) {
         if (unknown[p] == UINT32_MAX) continue;
@@ -315,15 +345,50 @@ std::optional<Spherical> stereographic_sphere(const Mesh& m, Vertex pole, param:
     A.setFromTriplets(t.begin(), t.end());
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
     if (ldlt.info() != Eigen::Success) return std::nullopt;
-    const Eigen::MatrixXd xy = ldlt.solve(rhs);
+    Eigen::MatrixXd xy = ldlt.solve(rhs);
+    // crowded regions need more accuracy than one solve leaves: iterative refinement
+    for (int k = 0; k < 3; ++k) xy += ldlt.solve(rhs - A * xy);
     uv = border;
     for (Vertex v : d.vertices())
       if (unknown[v.idx()] != UINT32_MAX) uv[v.idx()] = {xy(unknown[v.idx()], 0), xy(unknown[v.idx()], 1)};
-  } else {
-    const param::HarmonicSolver solver(disk.mesh, fixed);
-    uv = solver.solve(border);
+    if (round == reweighting.rounds) break;
+    std::vector<double> radius;
+    for (const exact::Point2& p : uv) radius.push_back(std::hypot(p.x, p.y));
+    std::nth_element(radius.begin(), radius.begin() + static_cast<std::ptrdiff_t>(radius.size() / 2), radius.end());
+    const double sc = 1 / std::max(1e-300, radius[radius.size() / 2]);
+    for (Vertex v : d.vertices()) {
+      const double u = sc * uv[v.idx()].x, vv = sc * uv[v.idx()].y, r2 = u * u + vv * vv;
+      on_sphere[v.idx()] = Vec3(2 * u, 2 * vv, r2 - 1) / (1 + r2);
+    }
+    std::vector<double> ratio(dc.size());
+    double sphere_total = 0;
+    for (std::size_t f = 0; f < dc.size(); ++f) {
+      ratio[f] = ((on_sphere[dc[f][1].idx()] - on_sphere[dc[f][0].idx()]).cross(on_sphere[dc[f][2].idx()] - on_sphere[dc[f][0].idx()])).norm();
+      sphere_total += ratio[f];
+    }
+    // What the rounds lower: the triangles crowded beyond what double precision resolves on
+    // the sphere, then the area-weighted mean |log| of the area ratio.
+    double spread = 0;
+    std::size_t crowded = 0;
+    for (std::size_t f = 0; f < dc.size(); ++f) {
+      ratio[f] = std::max(1e-300, (ratio[f] / sphere_total) / (surface[f] / surface_total));
+      spread += surface[f] / surface_total * std::abs(std::log(ratio[f]));
+      crowded += ratio[f] < 1e-9 ? 1 : 0;
+    }
+    spread += static_cast<double>(crowded);
+    if (spread < best_spread) {
+      best_spread = spread;
+      best_uv = uv;
+    }
+    for (auto& [e, x] : w) {
+      double log_ratio = 0;
+      for (std::uint32_t f : faces_of[e]) log_ratio += std::log(ratio[f]) / static_cast<double>(faces_of[e].size());
+      x *= std::exp(std::clamp(reweighting.gain * log_ratio, -reweighting.clamp, reweighting.clamp));
+    }
   }
+  if (!best_uv.empty()) uv = std::move(best_uv);
   Spherical s;
+  s.spread = best_spread;
   s.surface = m;
   for (Vertex v : m.vertices()) s.input_location.push_back({{v, 1.0}});
   s.x.assign(m.number_of_vertices(), Vec3(0, 0, 1));
@@ -344,128 +409,39 @@ std::optional<Spherical> stereographic_sphere(const Mesh& m, Vertex pole, param:
   return s;
 }
 
-Spherical initial_sphere(const Mesh& m) {
-  // Poles tried: the vertex of highest degree, then farthest-point samples; the first whose
-  // embedding has (after untangling) no triangle turned over.
+std::optional<Spherical> stereographic_sphere(const Mesh& m) {
+  // Poles tried: the vertex of highest degree, then farthest-point samples.
   std::vector<Vertex> poles{*m.vertices().begin()};
   for (Vertex v : m.vertices())
     if (m.degree(v) > m.degree(poles[0])) poles[0] = v;
   const std::vector<char> none(m.number_of_vertices(), 0);
   while (poles.size() < 6) poles.push_back(farthest(shortest_paths(m, poles, none)));
-  std::optional<Spherical> fewest;
-  std::size_t fewest_left = SIZE_MAX;
-  // Cotangent weights first (the conformal map: far less crowding, but it may fold), then mean
-  // value weights (an embedding in the plane).
-  for (int pass = 0; pass < 2 * static_cast<int>(poles.size()) && fewest_left != 0; ++pass) {
-    const Vertex pole = poles[static_cast<std::size_t>(pass) % poles.size()];
-    std::optional<Spherical> s;
-    try {
-      s = stereographic_sphere(m, pole, pass < static_cast<int>(poles.size()) ? param::Weights::Cotangent : param::Weights::MeanValue);
-    } catch (const std::exception&) {
-      continue;  // a cotangent system that is not positive definite
-    }
-    if (!s) continue;
-    const std::size_t left = untangle(s->surface, s->x);
-    if (left < fewest_left) {
-      fewest_left = left;
-      fewest = std::move(s);
-    }
-  }
-  if (fewest && fewest_left == 0) return std::move(*fewest);
-  // The star: an apex and three tips, farthest-point samples, joined by disjoint shortest paths.
-  const std::size_t n = m.number_of_vertices();
-  std::vector<char> open(n, 0);
-  std::vector<Vertex> samples{farthest(shortest_paths(m, {Vertex(0)}, open))};
-  while (samples.size() < 4) samples.push_back(farthest(shortest_paths(m, samples, open)));
-  // The four become cone points of the folded net, where the sphere opens each one's fan to
-  // twice its angle there: a fan of few triangles would turn over. Each sample moves to the
-  // vertex of highest degree within two rings.
-  for (Vertex& v : samples) {
-    Vertex best = v;
-    std::vector<Vertex> near{v};
-    for (Vertex w : m.vertices_around_target(m.halfedge(v)))
-      for (Vertex u : m.vertices_around_target(m.halfedge(w))) near.push_back(u);
-    for (Vertex u : near)
-      if (m.degree(u) > m.degree(best)) best = u;
-    v = best;
-  }
-  // Each later path keeps one vertex clear of the earlier ones (beyond the apex's ring), so
-  // that two paths cannot touch and wall a region off; the apex is tried at each sample.
-  std::optional<std::pair<Vertex, std::vector<topology::Loop>>> star;
-  for (int clearance = 1; clearance >= 0 && !star; --clearance)
-    for (std::size_t first = 0; first < 4 && !star; ++first) {
-      const Vertex apex = samples[first];
-      std::vector<Vertex> tips;
-      for (std::size_t j = 0; j < 4; ++j)
-        if (j != first) tips.push_back(samples[j]);
-      std::vector<char> ring(n, 0), blocked(n, 0);
-      ring[apex.idx()] = 1;
-      for (Vertex w : m.vertices_around_target(m.halfedge(apex))) ring[w.idx()] = 1;
-      std::vector<topology::Loop> paths;
-      for (std::size_t i = 0; i < 3; ++i) {
-        std::vector<char> b = blocked;
-        for (std::size_t j = 0; j < 3; ++j)
-          if (j != i) b[tips[j].idx()] = 1;
-        const PathTree t = shortest_paths(m, {apex}, b);
-        if (!std::isfinite(t.distance[tips[i].idx()])) break;
-        topology::Loop path;
-        for (Vertex v = tips[i]; v != apex; v = m.source(t.via[v.idx()])) path.push_back(t.via[v.idx()]);
-        std::reverse(path.begin(), path.end());
-        for (Halfedge h : path) {
-          const Vertex v = m.target(h);
-          blocked[v.idx()] = 1;
-          if (clearance && !ring[v.idx()])
-            for (Vertex w : m.vertices_around_target(m.halfedge(v)))
-              if (!ring[w.idx()]) blocked[w.idx()] = 1;
-        }
-        paths.push_back(std::move(path));
+  // Each pole with cotangent weights, then uniform ones, reweighted mildly first (a conformal
+  // map keeps triangles' shapes), then hard (long protrusions stay crowded otherwise); the
+  // least spread of those that untangle completely at the first strength where one does.
+  const std::array<Reweighting, 3> strengths{{{1.0, 1.5, 24}, {1.0, 3.0, 80}, {1.5, 6.0, 80}}};
+  std::optional<Spherical> best;
+  for (const Reweighting& strength : strengths) {
+    for (int pass = 0; pass < 2 * static_cast<int>(poles.size()); ++pass) {
+      const Vertex pole = poles[static_cast<std::size_t>(pass) % poles.size()];
+      std::optional<Spherical> s;
+      try {
+        s = stereographic_sphere(m, pole, pass < static_cast<int>(poles.size()) ? param::Weights::Cotangent : param::Weights::Uniform, strength);
+      } catch (const std::exception&) {
+        continue;
       }
-      if (paths.size() == 3) star.emplace(apex, std::move(paths));
+      if (!s) continue;
+      if (untangle(s->surface, s->x) == 0 && (!best || s->spread < best->spread)) best = std::move(s);
     }
-  if (!star) throw std::runtime_error("sphere: no room on the mesh for three disjoint paths from one vertex");
-  std::vector<Location> identity;
-  for (Vertex v : m.vertices()) identity.push_back({{v, 1.0}});
-  // The disk goes onto the tetrahedron's net itself, a triangle with the apex's copies at its
-  // corners and the tips at its sides' midpoints, by the harmonic map with that border (mean
-  // value weights: convex border, so an embedding). Each of the net's four triangles is then
-  // similar to a face of the tetrahedron, and only the fold bends a triangle across it.
-  param::SlicedSurface sl = param::slice_along_paths(m, identity, star->second);
-  if (sl.sides.size() != 6) throw std::logic_error("sphere: the star cut is not a hexagon");
-  std::array<bool, 6> is_apex{};
-  for (std::size_t k = 0; k < 6; ++k) is_apex[k] = sl.disk.original_vertex[sl.sides[k].vertices.front().idx()] == sl.base;
-  std::vector<exact::Point2> net_corner(6);
-  for (std::size_t k = 0, i = 0; k < 6; ++k)
-    if (is_apex[k]) {
-      const double a = std::numbers::pi / 2 + 2 * std::numbers::pi * static_cast<double>(i++) / 3;
-      net_corner[k] = {std::cos(a), std::sin(a)};
-    }
-  for (std::size_t k = 0; k < 6; ++k)
-    if (!is_apex[k]) {
-      const exact::Point2 &a = net_corner[(k + 5) % 6], &b = net_corner[(k + 1) % 6];
-      net_corner[k] = {(a.x + b.x) / 2, (a.y + b.y) / 2};
-    }
-  const Mesh& disk = sl.disk.mesh;
-  std::vector<char> fixed(disk.number_of_vertices(), 0);
-  std::vector<exact::Point2> border(disk.number_of_vertices());
-  for (std::size_t k = 0; k < 6; ++k) {
-    const exact::Point2 &a = net_corner[k], &b = net_corner[(k + 1) % 6];
-    for (std::size_t i = 0; i < sl.sides[k].vertices.size(); ++i) {
-      const double t = static_cast<double>(sl.sides[k].parameters[i]) / static_cast<double>(param::kParameterOne);
-      const Vertex d = sl.sides[k].vertices[i];
-      fixed[d.idx()] = 1;
-      border[d.idx()] = {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
-    }
+    if (best) break;
   }
-  const param::HarmonicSolver solver(disk, fixed);
-  const std::vector<exact::Point2> uv = solver.solve(border);
-  const Net net(net_corner, is_apex, Eigen::Matrix3d::Identity());
-  Spherical s;
-  s.surface = sl.surface;
-  s.input_location = sl.input_location;
-  s.x.assign(s.surface.number_of_vertices(), Vec3::Zero());
-  for (Vertex d : disk.vertices()) s.x[sl.disk.original_vertex[d.idx()].idx()] = net.to_sphere(uv[d.idx()]);
-  untangle(s.surface, s.x);
-  return s;
+  return best;
+}
+
+Spherical initial_sphere(const Mesh& m, const char* which) {
+  if (std::optional<Spherical> s = stereographic_sphere(m)) return std::move(*s);
+  throw std::runtime_error(std::string("sphere: no embedding of the ") + which +
+                           " on the sphere without a triangle turned over (a protrusion too thin for double precision)");
 }
 
 // --- where sphere points land on the source --------------------------------------------------
@@ -574,12 +550,14 @@ class SphereMover {
     hint_.assign(x_.size(), UINT32_MAX);
   }
 
+  // Measure against `onto` from now on (nullptr: the sphere itself). False when an image
+  // cannot be found; the energy may be infinite (a triangle too thin for double precision).
   bool aim(const SourceSphere* onto) {
     onto_ = onto;
     image_.resize(x_.size());
     if (onto_ && !images(x_, image_, hint_)) return false;
     energy_ = energy_at(x_, image_);
-    return std::isfinite(energy_);
+    return true;
   }
 
   double energy() const { return energy_; }
@@ -594,10 +572,13 @@ class SphereMover {
     for (const auto& c : corners_) bad += det3(x_[c[0].idx()], x_[c[1].idx()], x_[c[2].idx()]) > 0 ? 0 : 1;
     return bad;
   }
+  // The rotation taking this mesh's sphere onto the source's: images are located at frame * x.
+  // The positions themselves are not turned (rounding them could turn a tiny triangle over).
   void turn(const Eigen::Matrix3d& r) {
-    for (Vec3& p : x_) p = (r * p).normalized();
+    frame_ = r;
     hint_.assign(x_.size(), UINT32_MAX);
   }
+  const Eigen::Matrix3d& frame() const { return frame_; }
 
   // Capped map energy of some target faces (a cheap look at a rotation).
   double sampled_energy(const Eigen::Matrix3d& r, const std::vector<std::size_t>& faces, std::vector<std::uint32_t>& hint) const {
@@ -608,7 +589,7 @@ class SphereMover {
       for (std::size_t k = 0; k < 3 && ok; ++k) {
         Vec3 q = Vec3::Zero();
         const std::uint32_t v = corners_[f][k].idx();
-        ok = onto_->at(r * x_[v], hint[v], q);
+        ok = onto_->at(r * frame_ * x_[v], hint[v], q);
         y[k] = point(q);
       }
       const double e = ok ? face_energy(onto_rest_, f, y[0], y[1], y[2]) : kCap;
@@ -629,16 +610,22 @@ class SphereMover {
       for (std::size_t v = 0; v < n; ++v) {
         Vec3 q;
         Eigen::Matrix3d d;
-        if (!onto_->at(x_[v], hint_[v], q, &d)) return false;
-        image_basis[v] = d * basis[v];
+        if (!onto_->at(frame_ * x_[v], hint_[v], q, &d)) return false;
+        image_basis[v] = d * frame_ * basis[v];
       }
     for (std::size_t f = 0; f < corners_.size(); ++f) {
       const auto& cv = corners_[f];
       std::array<Eigen::Vector3d, 3> y;
       std::array<Mat32, 3> dy;
+      // the triangle seen from the centre on the plane tangent at its centroid (gnomonic):
+      // it flattens to a segment exactly when it turns over on the sphere, a barrier the chord
+      // triangle lacks (a long thin triangle can lie flat along a great circle)
+      const Vec3 c = (x_[cv[0].idx()] + x_[cv[1].idx()] + x_[cv[2].idx()]).normalized();
       for (std::size_t k = 0; k < 3; ++k) {
-        y[k] = x_[cv[k].idx()];
-        dy[k] = basis[cv[k].idx()];
+        const Vec3& p = x_[cv[k].idx()];
+        const double h = p.dot(c);
+        y[k] = p / h;
+        dy[k] = ((Eigen::Matrix3d::Identity() - p * c.transpose() / h) / h) * basis[cv[k].idx()];
       }
       if (!step_.add(cv, self_, f, y, dy, (onto_ ? kSelfWeight : 1.0) / self_total_)) return false;
       if (!onto_) continue;
@@ -675,9 +662,18 @@ class SphereMover {
   static Point3 corner(const std::vector<Vec3>& at, const std::array<Vertex, 3>& c, std::size_t k) { return point(at[c[k].idx()]); }
   Point3 corner(const std::vector<Vec3>& at, std::size_t f, std::size_t k) const { return corner(at, corners_[f], k); }
 
+  // Face f's own energy: its rest triangle onto its gnomonic image at its centroid.
+  double self_energy(const std::vector<Vec3>& x, std::size_t f) const {
+    const auto& c = corners_[f];
+    const Vec3 centre = (x[c[0].idx()] + x[c[1].idx()] + x[c[2].idx()]).normalized();
+    std::array<Point3, 3> y;
+    for (std::size_t k = 0; k < 3; ++k) y[k] = point(x[c[k].idx()] / x[c[k].idx()].dot(centre));
+    return face_energy(self_, f, y[0], y[1], y[2]);
+  }
+
   bool images(const std::vector<Vec3>& x, std::vector<Vec3>& image, std::vector<std::uint32_t>& hint) const {
     for (std::size_t v = 0; v < x.size(); ++v)
-      if (!onto_->at(x[v], hint[v], image[v])) return false;
+      if (!onto_->at(frame_ * x[v], hint[v], image[v])) return false;
     return true;
   }
 
@@ -686,7 +682,7 @@ class SphereMover {
     for (std::size_t f = 0; f < corners_.size(); ++f) {
       const auto& c = corners_[f];
       if (!(det3(x[c[0].idx()], x[c[1].idx()], x[c[2].idx()]) > 0)) return std::numeric_limits<double>::infinity();
-      self += self_.area[f] * face_energy(self_, f, corner(x, c, 0), corner(x, c, 1), corner(x, c, 2));
+      self += self_.area[f] * self_energy(x, f);
       if (onto_) onto += onto_rest_.area[f] * face_energy(onto_rest_, f, corner(image, c, 0), corner(image, c, 1), corner(image, c, 2));
     }
     return onto_ ? onto + kSelfWeight * self / self_total_ : self / self_total_;
@@ -730,6 +726,7 @@ class SphereMover {
   double self_total_ = 1;
   const SourceSphere* onto_ = nullptr;
   double energy_ = 0;
+  Eigen::Matrix3d frame_ = Eigen::Matrix3d::Identity();
   LocalGlobalStep step_;
 };
 
@@ -1125,15 +1122,14 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 SphereMap map_spheres(const mesh::Mesh& source, const mesh::Mesh& target, const SphereOptions& options, SphereReport& report) {
   const auto t0 = std::chrono::steady_clock::now();
-  Spherical s = initial_sphere(source), t = initial_sphere(target);
+  Spherical s = initial_sphere(source, "source"), t = initial_sphere(target, "target");
   SphereMover ms(s.surface, s.x), mt(t.surface, t.x);
   if (ms.turned() || mt.turned()) throw std::runtime_error("sphere: the folded hexagon turned " + std::to_string(ms.turned() + mt.turned()) + " triangles over");
-  if (!ms.aim(nullptr) || !mt.aim(nullptr)) throw std::runtime_error("sphere: an embedding has a flat triangle");
+  ms.aim(nullptr);
+  mt.aim(nullptr);
   report.source_energy_before = ms.energy();
-  if (options.relax) {
-    report.source_iterations = iterate(ms, options.max_iterations, options.tolerance);
-    report.target_iterations = iterate(mt, options.max_iterations, options.tolerance);
-  }
+  report.source_iterations = iterate(ms, options.max_iterations, options.tolerance);
+  report.target_iterations = iterate(mt, options.max_iterations, options.tolerance);
   report.source_energy_after = ms.energy();
   const SourceSphere image(s.surface, ms.positions(), 1 / std::sqrt(surface_area(s.surface)));
   if (!mt.aim(&image)) throw std::runtime_error("sphere: the target's images cannot be found on the source");
@@ -1193,7 +1189,7 @@ SphereMap map_spheres(const mesh::Mesh& source, const mesh::Mesh& target, const 
   if (options.relax) report.iterations += iterate(*best, options.max_iterations, options.tolerance);
   report.energy_after = best->map_energy();
   report.relaxed = options.relax;
-  if (best->turned()) throw std::logic_error("sphere: a target triangle turned over");
+  if (best->turned()) throw std::runtime_error("sphere: a target triangle turned over while relaxing");
 
   // Cut both along one tetrahedron, turned until both cuts certify.
   for (std::size_t k = 0; k < 12; ++k) {
@@ -1202,7 +1198,8 @@ SphereMap map_spheres(const mesh::Mesh& source, const mesh::Mesh& target, const 
     TetrahedronCut cs(s.surface, s.input_location, ms.positions(), tetrahedron_turn(k));
     std::optional<param::DiskEmbedding> es = cs.run(why, report.source_added);
     if (!es) continue;
-    TetrahedronCut ct(t.surface, t.input_location, best->positions(), tetrahedron_turn(k));
+    // the target's tetrahedron is the source's seen in the target's frame
+    TetrahedronCut ct(t.surface, t.input_location, best->positions(), best->frame().transpose() * tetrahedron_turn(k));
     std::optional<param::DiskEmbedding> et = ct.run(why, report.target_added);
     if (!et) continue;
     report.seconds = seconds_since(t0);

@@ -2,13 +2,18 @@
 // Maps between two closed genus-0 surfaces with no feature to constrain them: both meshes move
 // on the unit sphere, where nothing is cut, and the map between them is relaxed there.
 //
-// 1. Each mesh gets a bijective embedding on the sphere. It is cut along a star of three
-//    shortest paths from one vertex to three others (farthest-point samples), the disk is
-//    embedded harmonically on a regular hexagon (param/, certified), and the hexagon, folded
-//    along its three long diagonals, is a flat tetrahedron: each of its four triangles is sent
-//    onto a face of a regular tetrahedron and projected from the centre onto the sphere.
+// 1. Each mesh gets a bijective embedding on the sphere: without the star of one vertex (the
+//    pole), it is mapped into the unit disk with positive weights (cotangent weights kept
+//    positive, so an embedding in the plane), reweighted a few times by each edge's area on
+//    the sphere against the surface's (stretch minimization: conformal maps crowd protrusions
+//    into areas too small for double precision), and sent onto the sphere by inverse
+//    stereographic projection, the pole at the top. The few triangles the projection turns
+//    over are repaired by moving vertices towards their neighbours' mean where that helps.
+//    Several poles are tried (the vertex of highest degree, farthest-point samples; uniform
+//    weights last); the least spread area distortion is kept.
 // 2. Each embedding is evened out: its own symmetric Dirichlet energy (mesh triangle against
-//    its chord triangle on the sphere) is lowered by the local-global steps of
+//    its gnomonic image on the plane tangent at its centroid, which flattens exactly when the
+//    triangle turns over on the sphere: a barrier a chord triangle lacks) is lowered by the local-global steps of
 //    relax/local_global.h, every vertex moving in its tangent plane, with a line search that
 //    stops short of the first triangle to turn over on the sphere. Even embeddings leave only
 //    the sphere's rotations free (the energy pays for the Moebius stretch).
@@ -35,7 +40,7 @@
 namespace topomap::relax {
 
 struct SphereOptions {
-  bool relax = true;          // false: the harmonic embeddings as they are, only the rotation chosen
+  bool relax = true;          // false: the evened embeddings turned into place, the map not relaxed (stage 4 skipped)
   int max_iterations = 200;   // per stage
   double tolerance = 1e-4;    // stop a stage when an iteration lowers the energy by less than this fraction
   int rotation_candidates = 3;

@@ -474,18 +474,12 @@ namespace {
 std::string external(const std::string& rel) { return "'" + (fs::path(TOPOMAP_EXTERNAL_DATA_DIR) / rel).string() + "'"; }
 }  // namespace
 
-// Closed genus 0 with no feature file: refused with a way out, or mapped on the sphere with
-// --sphere (certified, verified; the distortion is reported, not yet low).
+// Closed genus 0 with no feature file: mapped on the sphere, certified and verified, with or
+// without relaxing the map (--no-relax: the evened sphere embeddings only turned into place).
 BOOST_AUTO_TEST_CASE(map_genus_zero_without_features_on_the_sphere) {
   const fs::path dir = fs::temp_directory_path() / ("topomap_sphere_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  const Run refused = topomap("map " + external("cow.off") + " " + external("bull.off") + " -o '" + dir.string() + "'");
-  BOOST_TEST(refused.code == 1);
-  BOOST_TEST(refused.err.find("--sphere") != std::string::npos, refused.err);
-  BOOST_TEST(std::count(refused.err.begin(), refused.err.end(), '\n') == 1);
-  BOOST_TEST(topomap("map " + external("cow.off") + " " + external("bull.off") + " --sphere --features " + data("features/cow_bull.json") +
-                     " -o '" + dir.string() + "'").code == 2);
-  const Run r = topomap("map " + external("cow.off") + " " + external("bull.off") + " --sphere --morph 0.5 -o '" + dir.string() + "'");
+  const Run r = topomap("map " + external("cow.off") + " " + external("bull.off") + " --morph 0.5 -o '" + dir.string() + "'");
   BOOST_TEST_REQUIRE(r.code == 0, r.err);
   const auto j = nlohmann::json::parse(slurp(dir / "report.json"));
   BOOST_TEST(j["genus"].get<int>() == 0);
@@ -494,9 +488,18 @@ BOOST_AUTO_TEST_CASE(map_genus_zero_without_features_on_the_sphere) {
   BOOST_TEST(j["metamesh"]["euler_characteristic"].get<int>() == 2);
   BOOST_TEST(j["relaxation"]["relaxed"].get<bool>());
   BOOST_TEST(j["relaxation"]["energy_relaxed"].get<double>() <= j["relaxation"]["energy_raw"].get<double>());
-  BOOST_TEST(j["distortion"]["symmetric_dirichlet"]["mean"].get<double>() >= 1.0);
+  const double relaxed = j["distortion"]["symmetric_dirichlet"]["mean"].get<double>();
+  BOOST_TEST(relaxed >= 1.0);
+  BOOST_TEST(relaxed < 20.0);  // measured 4.9 (the eight-curve feature map of this pair: about 750)
   const Run v = topomap("verify '" + dir.string() + "'");
   BOOST_TEST(v.code == 0, v.out << v.err);
+  const fs::path raw_dir = dir / "raw";
+  const Run raw = topomap("map " + external("cow.off") + " " + external("bull.off") + " --no-relax -o '" + raw_dir.string() + "'");
+  BOOST_TEST_REQUIRE(raw.code == 0, raw.err);
+  const auto jr = nlohmann::json::parse(slurp(raw_dir / "report.json"));
+  BOOST_TEST(jr["certificate"]["valid"].get<bool>());
+  BOOST_TEST(!jr["relaxation"]["relaxed"].get<bool>());
+  BOOST_TEST(jr["distortion"]["symmetric_dirichlet"]["mean"].get<double>() < 20.0);
   fs::remove_all(dir);
 }
 
