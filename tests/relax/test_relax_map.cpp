@@ -117,6 +117,36 @@ BOOST_DATA_TEST_CASE(a_deformed_copy_is_recovered, bdata::make(kRecoveries), r) 
   BOOST_TEST(m.computed == m.predicted);
 }
 
+// Genus 0 without features, on the sphere: a deformed, shuffled copy of libcgal-demo's homer is
+// recovered within the goal, certified, and the same twice to the bit.
+// The goal; this pair (the same triangulation, deformed and shuffled) measures 0.56% and
+// 2.7%, symmetric Dirichlet 1.046. Remeshed (quality_bench) it is 1.8% and 9.8%.
+constexpr double kGenusZeroMean = 0.01, kGenusZeroWorst = 0.05;
+BOOST_AUTO_TEST_CASE(a_genus_zero_deformed_copy_is_recovered_on_the_sphere) {
+  const mesh::Mesh a = fixtures::load_fixture({"homer.off", true, 0});
+  const fixtures::DeformedCopy c = fixtures::deformed_copy(a, 11);
+  const map::SurfaceMap m = map::map_surfaces(a, c.b), again = map::map_surfaces(a, c.b);
+  BOOST_TEST_REQUIRE(m.certificate.valid(), m.certificate.problem);
+  BOOST_TEST_REQUIRE(m.sphere.has_value());
+  BOOST_TEST(m.sphere->relaxed);
+  BOOST_TEST(m.sphere->energy_after <= m.sphere->energy_before);
+  BOOST_TEST(m.computed.empty());
+  const std::uint32_t n = static_cast<std::uint32_t>(a.number_of_vertices());
+  double mean = 0, worst = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const mesh::Vertex mv = m.meta.target_vertex_at[i];
+    const double e = std::sqrt(CGAL::squared_distance(m.meta.mesh.point(mv), a.point(mesh::Vertex(c.order[i])))) / diagonal(a);
+    mean += e / n;
+    worst = std::max(worst, e);
+  }
+  BOOST_TEST_MESSAGE("homer: ground-truth error mean " << mean << ", max " << worst << ", symmetric Dirichlet " << m.distortion.symmetric_dirichlet.mean);
+  BOOST_TEST(mean <= kGenusZeroMean);
+  BOOST_TEST(worst <= kGenusZeroWorst);
+  BOOST_TEST(m.distortion.symmetric_dirichlet.mean <= 1.06);
+  BOOST_TEST_REQUIRE(again.meta.mesh.number_of_vertices() == m.meta.mesh.number_of_vertices());
+  BOOST_TEST((again.meta.target_position == m.meta.target_position));
+}
+
 // The same inputs give the same map twice, to the bit (torus and, over the hyperbolic polygon,
 // genus 2).
 const Pair kDeterminismPairs[] = {{{"torus.off", false, 1}, {"elk.off", true, 1}}, {{"double_torus.off", false, 2}, {"eight.off", true, 2}}};
