@@ -20,7 +20,7 @@ const std::vector<Command>& commands() {
   static const std::vector<Command> all = {
       {{"info",
         "Read, validate and summarize a mesh.\n"
-        "Reads OFF, OBJ or PLY and reports counts, components, boundary loops, Euler\n"
+        "Reads OFF, OBJ, PLY or STL and reports counts, components, boundary loops, Euler\n"
         "characteristic, genus, orientability and the bounding-box diagonal.",
         {"MESH"},
         {{"--json", "", "print one JSON object instead of text"},

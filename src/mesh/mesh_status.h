@@ -12,7 +12,7 @@ namespace topomap::mesh {
 #define TOPOMAP_MESH_STATUSES(X)                                                      \
   X(FileUnreadable, "cannot open file for reading")                                   \
   X(FileEmpty, "file is empty")                                                       \
-  X(UnsupportedFormat, "unsupported file extension (expected .off, .obj or .ply)")    \
+  X(UnsupportedFormat, "unsupported file extension (expected .off, .obj, .ply or .stl)")    \
   X(FileTruncated, "file is truncated")                                               \
   X(FileMalformed, "file could not be parsed")                                        \
   X(NoFaces, "mesh has no faces")                                                     \

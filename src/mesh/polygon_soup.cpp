@@ -63,12 +63,14 @@ SoupReadResult read_polygon_soup(const std::filesystem::path& file) {
     return result;
   }
   const std::string ext = lower_extension(file);
-  if (ext != ".off" && ext != ".obj" && ext != ".ply") {
+  if (ext != ".off" && ext != ".obj" && ext != ".ply" && ext != ".stl") {
     result.error = MeshIssue{Status::UnsupportedFormat, "'" + ext + "'"};
     return result;
   }
+  // STL (ASCII or binary) has no counts to check beforehand: its reader decides.
   const internal::Prescan scan = ext == ".off"   ? internal::prescan_off(file, size)
                                 : ext == ".ply" ? internal::prescan_ply(file, size)
+                                : ext == ".stl" ? internal::Prescan{}
                                                 : internal::prescan_obj(file);
   if (scan.error) {
     result.error = scan.error;
@@ -80,7 +82,9 @@ SoupReadResult read_polygon_soup(const std::filesystem::path& file) {
   try {
     SilenceStream quiet_err(std::cerr);
     SilenceStream quiet_out(std::cout);
-    if (ext == ".obj") {
+    if (ext == ".obj" || ext == ".stl") {
+      // STL stores every triangle's corners on their own; the reader merges equal points, so a
+      // closed STL surface comes back connected (validate_soup then judges it as any soup).
       ok = CGAL::IO::read_polygon_soup(file.string(), points, result.soup.polygons, CGAL::parameters::verbose(false));
     } else {
       // OFF and PLY may carry vertex colours: read them too (what `topomap map` transfers).

@@ -30,7 +30,8 @@ std::ostream& operator<<(std::ostream& o, const BadFile& b) { return o << b.file
 // One hand-made file per refusal status, in every format where the status can arise.
 const BadFile kBadFiles[] = {
     {"empty.off", Status::FileEmpty, "file is empty"},
-    {"unsupported.stl", Status::UnsupportedFormat, "'.stl'"},
+    {"unsupported.xyz", Status::UnsupportedFormat, "'.xyz'"},
+    {"empty_solid.stl", Status::NoFaces, "0 vertices, 0 faces"},
     {"truncated.off", Status::FileTruncated, "declares 4 vertices and 4 faces"},
     {"truncated_binary.ply", Status::FileTruncated, "bytes after the header"},
     {"huge_header.off", Status::FileTruncated, "4000000000 vertices"},
@@ -93,6 +94,48 @@ BOOST_DATA_TEST_CASE(each_bad_file_gets_its_status, bdata::make(kBadFiles), bad)
   BOOST_TEST(m.errors.front().describe().find(bad.detail) != std::string::npos,
              "message: " << m.errors.front().describe());
   BOOST_TEST(m.mesh.is_empty());
+}
+
+// STL, ASCII and binary: every triangle carries its own corners; they come back merged, so the
+// bundled torus written as STL reads as the same closed surface (vertices, faces, one component).
+BOOST_AUTO_TEST_CASE(stl_ascii_and_binary_read_as_the_surface_they_store) {
+  const LoadedMesh off = load_mesh(kData / "torus.off");
+  BOOST_TEST_REQUIRE(off.ok());
+  const fs::path dir = fs::temp_directory_path() / ("topomap_stl_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  {
+    std::ofstream ascii(dir / "torus_ascii.stl");
+    ascii.precision(17);
+    ascii << "solid torus\n";
+    std::ofstream binary(dir / "torus_binary.STL", std::ios::binary);
+    const std::string header(80, ' ');
+    binary.write(header.data(), 80);
+    const std::uint32_t count = static_cast<std::uint32_t>(off.mesh.number_of_faces());
+    binary.write(reinterpret_cast<const char*>(&count), 4);
+    for (Face f : off.mesh.faces()) {
+      ascii << " facet normal 0 0 0\n  outer loop\n";
+      float data[12] = {0, 0, 0};
+      int k = 3;
+      for (Vertex v : off.mesh.vertices_around_face(off.mesh.halfedge(f))) {
+        const Point3& p = off.mesh.point(v);
+        ascii << "   vertex " << p.x() << ' ' << p.y() << ' ' << p.z() << "\n";
+        for (int i = 0; i < 3; ++i) data[k++] = static_cast<float>(p[i]);
+      }
+      ascii << "  endloop\n endfacet\n";
+      binary.write(reinterpret_cast<const char*>(data), sizeof data);
+      const std::uint16_t attributes = 0;
+      binary.write(reinterpret_cast<const char*>(&attributes), 2);
+    }
+    ascii << "endsolid torus\n";
+  }
+  for (const char* name : {"torus_ascii.stl", "torus_binary.STL"}) {
+    const LoadedMesh stl = load_mesh(dir / name);
+    BOOST_TEST_REQUIRE(stl.ok(), name << ": " << (stl.errors.empty() ? "" : stl.errors.front().detail));
+    BOOST_TEST(stl.mesh.number_of_vertices() == off.mesh.number_of_vertices(), name);
+    BOOST_TEST(stl.mesh.number_of_faces() == off.mesh.number_of_faces(), name);
+    BOOST_TEST(stl.soup_components == 1u, name);
+  }
+  fs::remove_all(dir);
 }
 
 BOOST_AUTO_TEST_CASE(missing_file_and_directory_are_unreadable) {
