@@ -196,6 +196,7 @@ int run_basis_features(const Arguments& args, const std::string& feature_file) {
 }  // namespace
 
 int run_basis(const Arguments& args) {
+  input_options().largest_component = args.flag("--largest-component");
   if (auto f = args.value("--features")) return run_basis_features(args, *f);
   if (args.value("--side")) throw UsageError("--side only applies with --features");
   std::size_t count = 1;

@@ -30,11 +30,17 @@ bool same_file(const fs::path& a, const fs::path& b) {
   return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec);
 }
 
+mesh::LoadOptions& input_options() {
+  static mesh::LoadOptions options;
+  return options;
+}
+
 std::optional<mesh::LoadedMesh> read_mesh(const std::string& file) {
-  mesh::LoadedMesh loaded = mesh::load_mesh(file);
+  mesh::LoadedMesh loaded = mesh::load_mesh(file, input_options());
   for (const std::string& w : loaded.warnings) std::cerr << "topomap: warning: " << file << ": " << w << '\n';
   if (!loaded.ok()) {
-    report_input_error(file, loaded.errors.front().describe());
+    const bool several = loaded.errors.front().status == mesh::Status::MultipleComponents;
+    report_input_error(file, loaded.errors.front().describe() + (several ? " (--largest-component keeps the largest)" : ""));
     return std::nullopt;
   }
   return loaded;

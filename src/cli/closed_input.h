@@ -20,6 +20,8 @@ struct ClosedMesh {
 
 // Reads `file` (warnings to stderr); reports why in one line and returns nullopt when it is not a
 // valid mesh.
+// How every command reads its meshes (--largest-component), set by the command from its arguments.
+mesh::LoadOptions& input_options();
 std::optional<mesh::LoadedMesh> read_mesh(const std::string& file);
 
 // Creates the output directory if needed; reports and returns false when it cannot.

@@ -9,7 +9,7 @@ namespace topomap::cli {
 
 int run_info(const Arguments& args) {
   const std::string file = args.positional(0);
-  const MeshInfo info = gather_mesh_info(file, {.triangulate = args.flag("--triangulate")});
+  const MeshInfo info = gather_mesh_info(file, {.triangulate = args.flag("--triangulate"), .largest_component = args.flag("--largest-component")});
   if (args.flag("--json")) {
     std::cout << to_json(info).dump(2) << '\n';
   } else {

@@ -60,7 +60,8 @@ void print_text(const MeshInfo& info, std::ostream& out) {
   out << "file:                  " << info.file << '\n';
   if (!info.topology) {
     out << "valid:                 no\n";
-    for (const auto& e : info.loaded.errors) out << "error:                 " << e.describe() << '\n';
+    for (const auto& e : info.loaded.errors)
+      out << "error:                 " << e.describe() << (e.status == mesh::Status::MultipleComponents ? " (--largest-component keeps the largest)" : "") << '\n';
     return;
   }
   const mesh::TopologyReport& t = *info.topology;

@@ -106,6 +106,7 @@ std::string morph_name(double t) {
 }  // namespace
 
 int run_map(const Arguments& args) {
+  input_options().largest_component = args.flag("--largest-component");
   const std::string source_file = args.positional(0), target_file = args.positional(1);
   const auto out_dir = args.value("-o");
   if (!out_dir) throw UsageError("'topomap map' needs -o DIR");

@@ -178,6 +178,7 @@ bool write_param_outputs(const std::filesystem::path& dir, const std::string& fi
 }
 
 int run_param(const Arguments& args) {
+  input_options().largest_component = args.flag("--largest-component");
   std::size_t index = 0;
   if (auto b = args.value("--basis-index"); b && !parse_size(*b, index))
     throw UsageError("--basis-index expects a non-negative integer, got '" + *b + "'");

@@ -27,6 +27,43 @@ Mesh mesh_from_valid_soup(const PolygonSoup& soup) {
   return mesh;
 }
 
+namespace {
+
+// The faces of the component with the most faces (ties: the one holding the lowest face),
+// connected through shared vertices. The others' vertices become isolated, and validation drops
+// them with their numbers mapped back as for any isolated vertex.
+void keep_largest_component(PolygonSoup& soup, std::vector<std::string>& warnings) {
+  std::vector<std::size_t> parent(soup.points.size());
+  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = i;
+  auto find = [&](std::size_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (const auto& p : soup.polygons)
+    for (std::size_t k = 1; k < p.size(); ++k)
+      if (p[0] < parent.size() && p[k] < parent.size()) parent[find(p[0])] = find(p[k]);
+  std::vector<std::size_t> faces(parent.size(), 0);
+  std::size_t components = 0;
+  for (const auto& p : soup.polygons)
+    if (!p.empty() && p[0] < parent.size() && faces[find(p[0])]++ == 0) ++components;
+  if (components < 2) return;
+  std::size_t best = SIZE_MAX;
+  for (const auto& p : soup.polygons) {
+    if (p.empty() || p[0] >= parent.size()) continue;
+    const std::size_t r = find(p[0]);
+    if (best == SIZE_MAX || faces[r] > faces[best]) best = r;
+  }
+  std::vector<std::vector<std::size_t>> kept;
+  for (auto& p : soup.polygons)
+    if (!p.empty() && p[0] < parent.size() && find(p[0]) == best) kept.push_back(std::move(p));
+  const std::size_t dropped = soup.polygons.size() - kept.size();
+  warnings.push_back("kept the largest of " + std::to_string(components) + " components (" + std::to_string(kept.size()) + " faces), dropped " +
+                     std::to_string(dropped) + " faces; face numbers below count the kept faces");
+  soup.polygons = std::move(kept);
+}
+
+}  // namespace
+
 LoadedMesh load_mesh(const std::filesystem::path& file, const LoadOptions& options) {
   LoadedMesh out;
   SoupReadResult read = read_polygon_soup(file);
@@ -36,9 +73,10 @@ LoadedMesh load_mesh(const std::filesystem::path& file, const LoadOptions& optio
   }
   out.soup_vertices = read.soup.points.size();
   out.soup_faces = read.soup.polygons.size();
+  if (options.largest_component) keep_largest_component(read.soup, out.warnings);
   ValidationResult v = validate_soup(std::move(read.soup), {.triangulate = options.triangulate});
   out.errors = std::move(v.errors);
-  out.warnings = std::move(v.warnings);
+  out.warnings.insert(out.warnings.end(), v.warnings.begin(), v.warnings.end());
   out.soup_edges = v.edges;
   out.soup_components = v.components;
   if (!out.ok()) return out;

@@ -13,6 +13,9 @@ namespace topomap::mesh {
 
 struct LoadOptions {
   bool triangulate = false;  // fan-triangulate polygons instead of refusing them
+  // Keep only the connected component with the most faces (vertices shared by faces connect
+  // them) instead of refusing a file of several; a warning says what was dropped.
+  bool largest_component = false;
 };
 
 struct LoadedMesh {

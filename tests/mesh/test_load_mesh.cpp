@@ -138,6 +138,19 @@ BOOST_AUTO_TEST_CASE(stl_ascii_and_binary_read_as_the_surface_they_store) {
   fs::remove_all(dir);
 }
 
+// Several components: refused by default, the largest kept on request (a warning says what was
+// dropped, and the kept vertices keep their file numbers).
+BOOST_AUTO_TEST_CASE(largest_component_is_kept_on_request) {
+  BOOST_TEST((load_mesh(kData / "bad/two_components.off").errors.front().status == Status::MultipleComponents));
+  const LoadedMesh m = load_mesh(kData / "bad/two_components.off", {.largest_component = true});
+  BOOST_TEST_REQUIRE(m.ok());
+  BOOST_TEST(m.soup_components == 1u);
+  BOOST_TEST_REQUIRE(!m.warnings.empty());
+  BOOST_TEST(m.warnings.front().find("kept the largest of 2 components") != std::string::npos, m.warnings.front());
+  BOOST_TEST(m.input_vertex.size() == m.mesh.number_of_vertices());
+  for (std::size_t i = 0; i + 1 < m.input_vertex.size(); ++i) BOOST_TEST(m.input_vertex[i] < m.input_vertex[i + 1]);
+}
+
 BOOST_AUTO_TEST_CASE(missing_file_and_directory_are_unreadable) {
   BOOST_TEST((load_mesh(kData / "no_such_mesh.off").errors.front().status == Status::FileUnreadable));
   BOOST_TEST((load_mesh(kData).errors.front().status == Status::FileUnreadable));
