@@ -6,6 +6,16 @@
 
 namespace topomap::relax {
 
+double surface_area(const mesh::Mesh& m) {
+  double a = 0;
+  for (mesh::Face f : m.faces()) {
+    const mesh::Halfedge h = m.halfedge(f);
+    const mesh::Point3 &p = m.point(m.source(h)), &q = m.point(m.target(h)), &r = m.point(m.target(m.next(h)));
+    a += 0.5 * std::sqrt(CGAL::cross_product(q - p, r - p).squared_length());
+  }
+  return a;
+}
+
 double RestShapes::total_area() const {
   double a = 0;
   for (double x : area) a += x;

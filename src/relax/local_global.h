@@ -24,6 +24,9 @@ namespace topomap::relax {
 
 using Mat32 = Eigen::Matrix<double, 3, 2>;
 
+// The mesh's total area.
+double surface_area(const mesh::Mesh& m);
+
 // Per face, its rest triangle: the mesh triangle (corners as given) times `scale`.
 struct RestShapes {
   std::vector<std::array<mesh::Vector3, 2>> edges;  // edges from corner 0

@@ -278,16 +278,6 @@ struct SourceImage {
   }
 };
 
-double surface_area(const Mesh& m) {
-  double a = 0;
-  for (Face f : m.faces()) {
-    const Halfedge h = m.halfedge(f);
-    const Point3 &p = m.point(m.source(h)), &q = m.point(m.target(h)), &r = m.point(m.target(m.next(h)));
-    a += 0.5 * std::sqrt(CGAL::cross_product(q - p, r - p).squared_length());
-  }
-  return a;
-}
-
 // The target while it moves: per vertex a point of the polygon, per face corner the motion
 // taking its vertex's point into the face's chart.
 struct State {

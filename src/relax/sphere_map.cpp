@@ -39,12 +39,6 @@ std::vector<std::array<Vertex, 3>> face_corners(const Mesh& m) {
   return c;
 }
 
-double surface_area(const Mesh& m) {
-  double a = 0;
-  for (const auto& c : face_corners(m)) a += std::sqrt(CGAL::cross_product(m.point(c[1]) - m.point(c[0]), m.point(c[2]) - m.point(c[0])).squared_length()) / 2;
-  return a;
-}
-
 // An orthonormal basis of the tangent plane at x (unit).
 Mat32 tangent_basis(const Vec3& x) {
   const Vec3 a = std::abs(x[0]) < 0.8 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
@@ -55,45 +49,36 @@ Mat32 tangent_basis(const Vec3& x) {
   return b;
 }
 
-// --- shortest paths for the star cut ---------------------------------------------------------
+// --- farthest-point samples (the poles tried) ---------------------------------------------------
 
-struct PathTree {
-  std::vector<double> distance;
-  std::vector<Halfedge> via;  // the halfedge each vertex was reached by
-};
-
-PathTree shortest_paths(const Mesh& m, const std::vector<Vertex>& from, const std::vector<char>& blocked) {
-  PathTree t{std::vector<double>(m.number_of_vertices(), std::numeric_limits<double>::infinity()),
-             std::vector<Halfedge>(m.number_of_vertices(), Mesh::null_halfedge())};
+// Edge-graph distances from `from`.
+std::vector<double> distances(const Mesh& m, const std::vector<Vertex>& from) {
+  std::vector<double> distance(m.number_of_vertices(), std::numeric_limits<double>::infinity());
   using Item = std::pair<double, std::uint32_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
   for (Vertex v : from) {
-    t.distance[v.idx()] = 0;
+    distance[v.idx()] = 0;
     queue.push({0, v.idx()});
   }
   while (!queue.empty()) {
     const auto [d, u] = queue.top();
     queue.pop();
-    if (d > t.distance[u]) continue;
-    for (Halfedge in : m.halfedges_around_target(m.halfedge(Vertex(u)))) {
-      const Halfedge h = m.opposite(in);
-      const Vertex w = m.target(h);
-      if (blocked[w.idx()]) continue;
+    if (d > distance[u]) continue;
+    for (Vertex w : m.vertices_around_target(m.halfedge(Vertex(u)))) {
       const double nd = d + std::sqrt(CGAL::squared_distance(m.point(Vertex(u)), m.point(w)));
-      if (nd < t.distance[w.idx()]) {
-        t.distance[w.idx()] = nd;
-        t.via[w.idx()] = h;
+      if (nd < distance[w.idx()]) {
+        distance[w.idx()] = nd;
         queue.push({nd, w.idx()});
       }
     }
   }
-  return t;
+  return distance;
 }
 
-Vertex farthest(const PathTree& t) {
+Vertex farthest(const std::vector<double>& distance) {
   std::size_t best = 0;
-  for (std::size_t v = 0; v < t.distance.size(); ++v)
-    if (std::isfinite(t.distance[v]) && t.distance[v] > t.distance[best]) best = v;
+  for (std::size_t v = 0; v < distance.size(); ++v)
+    if (std::isfinite(distance[v]) && distance[v] > distance[best]) best = v;
   return Vertex(static_cast<Mesh::size_type>(best));
 }
 
@@ -104,16 +89,15 @@ struct Net {
   std::array<exact::Point2, 6> corner;
   std::array<Vec3, 6> tetra;               // per hexagon corner, its tetrahedron corner (unit)
   std::array<std::array<int, 3>, 4> face;  // hexagon corners of each triangle, counter-clockwise
-  std::array<bool, 6> apex{};
 
   // `apex[k]`: corner k is a copy of the apex; the others are the three remaining corners, in
   // counter-clockwise order. `turn` places the tetrahedron.
-  Net(const std::vector<exact::Point2>& hexagon, const std::array<bool, 6>& is_apex, const Eigen::Matrix3d& turn) : apex(is_apex) {
+  Net(const std::vector<exact::Point2>& hexagon, const std::array<bool, 6>& is_apex, const Eigen::Matrix3d& turn)  {
     std::vector<int> rim;
     int f = 0;
     for (int k = 0; k < 6; ++k) {
       corner[static_cast<std::size_t>(k)] = hexagon[static_cast<std::size_t>(k)];
-      if (!apex[static_cast<std::size_t>(k)]) rim.push_back(k);
+      if (!is_apex[static_cast<std::size_t>(k)]) rim.push_back(k);
     }
     if (rim.size() != 3) throw std::logic_error("sphere: the hexagon does not alternate");
     const double r = std::sqrt(8.0) / 3;
@@ -123,7 +107,7 @@ struct Net {
       tetra[static_cast<std::size_t>(rim[static_cast<std::size_t>(i)])] = turn * Vec3(r * std::cos(a), r * std::sin(a), -1.0 / 3);
     }
     for (int k = 0; k < 6; ++k)
-      if (apex[static_cast<std::size_t>(k)]) {
+      if (is_apex[static_cast<std::size_t>(k)]) {
         tetra[static_cast<std::size_t>(k)] = turn * Vec3(0, 0, 1);
         face[static_cast<std::size_t>(f++)] = {(k + 5) % 6, k, (k + 1) % 6};
       }
@@ -154,9 +138,7 @@ struct Net {
 // --- 1. a bijective embedding on the sphere ---------------------------------------------------
 
 struct Spherical {
-  Mesh surface;                  // the input with the star cut's chords split (geometry unchanged)
-  std::vector<Location> input_location;
-  std::vector<Vec3> x;           // per surface vertex, unit
+  std::vector<Vec3> x;           // per vertex of the mesh, unit
   double spread = 0;             // area-weighted mean |log| of sphere area over surface area (both at unit total)
 };
 
@@ -238,16 +220,31 @@ std::size_t untangle(const Mesh& m, std::vector<Vec3>& x) {
   return left;
 }
 
-// The mesh without the star of one vertex of highest degree, mapped harmonically (mean value
-// weights) into the unit disk with its rim on the circle, then onto the sphere by inverse
-// stereographic projection (smooth and conformal, so small triangles stay positive), the
-// vertex itself at the pole.
 // How strongly the weights follow the area ratio: exp(clamp(gain * log ratio)) per round.
 struct Reweighting {
   double gain, clamp;
   int rounds;
 };
 
+// Inverse stereographic projection of the plane, scaled so that half the points land on each
+// hemisphere.
+std::vector<Vec3> stereographic(const std::vector<exact::Point2>& uv) {
+  std::vector<double> radius;
+  for (const exact::Point2& p : uv) radius.push_back(std::hypot(p.x, p.y));
+  std::nth_element(radius.begin(), radius.begin() + static_cast<std::ptrdiff_t>(radius.size() / 2), radius.end());
+  const double scale = 1 / std::max(1e-300, radius[radius.size() / 2]);
+  std::vector<Vec3> x;
+  x.reserve(uv.size());
+  for (const exact::Point2& p : uv) {
+    const double u = scale * p.x, v = scale * p.y, r2 = u * u + v * v;
+    x.push_back(Vec3(2 * u, 2 * v, r2 - 1) / (1 + r2));
+  }
+  return x;
+}
+
+// The mesh without the star of `pole`, mapped into the unit disk with its rim on the circle
+// (positive weights, reweighted as below), then onto the sphere by inverse stereographic
+// projection (smooth and conformal, so small triangles stay positive), the pole at the top.
 std::optional<Spherical> stereographic_sphere(const Mesh& m, Vertex pole, param::Weights weights, const Reweighting& reweighting) {
   std::vector<std::uint32_t> index(m.number_of_vertices(), UINT32_MAX);
   std::vector<Vertex> original;
@@ -323,10 +320,9 @@ std::optional<Spherical> stereographic_sphere(const Mesh& m, Vertex pole, param:
     surface_total += surface[f];
   }
   std::vector<exact::Point2> uv;
-  std::vector<Vec3> on_sphere(d.number_of_vertices());
-  std::vector<exact::Point2> best_uv;
+  std::vector<Vec3> best_sphere;
   double best_spread = std::numeric_limits<double>::infinity();
-  for (int round = 0;; ++round) {
+  for (int round = 0; round < reweighting.rounds; ++round) {
     std::vector<Eigen::Triplet<double>> t;
     Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(count, 2);
     for (const auto& [e, x] : w) {
@@ -351,15 +347,7 @@ std::optional<Spherical> stereographic_sphere(const Mesh& m, Vertex pole, param:
     uv = border;
     for (Vertex v : d.vertices())
       if (unknown[v.idx()] != UINT32_MAX) uv[v.idx()] = {xy(unknown[v.idx()], 0), xy(unknown[v.idx()], 1)};
-    if (round == reweighting.rounds) break;
-    std::vector<double> radius;
-    for (const exact::Point2& p : uv) radius.push_back(std::hypot(p.x, p.y));
-    std::nth_element(radius.begin(), radius.begin() + static_cast<std::ptrdiff_t>(radius.size() / 2), radius.end());
-    const double sc = 1 / std::max(1e-300, radius[radius.size() / 2]);
-    for (Vertex v : d.vertices()) {
-      const double u = sc * uv[v.idx()].x, vv = sc * uv[v.idx()].y, r2 = u * u + vv * vv;
-      on_sphere[v.idx()] = Vec3(2 * u, 2 * vv, r2 - 1) / (1 + r2);
-    }
+    std::vector<Vec3> on_sphere = stereographic(uv);
     std::vector<double> ratio(dc.size());
     double sphere_total = 0;
     for (std::size_t f = 0; f < dc.size(); ++f) {
@@ -378,7 +366,7 @@ std::optional<Spherical> stereographic_sphere(const Mesh& m, Vertex pole, param:
     spread += static_cast<double>(crowded);
     if (spread < best_spread) {
       best_spread = spread;
-      best_uv = uv;
+      best_sphere = std::move(on_sphere);
     }
     for (auto& [e, x] : w) {
       double log_ratio = 0;
@@ -386,21 +374,11 @@ std::optional<Spherical> stereographic_sphere(const Mesh& m, Vertex pole, param:
       x *= std::exp(std::clamp(reweighting.gain * log_ratio, -reweighting.clamp, reweighting.clamp));
     }
   }
-  if (!best_uv.empty()) uv = std::move(best_uv);
+  if (best_sphere.empty()) return std::nullopt;
   Spherical s;
   s.spread = best_spread;
-  s.surface = m;
-  for (Vertex v : m.vertices()) s.input_location.push_back({{v, 1.0}});
   s.x.assign(m.number_of_vertices(), Vec3(0, 0, 1));
-  // scaled so that half the vertices land on each hemisphere
-  std::vector<double> radius;
-  for (const exact::Point2& p : uv) radius.push_back(std::hypot(p.x, p.y));
-  std::nth_element(radius.begin(), radius.begin() + static_cast<std::ptrdiff_t>(radius.size() / 2), radius.end());
-  const double scale = 1 / std::max(1e-300, radius[radius.size() / 2]);
-  for (std::size_t i = 0; i < original.size(); ++i) {
-    const double u = scale * uv[i].x, v = scale * uv[i].y, r2 = u * u + v * v;
-    s.x[original[i].idx()] = Vec3(2 * u, 2 * v, r2 - 1) / (1 + r2);
-  }
+  for (std::size_t i = 0; i < original.size(); ++i) s.x[original[i].idx()] = best_sphere[i];
   // seen from outside the projection reverses the plane's orientation: mirror if it did
   double total = 0;
   for (const auto& c : face_corners(m)) total += det3(s.x[c[0].idx()], s.x[c[1].idx()], s.x[c[2].idx()]);
@@ -414,8 +392,7 @@ std::optional<Spherical> stereographic_sphere(const Mesh& m) {
   std::vector<Vertex> poles{*m.vertices().begin()};
   for (Vertex v : m.vertices())
     if (m.degree(v) > m.degree(poles[0])) poles[0] = v;
-  const std::vector<char> none(m.number_of_vertices(), 0);
-  while (poles.size() < 6) poles.push_back(farthest(shortest_paths(m, poles, none)));
+  while (poles.size() < 6) poles.push_back(farthest(distances(m, poles)));
   // Each pole with cotangent weights, then uniform ones, reweighted mildly first (a conformal
   // map keeps triangles' shapes), then hard (long protrusions stay crowded otherwise); the
   // least spread of those that untangle completely at the first strength where one does.
@@ -431,7 +408,7 @@ std::optional<Spherical> stereographic_sphere(const Mesh& m) {
         continue;
       }
       if (!s) continue;
-      if (untangle(s->surface, s->x) == 0 && (!best || s->spread < best->spread)) best = std::move(s);
+      if (untangle(m, s->x) == 0 && (!best || s->spread < best->spread)) best = std::move(s);
     }
     if (best) break;
   }
@@ -798,8 +775,9 @@ struct Key {
 
 class TetrahedronCut {
  public:
-  TetrahedronCut(const Mesh& m, const std::vector<Location>& location, const std::vector<Vec3>& x, const Eigen::Matrix3d& turn)
-      : m_(m), location_(location), x_(x), corners_(face_corners(m)), dom_(param::word_domain({1, -1, 2, -2, 3, -3})),
+  // m is an input mesh: its vertices are their own input locations.
+  TetrahedronCut(const Mesh& m, const std::vector<Vec3>& x, const Eigen::Matrix3d& turn)
+      : m_(m), x_(x), corners_(face_corners(m)), dom_(param::word_domain({1, -1, 2, -2, 3, -3})),
         net_(dom_.corners, {true, false, true, false, true, false}, turn) {
     // net corners: 0, 2, 4 the apex; 1, 3, 5 tetrahedron corners 1, 2, 3
     tet_.corner = {net_.t(0), net_.t(1), net_.t(3), net_.t(5)};
@@ -811,7 +789,7 @@ class TetrahedronCut {
     }
   }
 
-  std::optional<param::DiskEmbedding> run(std::string& problem, std::size_t& added) {
+  std::optional<param::DiskEmbedding> run(std::string& problem) {
     auto fail = [&](const std::string& why) {
       problem = why;
       return std::nullopt;
@@ -835,7 +813,6 @@ class TetrahedronCut {
         }
       }
     if (!problem_.empty()) return fail(problem_);
-    added = points_.size() - m_.number_of_vertices();
     mesh::BuiltMesh built = mesh::build_manifold_mesh(points_, triangles);
     if (!built.ok()) return fail("the refined surface is not a surface: " + built.problem);
     param::SlicedSurface sliced;
@@ -1036,7 +1013,7 @@ class TetrahedronCut {
         points_.push_back(m_.point(v));
         sphere_.push_back(x_[v.idx()]);
         parameter_.push_back(0);
-        refined_location_.push_back(location_[v.idx()]);
+        refined_location_.push_back({{v, 1.0}});
       }
     }
     if (k.kind == 0) return k.a;
@@ -1046,16 +1023,14 @@ class TetrahedronCut {
     index_[k] = id;
     keys_.push_back(k);
     Location loc;
-    auto add = [&](const Location& l, double w) {
-      for (const auto& [v, lw] : l) loc.emplace_back(v, w * lw);
-    };
+    auto add = [&](std::uint32_t v, double w) { loc.emplace_back(Vertex(v), w); };
     if (k.kind == 1) {
       const double t = crossing_t(k.a, k.b, k.plane);
       if (!(t > 1e-9 && t < 1 - 1e-9)) problem_ = "a crossing lies at a vertex";
       const Point3 &pa = m_.point(Vertex(k.a)), &pb = m_.point(Vertex(k.b));
       points_.push_back(Point3((1 - t) * pa.x() + t * pb.x(), (1 - t) * pa.y() + t * pb.y(), (1 - t) * pa.z() + t * pb.z()));
-      add(location_[k.a], 1 - t);
-      add(location_[k.b], t);
+      add(k.a, 1 - t);
+      add(k.b, t);
       sphere_.push_back(((1 - t) * x_[k.a] + t * x_[k.b]).normalized());
       std::int64_t j = 0;
       if (k.plane < 3) {  // a seam: its parameter from the apex
@@ -1077,21 +1052,18 @@ class TetrahedronCut {
         px += b[static_cast<Eigen::Index>(i)] * q.x();
         py += b[static_cast<Eigen::Index>(i)] * q.y();
         pz += b[static_cast<Eigen::Index>(i)] * q.z();
-        add(location_[c[i].idx()], b[static_cast<Eigen::Index>(i)]);
+        add(c[i].idx(), b[static_cast<Eigen::Index>(i)]);
       }
       points_.push_back(Point3(px, py, pz));
       sphere_.push_back(t);
       parameter_.push_back(0);
     }
-    // merge repeated input vertices
-    std::map<Vertex, double> merged;
-    for (const auto& [v, w] : loc) merged[v] += w;
-    refined_location_.emplace_back(merged.begin(), merged.end());
+    std::sort(loc.begin(), loc.end());  // by input vertex (its corners are distinct)
+    refined_location_.push_back(std::move(loc));
     return id;
   }
 
   const Mesh& m_;
-  const std::vector<Location>& location_;
   const std::vector<Vec3>& x_;
   std::vector<std::array<Vertex, 3>> corners_;
   param::PolygonDomain dom_;
@@ -1122,29 +1094,24 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 SphereMap map_spheres(const mesh::Mesh& source, const mesh::Mesh& target, const SphereOptions& options, SphereReport& report) {
   const auto t0 = std::chrono::steady_clock::now();
-  Spherical s = initial_sphere(source, "source"), t = initial_sphere(target, "target");
-  SphereMover ms(s.surface, s.x), mt(t.surface, t.x);
-  if (ms.turned() || mt.turned()) throw std::runtime_error("sphere: the folded hexagon turned " + std::to_string(ms.turned() + mt.turned()) + " triangles over");
+  SphereMover ms(source, initial_sphere(source, "source").x), mt(target, initial_sphere(target, "target").x);
   ms.aim(nullptr);
   mt.aim(nullptr);
-  report.source_energy_before = ms.energy();
   report.source_iterations = iterate(ms, options.max_iterations, options.tolerance);
   report.target_iterations = iterate(mt, options.max_iterations, options.tolerance);
-  report.source_energy_after = ms.energy();
-  const SourceSphere image(s.surface, ms.positions(), 1 / std::sqrt(surface_area(s.surface)));
+  const SourceSphere image(source, ms.positions(), 1 / std::sqrt(surface_area(source)));
   if (!mt.aim(&image)) throw std::runtime_error("sphere: the target's images cannot be found on the source");
 
   // The rotation: a cover of SO(3), judged on sampled target faces, the best refined.
   std::vector<std::size_t> sample;
   const std::size_t stride = std::max<std::size_t>(1, mt.faces() / 1500);
   for (std::size_t f = 0; f < mt.faces(); f += stride) sample.push_back(f);
-  std::vector<std::uint32_t> hint(t.surface.number_of_vertices(), UINT32_MAX);
+  std::vector<std::uint32_t> hint(target.number_of_vertices(), UINT32_MAX);
   std::vector<std::pair<double, Eigen::Matrix3d>> scored;
   for (const Eigen::Matrix3d& r : rotation_cover(60, 16)) {
     std::fill(hint.begin(), hint.end(), UINT32_MAX);
     scored.emplace_back(mt.sampled_energy(r, sample, hint), r);
   }
-  report.rotations_tried = scored.size();
   std::sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<std::pair<double, Eigen::Matrix3d>> candidates;
   for (const auto& [e, r] : scored) {
@@ -1162,7 +1129,6 @@ SphereMap map_spheres(const mesh::Mesh& source, const mesh::Mesh& target, const 
             const Eigen::Matrix3d q = axis_angle(Vec3::Unit(axis), sign * step) * r;
             std::fill(hint.begin(), hint.end(), UINT32_MAX);
             const double eq = mt.sampled_energy(q, sample, hint);
-            ++report.rotations_tried;
             if (eq < e) {
               e = eq;
               r = q;
@@ -1192,20 +1158,19 @@ SphereMap map_spheres(const mesh::Mesh& source, const mesh::Mesh& target, const 
   if (best->turned()) throw std::runtime_error("sphere: a target triangle turned over while relaxing");
 
   // Cut both along one tetrahedron, turned until both cuts certify.
+  std::string why;
   for (std::size_t k = 0; k < 12; ++k) {
-    ++report.cut_attempts;
-    std::string why;
-    TetrahedronCut cs(s.surface, s.input_location, ms.positions(), tetrahedron_turn(k));
-    std::optional<param::DiskEmbedding> es = cs.run(why, report.source_added);
+    TetrahedronCut cs(source, ms.positions(), tetrahedron_turn(k));
+    std::optional<param::DiskEmbedding> es = cs.run(why);
     if (!es) continue;
     // the target's tetrahedron is the source's seen in the target's frame
-    TetrahedronCut ct(t.surface, t.input_location, best->positions(), best->frame().transpose() * tetrahedron_turn(k));
-    std::optional<param::DiskEmbedding> et = ct.run(why, report.target_added);
+    TetrahedronCut ct(target, best->positions(), best->frame().transpose() * tetrahedron_turn(k));
+    std::optional<param::DiskEmbedding> et = ct.run(why);
     if (!et) continue;
     report.seconds = seconds_since(t0);
     return SphereMap{std::move(*es), std::move(*et)};
   }
-  throw std::runtime_error("sphere: no tetrahedron cut both embeddings into certified disks");
+  throw std::runtime_error("sphere: no tetrahedron cut both embeddings into certified disks (last: " + why + ")");
 }
 
 }  // namespace topomap::relax

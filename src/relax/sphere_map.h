@@ -49,13 +49,9 @@ struct SphereOptions {
 
 struct SphereReport {
   bool relaxed = false;
-  int source_iterations = 0, target_iterations = 0, iterations = 0;
-  double source_energy_before = 0, source_energy_after = 0;  // evening out the source's embedding
+  int source_iterations = 0, target_iterations = 0, iterations = 0;  // evening out each, relaxing the map
   double energy_before = 0;   // the map's, at the rotation chosen, before relaxing it
   double energy_after = 0;
-  std::size_t rotations_tried = 0;
-  std::size_t cut_attempts = 0;                    // tetrahedra tried before both cuts certified
-  std::size_t source_added = 0, target_added = 0;  // vertices the cut added to each surface
   double seconds = 0;
 };
 

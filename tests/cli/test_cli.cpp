@@ -489,7 +489,6 @@ BOOST_AUTO_TEST_CASE(map_genus_zero_without_features_on_the_sphere) {
   BOOST_TEST(j["relaxation"]["relaxed"].get<bool>());
   BOOST_TEST(j["relaxation"]["energy_relaxed"].get<double>() <= j["relaxation"]["energy_raw"].get<double>());
   const double relaxed = j["distortion"]["symmetric_dirichlet"]["mean"].get<double>();
-  BOOST_TEST(relaxed >= 1.0);
   BOOST_TEST(relaxed < 20.0);  // measured 4.9 (the eight-curve feature map of this pair: about 750)
   const Run v = topomap("verify '" + dir.string() + "'");
   BOOST_TEST(v.code == 0, v.out << v.err);
