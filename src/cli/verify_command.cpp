@@ -1,6 +1,7 @@
 // topomap verify DIR: re-reads what `topomap map` wrote and re-checks it with code paths of its
 // own (a PLY reader here, the mesh validator, CGAL's AABB tree), trusting nothing in the report
-// but the file names and the counts it claims.
+// but the file names and the counts it claims. Besides the meta-vertices lying on both inputs, it
+// checks that the lifted meta-mesh covers each input once (no fold, no reflection, no overlap).
 #include "cli/commands.h"
 #include "cli/distortion_json.h"
 #include "cli/sha256.h"
@@ -115,6 +116,75 @@ std::pair<double, bool> against(const mesh::Mesh& surface, const std::vector<exa
   return {worst / d, all};
 }
 
+// The lifted meta-mesh covers the surface exactly once: every meta-triangle lies inside one
+// triangle of the surface (its three corners on that triangle, within tol of the diagonal), keeps
+// that triangle's orientation, and the meta-triangles inside each surface triangle add up to its
+// area. A fold (two meta-vertices swapped, a corner reflected across its opposite edge, a corner
+// shifted into another triangle) breaks one of the three.
+struct Cover {
+  std::size_t outside = 0, reversed = 0, area_off = 0;
+  std::size_t first = 0;  // the first meta-triangle across an edge or turned over
+  bool ok() const { return outside == 0 && reversed == 0 && area_off == 0; }
+};
+
+Cover covers_once(const mesh::Mesh& surface, const std::vector<exact::Point3>& points,
+                  const std::vector<std::vector<std::size_t>>& triangles, double tol) {
+  using K = mesh::Kernel;
+  Tree tree(faces(surface).first, faces(surface).second, surface);
+  tree.accelerate_distance_queries();
+  const double d = diagonal(surface);
+  auto corner = [&](mesh::Face f, int k) {
+    auto h = surface.halfedge(f);
+    for (int i = 0; i < k; ++i) h = surface.next(h);
+    return surface.point(surface.target(h));
+  };
+  // The surface triangles each point lies on (all within tol: a point on an edge or a vertex lies
+  // on every triangle around it, and a surface may have distinct vertices at one position).
+  std::vector<std::vector<mesh::Face>> on(points.size());
+  std::vector<mesh::Face> near;
+  for (std::size_t v = 0; v < points.size(); ++v) {
+    const mesh::Point3 p(points[v][0], points[v][1], points[v][2]);
+    const double r = tol * d;
+    near.clear();
+    tree.all_intersected_primitives(K::Iso_cuboid_3(p.x() - r, p.y() - r, p.z() - r, p.x() + r, p.y() + r, p.z() + r),
+                                    std::back_inserter(near));
+    for (mesh::Face f : near)
+      if (std::sqrt(CGAL::squared_distance(p, K::Triangle_3(corner(f, 0), corner(f, 1), corner(f, 2)))) <= r) on[v].push_back(f);
+  }
+  std::vector<double> covered(surface.number_of_faces(), 0.0);
+  Cover c;
+  for (const auto& t : triangles) {
+    const mesh::Point3 a(points[t[0]][0], points[t[0]][1], points[t[0]][2]), b(points[t[1]][0], points[t[1]][1], points[t[1]][2]),
+        q(points[t[2]][0], points[t[2]][1], points[t[2]][2]);
+    const K::Vector_3 n = CGAL::cross_product(b - a, q - a);
+    // The candidate triangle in which this one has the largest signed area.
+    std::optional<mesh::Face> best;
+    double best_signed = -1e300;
+    for (mesh::Face f : on[t[0]])
+      if (std::find(on[t[1]].begin(), on[t[1]].end(), f) != on[t[1]].end() && std::find(on[t[2]].begin(), on[t[2]].end(), f) != on[t[2]].end()) {
+        const K::Vector_3 nf = CGAL::cross_product(corner(f, 1) - corner(f, 0), corner(f, 2) - corner(f, 0));
+        const double s = (n * nf) / std::sqrt(nf.squared_length());
+        if (s > best_signed) best_signed = s, best = f;
+      }
+    if (!best) {
+      if (c.ok()) c.first = &t - triangles.data();
+      ++c.outside;
+      continue;
+    }
+    const double edges = std::sqrt((b - a).squared_length()) + std::sqrt((q - a).squared_length());
+    if (best_signed < -1e-12 * d * edges) {
+      if (c.ok()) c.first = &t - triangles.data();
+      ++c.reversed;
+    }
+    covered[best->idx()] += 0.5 * std::sqrt(n.squared_length());
+  }
+  for (mesh::Face f : surface.faces()) {
+    const double area = std::sqrt(CGAL::squared_area(corner(f, 0), corner(f, 1), corner(f, 2)));
+    if (std::fabs(covered[f.idx()] - area) > 1e-6 * area + 1e-14 * d * d) ++c.area_off;
+  }
+  return c;
+}
+
 }  // namespace
 
 int run_verify(const Arguments& args) {
@@ -176,6 +246,13 @@ int run_verify(const Arguments& args) {
     w << worst;
     check(worst <= 1e-9, std::string("every meta-vertex on the ") + sides[i] + " (max distance " + w.str() + " of the diagonal)");
     check(all, std::string("every ") + sides[i] + " vertex is a meta-vertex");
+    if (worst <= 1e-9) {
+      const Cover c = covers_once(lm.mesh, (i == 0 ? ply.source : ply.target).points, ply.source.polygons, 1e-9);
+      check(c.ok(), std::string("the meta-mesh covers the ") + sides[i] + " once (" + std::to_string(c.outside) +
+                        " meta-triangles across an edge, " + std::to_string(c.reversed) + " turned over, " + std::to_string(c.area_off) +
+                        " triangles of the " + sides[i] + " whose area is not covered exactly" +
+                        (c.outside + c.reversed ? "; the first bad meta-triangle is face " + std::to_string(c.first) : std::string()) + ")");
+    }
   }
   // Feature curves: each source curve vertex is a meta-vertex whose target position lies on the
   // target curve (as a polyline of the target file's vertices), and the other way round.

@@ -3,7 +3,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
+#include <cmath>
 #include <cstdlib>
+#include <iterator>
+#include <vector>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -43,6 +47,9 @@ Run topomap(const std::string& args) {
 std::string data(const std::string& rel) { return "'" + (fs::path(TOPOMAP_DATA_DIR) / rel).string() + "'"; }
 
 std::size_t lines(const std::string& s) { return std::count(s.begin(), s.end(), '\n'); }
+
+// The count after `key` in a PLY header ("element vertex " -> its number).
+std::size_t header_count(const std::string& ply, const std::string& key) { return std::stoul(ply.substr(ply.find(key) + key.size())); }
 
 }  // namespace
 
@@ -338,6 +345,90 @@ BOOST_AUTO_TEST_CASE(map_writes_a_certified_meta_mesh_and_its_products) {
   BOOST_TEST(bad.code == 1);
   BOOST_TEST(bad.out.find("FAIL  every meta-vertex on the target") != std::string::npos, bad.out);
   BOOST_TEST(topomap("verify '" + (dir / "nothing").string() + "'").code == 1);
+  fs::remove_all(dir);
+}
+
+// A written map tampered so that every meta-vertex still lies on its surface and every input
+// vertex is still a meta-vertex, but the lifted meta-mesh folds: verify must say NOT verified.
+BOOST_AUTO_TEST_CASE(verify_catches_folded_maps) {
+  const fs::path dir = fs::temp_directory_path() / ("topomap_fold_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {  // a torus symmetric under z -> -z (its rings at angles 2 pi k / 8), so a reflected map stays on it
+    std::ofstream off(dir / "torus.off");
+    off.precision(17);
+    const int nu = 12, nv = 8;
+    off << "OFF\n" << nu * nv << ' ' << 2 * nu * nv << " 0\n";
+    const double pi = 3.14159265358979323846;
+    const double ring_z[8] = {0, 0.5 * std::sqrt(2.0), 1, 0.5 * std::sqrt(2.0), 0, -0.5 * std::sqrt(2.0), -1, -0.5 * std::sqrt(2.0)};
+    const double ring_r[8] = {1, 0.5 * std::sqrt(2.0), 0, -0.5 * std::sqrt(2.0), -1, -0.5 * std::sqrt(2.0), 0, 0.5 * std::sqrt(2.0)};
+    for (int i = 0; i < nu; ++i)
+      for (int k = 0; k < nv; ++k) {
+        const double rr = 2 + 0.7 * ring_r[k];
+        off << rr * std::cos(2 * pi * i / nu) << ' ' << rr * std::sin(2 * pi * i / nu) << ' ' << 0.7 * ring_z[k] << '\n';
+      }
+    for (int i = 0; i < nu; ++i)
+      for (int k = 0; k < nv; ++k) {
+        const int a = i * nv + k, b = ((i + 1) % nu) * nv + k, c = ((i + 1) % nu) * nv + (k + 1) % nv, d = i * nv + (k + 1) % nv;
+        off << "3 " << a << ' ' << b << ' ' << c << "\n3 " << a << ' ' << c << ' ' << d << '\n';
+      }
+  }
+  const fs::path out = dir / "map";
+  const Run r = topomap("map '" + (dir / "torus.off").string() + "' '" + (dir / "torus.off").string() + "' -o '" + out.string() + "'");
+  BOOST_TEST_REQUIRE(r.code == 0, r.err);
+  const Run ok = topomap("verify '" + out.string() + "'");
+  BOOST_TEST_REQUIRE(ok.code == 0, ok.out);
+  BOOST_TEST(ok.out.find("ok    the meta-mesh covers the source once") != std::string::npos, ok.out);
+  BOOST_TEST(ok.out.find("ok    the meta-mesh covers the target once") != std::string::npos, ok.out);
+  // The meta-mesh's vertices (both positions) and faces, as written.
+  const std::string ply = slurp(out / "metamesh.ply");
+  const std::size_t body = ply.find("end_header\n") + 11;
+  std::istringstream in(ply.substr(body));
+  const std::size_t n = header_count(ply, "element vertex "), m = header_count(ply, "element face ");
+  std::vector<std::array<double, 6>> xyz(n);
+  std::vector<std::array<int, 3>> rgb(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    for (double& c : xyz[v]) in >> c;
+    for (int& c : rgb[v]) in >> c;
+  }
+  std::string faces((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::istringstream fin(faces);
+  std::vector<std::array<std::size_t, 3>> tri(m);
+  for (auto& t : tri) {
+    std::size_t k;
+    fin >> k >> t[0] >> t[1] >> t[2];
+  }
+  auto verify_tampered = [&](const std::vector<std::array<double, 6>>& p, const std::string& what) {
+    std::ofstream o(out / "metamesh.ply");
+    o << ply.substr(0, body);
+    o.precision(17);
+    for (std::size_t v = 0; v < n; ++v)
+      o << p[v][0] << ' ' << p[v][1] << ' ' << p[v][2] << ' ' << p[v][3] << ' ' << p[v][4] << ' ' << p[v][5] << ' ' << rgb[v][0] << ' '
+        << rgb[v][1] << ' ' << rgb[v][2] << '\n';
+    o << faces.substr(faces.find_first_not_of('\n'));
+    o.close();
+    const Run v = topomap("verify '" + out.string() + "'");
+    BOOST_TEST(v.code == 1, what << ": " << v.out);
+    BOOST_TEST(v.out.find("NOT verified") != std::string::npos, what);
+    BOOST_TEST(v.out.find("FAIL  the meta-mesh covers the target once") != std::string::npos, what << ": " << v.out);
+    BOOST_TEST(v.out.find("ok    every meta-vertex on the target") != std::string::npos, what << ": " << v.out);
+  };
+  {  // two adjacent meta-vertices swap their images
+    auto p = xyz;
+    for (int c = 3; c < 6; ++c) std::swap(p[tri[0][0]][c], p[tri[0][1]][c]);
+    verify_tampered(p, "swap");
+  }
+  {  // the map followed by the reflection z -> -z: every image still on the torus, orientation reversed
+    auto p = xyz;
+    for (auto& v : p) v[5] = -v[5];
+    verify_tampered(p, "reflect");
+  }
+  {  // one meta-vertex's image shifted along the surface onto another, far away
+    auto p = xyz;
+    const std::size_t from = tri[0][0], to = tri[m / 2][0];
+    for (int c = 3; c < 6; ++c) p[from][c] = p[to][c];
+    verify_tampered(p, "shift");
+  }
   fs::remove_all(dir);
 }
 
