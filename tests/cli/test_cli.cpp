@@ -10,6 +10,7 @@
 #include <vector>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -44,6 +45,7 @@ Run topomap(const std::string& args) {
   return r;
 }
 
+std::string external(const std::string& rel) { return "'" + (fs::path(TOPOMAP_EXTERNAL_DATA_DIR) / rel).string() + "'"; }
 std::string data(const std::string& rel) { return "'" + (fs::path(TOPOMAP_DATA_DIR) / rel).string() + "'"; }
 
 std::size_t lines(const std::string& s) { return std::count(s.begin(), s.end(), '\n'); }
@@ -142,6 +144,51 @@ BOOST_AUTO_TEST_CASE(demo_summarizes_the_bundled_meshes) {
   BOOST_TEST(r.out.find("every feature aligned") != std::string::npos, r.out);
   const Run missing = topomap("demo --data /nonexistent");
   BOOST_TEST(missing.code == 1);
+}
+
+// The same inputs and options give byte-identical outputs: every file of basis, param, map and
+// map --features, twice. report.json may differ only in its timings.
+BOOST_AUTO_TEST_CASE(outputs_are_deterministic) {
+  const fs::path dir = fs::temp_directory_path() / ("topomap_det_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const std::vector<std::pair<std::string, std::string>> jobs = {
+      {"basis", "basis " + data("torus.off") + " --count 2"},
+      {"param", "param " + data("bumpy_torus.off")},
+      {"map", "map " + data("bumpy_torus.off") + " " + data("torus.off") + " --morph 0.5"},
+      {"sphere", "map " + external("cow.off") + " " + external("bull.off")},
+      {"features", "map " + external("mannequin-devil.off") + " " + external("nefertiti.off") + " --features " +
+                       data("features/devil_nefertiti.json")}};
+  // Drops what measures time (timings_s, seconds) from a report.
+  std::function<void(nlohmann::json&)> untimed = [&](nlohmann::json& j) {
+    if (!j.is_object() && !j.is_array()) return;
+    if (j.is_object()) {
+      j.erase("timings_s");
+      j.erase("seconds");
+    }
+    for (auto& x : j) untimed(x);
+  };
+  for (const auto& [name, args] : jobs) {
+    for (int run = 0; run < 2; ++run) {
+      const Run r = topomap(args + " -o '" + (dir / name / std::to_string(run)).string() + "'");
+      BOOST_TEST_REQUIRE(r.code == 0, name << ": " << r.err);
+    }
+    std::size_t files = 0;
+    for (const auto& e : fs::directory_iterator(dir / name / "0")) {
+      const fs::path other = dir / name / "1" / e.path().filename();
+      BOOST_TEST_REQUIRE(fs::exists(other), name << ": " << other);
+      ++files;
+      if (e.path().filename() == "report.json" || e.path().filename() == "basis.json" || e.path().filename() == "domain.json") {
+        auto a = nlohmann::json::parse(slurp(e.path())), b = nlohmann::json::parse(slurp(other));
+        untimed(a);
+        untimed(b);
+        BOOST_TEST(a.dump() == b.dump(), name << ": " << e.path().filename());
+      } else {
+        BOOST_TEST(slurp(e.path()) == slurp(other), name << ": " << e.path().filename() << " differs between two runs");
+      }
+    }
+    BOOST_TEST(files >= 2u, name);
+  }
+  fs::remove_all(dir);
 }
 
 BOOST_AUTO_TEST_SUITE_END()
@@ -562,7 +609,6 @@ BOOST_AUTO_TEST_CASE(map_refuses_with_one_line) {
 }
 
 namespace {
-std::string external(const std::string& rel) { return "'" + (fs::path(TOPOMAP_EXTERNAL_DATA_DIR) / rel).string() + "'"; }
 }  // namespace
 
 // Closed genus 0 with no feature file: mapped on the sphere, certified and verified, with or
