@@ -17,5 +17,5 @@ target_link_libraries(topomap_exact_reference PUBLIC topomap::exact PRIVATE CGAL
 # vptr check stays on everywhere else.
 # (Source-file options come last on the command line, after the sanitizer flags they refine.)
 if(TOPOMAP_SANITIZE)
-  set_source_files_properties(overlay_reference.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized;-fno-sanitize=vptr")
+  set_source_files_properties(overlay_reference.cpp PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>;-fno-sanitize=vptr")
 endif()

@@ -12,7 +12,7 @@ namespace {
 // A dense n x n lower triangle of MPFR numbers, freed on destruction.
 class Dense {
  public:
-  Dense(std::size_t n, int bits) : n_(n), a_(n * (n + 1) / 2) {
+  Dense(std::size_t n, int bits) : a_(n * (n + 1) / 2) {
     for (mpfr_t& x : a_) {
       mpfr_init2(x, bits);
       mpfr_set_zero(x, 1);
@@ -26,7 +26,6 @@ class Dense {
   mpfr_t& at(std::size_t i, std::size_t j) { return i >= j ? a_[i * (i + 1) / 2 + j] : a_[j * (j + 1) / 2 + i]; }
 
  private:
-  std::size_t n_;
   std::vector<mpfr_t> a_;
 };
 

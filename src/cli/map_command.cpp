@@ -1,6 +1,7 @@
 #include "cli/closed_input.h"
 #include "cli/commands.h"
 #include "cli/distortion_json.h"
+#include "cli/homology_option.h"
 #include "cli/sha256.h"
 #include "features/feature_map.h"
 #include "exact/point_locator.h"
@@ -209,23 +210,12 @@ int run_map(const Arguments& args) {
   // --homology: a 2g x 2g integer symplectic matrix, realized by searching bases and rotations.
   std::optional<map::Matrix> wanted;
   if (auto h = args.value("--homology")) {
-    map::Matrix f;
-    try {
-      const nlohmann::json jm = nlohmann::json::parse(*h);
-      f = jm.get<map::Matrix>();
-    } catch (const std::exception&) {
-      report_input_error(source_file, "--homology expects a JSON list of integer rows, e.g. [[1,0],[0,1]], got '" + *h + "'");
+    std::string problem;
+    wanted = parse_homology(*h, g0, problem);
+    if (!wanted) {
+      report_input_error(source_file, problem);
       return kExitInvalidInput;
     }
-    if (f.size() != static_cast<std::size_t>(2 * g0)) {
-      report_input_error(source_file, "--homology must be " + std::to_string(2 * g0) + " x " + std::to_string(2 * g0) + " for genus " + std::to_string(g0));
-      return kExitInvalidInput;
-    }
-    if (!map::is_symplectic(f)) {
-      report_input_error(source_file, "--homology is not symplectic (F J F^T != J): no map of the surfaces induces it");
-      return kExitInvalidInput;
-    }
-    wanted = f;
   }
 
   const auto t0 = std::chrono::steady_clock::now();

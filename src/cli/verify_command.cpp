@@ -4,6 +4,7 @@
 // checks that the lifted meta-mesh covers each input once (no fold, no reflection, no overlap).
 #include "cli/commands.h"
 #include "cli/distortion_json.h"
+#include "cli/metamesh_ply.h"
 #include "cli/sha256.h"
 #include "mesh/load_mesh.h"
 #include "mesh/topology_report.h"
@@ -27,60 +28,6 @@ namespace topomap::cli {
 namespace fs = std::filesystem;
 
 namespace {
-
-struct MetaPly {
-  mesh::PolygonSoup source, target;  // the same faces, the two geometries
-};
-
-// The ASCII PLY `topomap map` writes: x y z x2 y2 z2 red green blue, then triangles.
-bool read_metamesh(const fs::path& path, MetaPly& out, std::string& problem) {
-  std::ifstream in(path);
-  std::string line;
-  std::size_t vertices = 0, faces = 0;
-  std::vector<std::string> props;
-  bool in_vertex = false;
-  while (std::getline(in, line) && line != "end_header") {
-    std::istringstream s(line);
-    std::string w;
-    s >> w;
-    if (w == "element") {
-      std::string what;
-      std::size_t n = 0;
-      s >> what >> n;
-      in_vertex = what == "vertex";
-      (in_vertex ? vertices : faces) = n;
-    } else if (w == "property" && in_vertex) {
-      std::string type, name;
-      s >> type >> name;
-      props.push_back(name);
-    }
-  }
-  const std::vector<std::string> want = {"x", "y", "z", "x2", "y2", "z2", "red", "green", "blue"};
-  if (props != want) {
-    problem = "vertex properties are not x y z x2 y2 z2 red green blue";
-    return false;
-  }
-  for (std::size_t v = 0; v < vertices; ++v) {
-    exact::Point3 a, b;
-    int r, g, bl;
-    if (!(in >> a[0] >> a[1] >> a[2] >> b[0] >> b[1] >> b[2] >> r >> g >> bl)) {
-      problem = "vertex " + std::to_string(v) + " cannot be read";
-      return false;
-    }
-    out.source.points.push_back(a);
-    out.target.points.push_back(b);
-  }
-  for (std::size_t f = 0; f < faces; ++f) {
-    std::size_t k, a, b, c;
-    if (!(in >> k >> a >> b >> c) || k != 3) {
-      problem = "face " + std::to_string(f) + " is not a triangle";
-      return false;
-    }
-    out.source.polygons.push_back({a, b, c});
-  }
-  out.target.polygons = out.source.polygons;
-  return true;
-}
 
 using Tree = CGAL::AABB_tree<CGAL::AABB_traits<mesh::Kernel, CGAL::AABB_face_graph_triangle_primitive<mesh::Mesh>>>;
 

@@ -231,8 +231,11 @@ std::vector<Loop> rotate_loops(const Mesh& m, const std::vector<Loop>& loops, in
 bool is_symplectic(const Matrix& f) {
   const std::size_t n = f.size();
   if (n == 0 || n % 2 != 0) return false;
-  for (const auto& row : f)
+  for (const auto& row : f) {
     if (row.size() != n) return false;
+    for (long e : row)
+      if (e > kMaxSymplecticEntry || e < -kMaxSymplecticEntry) return false;
+  }
   auto j = [](std::size_t r, std::size_t c) -> long {
     if (r % 2 == 0 && c == r + 1) return 1;
     if (r % 2 == 1 && c + 1 == r) return -1;
@@ -240,7 +243,7 @@ bool is_symplectic(const Matrix& f) {
   };
   for (std::size_t r = 0; r < n; ++r)
     for (std::size_t c = 0; c < n; ++c) {
-      long v = 0;
+      long v = 0;  // entries of at most 2^20: no product or sum overflows
       for (std::size_t x = 0; x < n; ++x)
         for (std::size_t y = 0; y < n; ++y) v += f[r][x] * j(x, y) * f[c][y];
       if (v != j(r, c)) return false;

@@ -112,6 +112,8 @@ struct SurfaceMap {
 // The target loops relabelled by the rotation tau_K. \pre 0 <= K < (g >= 2 ? g : 4)
 std::vector<topology::Loop> rotate_loops(const mesh::Mesh& m, const std::vector<topology::Loop>& loops, int k);
 // Symplectic check of a 2g x 2g integer matrix in the paper's form (rows a1, b1, ...): F J F^T = J.
+// A matrix with an entry beyond +-kMaxSymplecticEntry is refused (false), so nothing overflows.
+inline constexpr long kMaxSymplecticEntry = 1L << 20;
 bool is_symplectic(const Matrix& f);
 
 // \pre both closed, connected, oriented, same genus. Genus 0 is mapped on the sphere

@@ -269,7 +269,7 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
   std::vector<Counts> changes;
   for (std::size_t j = 0; j < reference.size() && target; ++j)
     for (Halfedge h : *reference[j])
-      for (const auto [x, sign] : {std::pair{h, 1}, std::pair{m.opposite(h), -1}}) {
+      for (const auto& [x, sign] : {std::pair{h, 1}, std::pair{m.opposite(h), -1}}) {
         if (change_of[x.idx()] == kNone) {
           change_of[x.idx()] = static_cast<std::uint32_t>(changes.size());
           changes.push_back(Counts{});
