@@ -7,6 +7,7 @@
 #include "exact/point_locator.h"
 #include "map/surface_map.h"
 #include "mesh/load_mesh.h"
+#include "mesh/memory_budget.h"
 #include "mesh/topology_report.h"
 #include "mesh/triangle_indices.h"
 
@@ -26,6 +27,11 @@ namespace topomap::cli {
 namespace fs = std::filesystem;
 
 namespace {
+
+// Peak bytes per input face (both inputs summed) of a whole map run, relaxation included:
+// measured 9.6 KB for the hyperbolic relaxation of two 4k-vertex genus-2 meshes, 4.3 KB on the
+// sphere (cow -> bull), 2.6 KB for feature maps, 2.9 KB for map_bench's 80k-vertex pair unrelaxed.
+constexpr std::uint64_t kMapBytesPerFace = 12 * 1024;
 
 using Rgb = std::array<int, 3>;
 
@@ -170,6 +176,16 @@ int run_map(const Arguments& args) {
     genus[i] = closed->report.genus;
   }
   const long g0 = genus[0], g1 = genus[1];
+  // Refused before the work starts, not killed by the kernel halfway through writing.
+  if (const auto budget = mesh::memory_budget()) {
+    const std::uint64_t faces = meshes[0].mesh.number_of_faces() + meshes[1].mesh.number_of_faces();
+    if (faces > *budget / kMapBytesPerFace) {
+      report_input_error(source_file, "mapping these meshes needs about " + mesh::human_bytes(faces * kMapBytesPerFace) + " (" +
+                                          std::to_string(meshes[0].mesh.number_of_faces()) + " + " + std::to_string(meshes[1].mesh.number_of_faces()) +
+                                          " faces), " + mesh::human_bytes(*budget) + " available: simplify them or raise TOPOMAP_MEMORY_BUDGET");
+      return kExitInvalidInput;
+    }
+  }
 
   if (feature_file && boundaries[0] != boundaries[1]) {
     report_input_error(target_file, std::to_string(boundaries[1]) + " boundary loops differ from the source's " + std::to_string(boundaries[0]));

@@ -1,6 +1,7 @@
 # topomap::mesh — reading, validating and summarizing input meshes (pipeline stage 1).
 add_library(topomap_mesh STATIC
   allocator.cpp
+  memory_budget.cpp
   mesh_status.cpp
   format_prescan.cpp
   polygon_soup.cpp

@@ -304,4 +304,35 @@ Prescan prescan_ply(const std::filesystem::path& file, std::uintmax_t size) {
   return out;
 }
 
+std::uintmax_t declared_faces(const std::filesystem::path& file, const std::string& extension, std::uintmax_t size) {
+  std::ifstream in(file, std::ios::binary);
+  if (extension == ".stl") {
+    unsigned char h[84] = {};
+    if (size >= 84 && in.read(reinterpret_cast<char*>(h), 84)) {
+      const std::uintmax_t n = h[80] | h[81] << 8 | h[82] << 16 | static_cast<std::uintmax_t>(h[83]) << 24;
+      if (84 + 50 * n == size) return n;
+    }
+    return size / 250;
+  }
+  if (extension == ".obj") return size / 30;
+  std::vector<std::string> t;
+  std::size_t line_no = 0;
+  unsigned long long n = 0;
+  if (extension == ".off") {
+    if (!next_line_tokens(in, t, line_no) || !parse_off_keyword(t[0])) return 0;
+    std::vector<std::string> counts(t.begin() + 1, t.end());
+    if (counts.empty() && !next_line_tokens(in, counts, line_no)) return 0;
+    // A count the file cannot hold (6 bytes a face at least) is a truncation: the prescan says so.
+    return counts.size() >= 2 && parse_count(counts[1], n) && n <= size / 6 ? n : 0;
+  }
+  // PLY: the face element's count; the header ends within a few kilobytes.
+  std::string line;
+  for (int lines = 0; lines < 1000 && std::getline(in, line) && line.rfind("end_header", 0) != 0; ++lines) {
+    std::istringstream ls(line);
+    std::string kw, name, count;
+    if (ls >> kw >> name >> count && kw == "element" && name == "face" && parse_count(count, n)) return n <= size / 7 ? n : 0;
+  }
+  return 0;
+}
+
 }  // namespace topomap::mesh::internal

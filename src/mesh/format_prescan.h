@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <string>
 
 namespace topomap::mesh::internal {
 
@@ -25,5 +26,12 @@ Prescan prescan_off(const std::filesystem::path& file, std::uintmax_t size);
 Prescan prescan_ply(const std::filesystem::path& file, std::uintmax_t size);
 // OBJ: finite vertex coordinates, face indices referring to vertices defined so far.
 Prescan prescan_obj(const std::filesystem::path& file);
+
+// How many faces the file holds, from its header alone (OFF and PLY counts, a binary STL's
+// triangle count), else estimated from its size (ASCII STL: a facet per 250 bytes; OBJ: a face
+// per 30 bytes, about what the vertex and face lines of a triangle mesh take). 0 if unknown (a
+// header that does not parse, or declares more faces than the file could hold: the prescan
+// then says why).
+std::uintmax_t declared_faces(const std::filesystem::path& file, const std::string& extension, std::uintmax_t size);
 
 }  // namespace topomap::mesh::internal

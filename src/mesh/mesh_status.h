@@ -12,6 +12,7 @@ namespace topomap::mesh {
 #define TOPOMAP_MESH_STATUSES(X)                                                      \
   X(FileUnreadable, "cannot open file for reading")                                   \
   X(FileEmpty, "file is empty")                                                       \
+  X(TooLarge, "mesh needs more memory than is available")                             \
   X(UnsupportedFormat, "unsupported file extension (expected .off, .obj, .ply or .stl)")    \
   X(FileTruncated, "file is truncated")                                               \
   X(FileMalformed, "file could not be parsed")                                        \

@@ -1,6 +1,7 @@
 #include "mesh/polygon_soup.h"
 
 #include "mesh/format_prescan.h"
+#include "mesh/memory_budget.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/polygon_soup_io.h>
@@ -8,6 +9,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -66,6 +68,16 @@ SoupReadResult read_polygon_soup(const std::filesystem::path& file) {
   if (ext != ".off" && ext != ".obj" && ext != ".ply" && ext != ".stl") {
     result.error = MeshIssue{Status::UnsupportedFormat, "'" + ext + "'"};
     return result;
+  }
+  // Refused before anything is read in proportion to the file.
+  if (const auto budget = memory_budget()) {
+    const std::uintmax_t faces = internal::declared_faces(file, ext, size);
+    if (faces > *budget / kLoadBytesPerFace) {
+      const std::uint64_t need = faces < UINT64_MAX / kLoadBytesPerFace ? faces * kLoadBytesPerFace : UINT64_MAX;
+      result.error = MeshIssue{Status::TooLarge, "about " + human_bytes(need) + " to read its " + std::to_string(faces) + " faces, " +
+                                                     human_bytes(*budget) + " available (TOPOMAP_MEMORY_BUDGET sets the budget)"};
+      return result;
+    }
   }
   // STL (ASCII or binary) has no counts to check beforehand: its reader decides.
   const internal::Prescan scan = ext == ".off"   ? internal::prescan_off(file, size)

@@ -2,6 +2,8 @@
 #include <boost/test/data/monomorphic.hpp>
 #include <boost/test/data/test_case.hpp>
 #include <boost/test/unit_test.hpp>
+#include <cstdlib>
+#include <chrono>
 
 #include "mesh/load_mesh.h"
 
@@ -223,6 +225,40 @@ BOOST_AUTO_TEST_CASE(truncated_and_corrupted_files_never_crash) {
       BOOST_TEST_CONTEXT("seed " << seed << " source " << src << " trial " << trial) { expect_graceful(p); }
     }
   }
+  fs::remove_all(dir);
+}
+
+// A file whose header declares more faces than the memory budget holds is refused up front with
+// the estimate, without reading its body: a sparse 2.5 GB binary STL declaring 50 million
+// triangles, under an 8 GiB budget; and any mesh under a budget smaller than it needs.
+BOOST_AUTO_TEST_CASE(inputs_beyond_the_memory_budget_are_refused_up_front) {
+  const fs::path dir = scratch_dir();
+  const fs::path huge = dir / "huge.stl";
+  {
+    std::ofstream out(huge, std::ios::binary);
+    std::string header(80, 'x');
+    const std::uint32_t n = 50'000'000;
+    for (int i = 0; i < 4; ++i) header.push_back(static_cast<char>((n >> (8 * i)) & 0xff));
+    out << header;
+  }
+  fs::resize_file(huge, 84 + 50ull * 50'000'000);  // sparse: no disk space taken
+  ::setenv("TOPOMAP_MEMORY_BUDGET", "8G", 1);
+  const auto t0 = std::chrono::steady_clock::now();
+  const LoadedMesh m = load_mesh(huge);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  BOOST_TEST_REQUIRE(!m.ok());
+  BOOST_TEST((m.errors.front().status == Status::TooLarge));
+  BOOST_TEST(m.errors.front().describe().find("50000000 faces") != std::string::npos, m.errors.front().describe());
+  BOOST_TEST(m.errors.front().describe().find("8.0 GiB available") != std::string::npos, m.errors.front().describe());
+  BOOST_TEST(seconds < 5.0);  // the body was never read
+  ::setenv("TOPOMAP_MEMORY_BUDGET", "1M", 1);
+  for (const char* f : {"torus.off"}) {
+    const LoadedMesh small = load_mesh(kData / f);
+    BOOST_TEST_REQUIRE(!small.ok(), f);
+    BOOST_TEST((small.errors.front().status == Status::TooLarge), f);
+  }
+  ::unsetenv("TOPOMAP_MEMORY_BUDGET");
+  BOOST_TEST(load_mesh(kData / "torus.off").ok());
   fs::remove_all(dir);
 }
 
