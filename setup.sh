@@ -3,12 +3,23 @@
 # data/external/ and builds a Release tree in build/. Idempotent and non-interactive; run as root.
 #   bash setup.sh            set up and build
 #   BUILD_DIR=dir bash setup.sh   build elsewhere (default: build)
+#   bash setup.sh --sanitize  also build build-sanitize/: clang-16 with AddressSanitizer and
+#                             UndefinedBehaviorSanitizer, and the libFuzzer targets of tests/fuzz
 set -euo pipefail
 cd "$(dirname "$0")"
+
+sanitize=0
+for arg in "$@"; do
+  case $arg in
+    --sanitize) sanitize=1 ;;
+    *) echo "setup: unknown option $arg (expected --sanitize)" >&2; exit 2 ;;
+  esac
+done
 
 packages=(cmake g++ make libcgal-dev libcgal-demo libgmp-dev libmpfr-dev libeigen3-dev
           libsuitesparse-dev libopenblas0-pthread libboost-test-dev nlohmann-json3-dev)
 # (OpenBLAS replaces the reference BLAS under CHOLMOD through Debian's alternatives.)
+((sanitize)) && packages+=(clang-16 libfuzzer-16-dev libclang-rt-16-dev)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -34,3 +45,11 @@ fi
 build=${BUILD_DIR:-build}
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" -j2
+
+if ((sanitize)); then
+  # -O1 keeps the sanitized suite fast enough; any report stops the program (TOPOMAP_SANITIZE).
+  CC=clang-16 CXX=clang++-16 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" -DTOPOMAP_SANITIZE=ON -DTOPOMAP_FUZZ=ON \
+    -DTOPOMAP_BUILD_BENCHMARKS=OFF >/dev/null
+  cmake --build build-sanitize -j2
+fi

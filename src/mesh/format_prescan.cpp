@@ -154,7 +154,10 @@ Prescan prescan_off(const std::filesystem::path& file, std::uintmax_t size) {
   };
   if (!next_line_tokens(in, t, line_no)) return malformed("no OFF header");
   const std::optional<OffVariant> variant = parse_off_keyword(t[0]);
-  if (!variant) return {};  // not an OFF keyword we know: the reader decides
+  // CGAL's reader takes other first lines too, and then converts negative indices to unsigned
+  // ones (undefined behaviour the fuzzer found): only the variants checked below go on.
+  if (!variant)
+    return malformed("'" + t[0].substr(0, 32) + "' is not an OFF header (OFF, COFF, NOFF, STOFF, 4OFF and their combinations)");
   if (t.size() > 1 && t[1] == "BINARY") return {};  // binary OFF: sized by the reader
   std::vector<std::string> counts(t.begin() + 1, t.end());
   if (counts.empty() && !next_line_tokens(in, counts, line_no)) return malformed("no vertex and face counts");

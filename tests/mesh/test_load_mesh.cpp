@@ -38,7 +38,7 @@ const BadFile kBadFiles[] = {
     {"truncated_binary.ply", Status::FileTruncated, "bytes after the header"},
     {"huge_header.off", Status::FileTruncated, "4000000000 vertices"},
     {"garbage.off", Status::FileMalformed, "'zero' is not a number"},
-    {"not_a_mesh.off", Status::FileMalformed, "off reader"},
+    {"not_a_mesh.off", Status::FileMalformed, "is not an OFF header"},
     {"points_only.off", Status::NoFaces, "4 vertices, 0 faces"},
     {"bad_index.off", Status::InvalidVertexIndex, "face 3 uses vertex 7"},
     {"bad_index.obj", Status::InvalidVertexIndex, "face 3 uses vertex 8"},
