@@ -25,3 +25,10 @@ target_link_libraries(quality_bench PRIVATE topomap::mesh CGAL::CGAL nlohmann_js
 target_compile_definitions(quality_bench PRIVATE TOPOMAP_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
                            TOPOMAP_EXTERNAL_DATA_DIR="${TOPOMAP_EXTERNAL_DATA_DIR}" TOPOMAP_BINARY="$<TARGET_FILE:topomap>")
 add_dependencies(quality_bench topomap)
+
+# Coverage: the real command on every mesh of data/ and data/external/, and on same-genus pairs.
+add_executable(coverage_bench coverage_bench.cpp)
+target_link_libraries(coverage_bench PRIVATE nlohmann_json::nlohmann_json topomap_warnings)
+target_compile_definitions(coverage_bench PRIVATE TOPOMAP_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+                           TOPOMAP_EXTERNAL_DATA_DIR="${TOPOMAP_EXTERNAL_DATA_DIR}" TOPOMAP_BINARY="$<TARGET_FILE:topomap>")
+add_dependencies(coverage_bench topomap)
