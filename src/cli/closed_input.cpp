@@ -1,6 +1,7 @@
 #include "cli/closed_input.h"
 
 #include "cli/commands.h"
+#include "topology/canonical_basis.h"
 
 #include <algorithm>
 #include <iostream>
@@ -64,6 +65,11 @@ std::optional<ClosedMesh> read_closed_mesh(const std::string& file, bool genus_z
   m.report = mesh::compute_topology_report(m.loaded.mesh);
   if (!m.report.boundary_loops.empty()) {
     report_input_error(file, "surfaces with boundary are mapped through their features");
+    return std::nullopt;
+  }
+  if (m.report.genus > topology::kMaxBasisGenus) {
+    report_input_error(file, "genus " + std::to_string(m.report.genus) + " is beyond what the basis search supports (genus 1 to " +
+                                 std::to_string(topology::kMaxBasisGenus) + ")");
     return std::nullopt;
   }
   if (m.report.genus == 0 && !genus_zero) {

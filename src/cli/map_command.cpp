@@ -8,6 +8,7 @@
 #include "map/surface_map.h"
 #include "mesh/load_mesh.h"
 #include "mesh/memory_budget.h"
+#include "topology/canonical_basis.h"
 #include "mesh/topology_report.h"
 #include "mesh/triangle_indices.h"
 
@@ -189,6 +190,11 @@ int run_map(const Arguments& args) {
 
   if (feature_file && boundaries[0] != boundaries[1]) {
     report_input_error(target_file, std::to_string(boundaries[1]) + " boundary loops differ from the source's " + std::to_string(boundaries[0]));
+    return kExitInvalidInput;
+  }
+  if (feature_file && g0 > topology::kMaxBasisGenus) {
+    report_input_error(source_file, "genus " + std::to_string(g0) + " is beyond what the basis search supports (genus 1 to " +
+                                        std::to_string(topology::kMaxBasisGenus) + ")");
     return kExitInvalidInput;
   }
   if (g0 != g1) {

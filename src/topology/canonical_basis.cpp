@@ -738,15 +738,27 @@ BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& opti
   // Depth-first over sets of 2g independent pool classes in index order (shorter first); a set
   // with determinant +-1 starts a basis. Only sets using a class at index >= fresh are tried
   // (after widening, the older sets were tried already).
+  // Each failed routing costs about as much as a basis: give up after a few, or after the
+  // first if no basis was found before it (the surface then refuses every set alike).
   std::vector<std::size_t> pick;
-  std::size_t nodes = 0, fresh = 0;
+  std::size_t nodes = 0, fresh = 0, failures = 0;
+  std::string first_failure;
+  auto gave_up = [&] { return failures >= (out.empty() ? 1u : 3u); };
   auto try_pick = [&] {
     if (std::none_of(pick.begin(), pick.end(), [&](std::size_t i) { return i >= fresh; })) return;
     std::vector<std::vector<long>> sq;
     for (std::size_t i : pick) sq.push_back(pool[i]);
     if (std::abs(determinant(sq)) != 1) return;
     std::vector<std::size_t> kept;
-    HomologyBasis b = build(s, base, sq, ref_ids, q, kept, options.keep_clear);
+    HomologyBasis b;
+    try {
+      b = build(s, base, sq, ref_ids, q, kept, options.keep_clear);
+    } catch (const std::exception& e) {
+      // A set of classes the routing cannot realize here (no route, or, rarely, loops whose cut
+      // is not one disk): skipped, the search goes on with the next set.
+      if (failures++ == 0) first_failure = e.what();
+      return;
+    }
     std::set<std::vector<long>> key;
     for (const auto& c : b.classes) {
       std::vector<long> neg = c;
@@ -759,7 +771,7 @@ BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& opti
     }
   };
   std::function<void(std::size_t)> search = [&](std::size_t from) {
-    if (out.size() >= options.count || ++nodes > 200000) return;
+    if (out.size() >= options.count || ++nodes > 200000 || gave_up()) return;
     if (pick.size() == n) return try_pick();
     for (std::size_t i = from; i < pool.size() && out.size() < options.count; ++i) {
       pick.push_back(i);
@@ -770,7 +782,7 @@ BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& opti
   search(0);
   // Not enough distinct bases among the shortest classes: widen the search (more sheet layers,
   // longer loops, more candidates), as the paper adds layers of the cover on demand.
-  for (int widen = 0; widen < 3 && out.size() < options.count; ++widen) {
+  for (int widen = 0; widen < 3 && out.size() < options.count && !gave_up(); ++widen) {
     cover_options.layers = std::min(cover_options.layers + 1, 15);
     cover_options.length_factor *= 1.5;
     cover_options.max_candidates *= 2;
@@ -782,9 +794,11 @@ BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& opti
     nodes = 0;
     search(0);
   }
+  if (out.empty() && failures > 0) throw std::runtime_error(first_failure);
   if (out.size() < options.count)
     throw std::runtime_error("canonical_bases: found " + std::to_string(out.size()) + " of " +
-                             std::to_string(options.count) + " bases within the candidate search");
+                             std::to_string(options.count) + " bases within the candidate search" +
+                             (failures ? " (" + std::to_string(failures) + " candidate class sets could not be routed; first: " + first_failure + ")" : ""));
   // Later bases subdivided the mesh under earlier ones: take every basis's loops as they are now.
   for (std::size_t k = 0; k < out.size(); ++k)
     for (std::size_t i = 0; i < out[k].loops.size(); ++i) {

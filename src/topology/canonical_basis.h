@@ -52,8 +52,13 @@ struct BasisOptions {
   std::vector<std::pair<Vertex, Vertex>> keep_clear;
 };
 
-// \pre mesh closed, connected, oriented, genus >= 1. Throws std::invalid_argument otherwise,
-// std::runtime_error if fewer than `count` bases were found within the candidate search.
+// The highest genus the basis search supports (its homology cover tracks 2g <= 12 classes).
+inline constexpr long kMaxBasisGenus = 6;
+
+// \pre mesh closed, connected, oriented, 1 <= genus <= kMaxBasisGenus. Throws
+// std::invalid_argument otherwise, std::runtime_error if fewer than `count` bases were found
+// within the candidate search (a set of classes that cannot be routed is skipped; if none can,
+// the first reason is thrown).
 BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& options = {});
 
 }  // namespace topomap::topology

@@ -234,6 +234,12 @@ BOOST_AUTO_TEST_CASE(basis_refuses_what_it_cannot_map) {
   const Run open = topomap("basis " + data("edge_cases/open_square.off") + " " + out);
   BOOST_TEST(open.code == 1);
   BOOST_TEST(open.err.find("surfaces with boundary are mapped through their features") != std::string::npos);
+  // Genus beyond the basis search (cheese.off has 133 handles): a refusal naming the range, not
+  // an internal error.
+  const Run cheese = topomap("basis " + external("cheese.off") + " " + out);
+  BOOST_TEST(cheese.code == 1, cheese.err);
+  BOOST_TEST(cheese.err.find("genus 133 is beyond what the basis search supports (genus 1 to 6)") != std::string::npos, cheese.err);
+  BOOST_TEST(lines(cheese.err) == 1u);
   const Run invalid = topomap("basis " + data("bad/moebius.off") + " " + out);
   BOOST_TEST(invalid.code == 1);
   BOOST_TEST(lines(invalid.err) == 1u);

@@ -248,6 +248,21 @@ mesh::Mesh grid_torus(int n, int m, double tube) {
 
 // A handle three triangles around: any two loops through the base share vertices until the
 // mesh is subdivided around them.
+// joint.off (genus 2, libcgal-demo) through its highest-degree vertex: one candidate set of
+// classes cannot be routed there (the cut along its loops is not one disk); the enumeration
+// skips it and still gives three bases, each checked in full.
+BOOST_AUTO_TEST_CASE(a_class_set_that_cannot_be_routed_is_skipped) {
+  const mesh::Mesh input = fixtures::load_fixture({"joint.off", true, 2});
+  Vertex base(0);
+  for (Vertex v : input.vertices())
+    if (input.degree(v) > input.degree(base)) base = v;
+  BasisOptions options;
+  options.count = 3;
+  const BasisSet set = canonical_bases(input, base, options);
+  BOOST_TEST_REQUIRE(set.bases.size() == 3u);
+  for (std::size_t k = 0; k < set.bases.size(); ++k) check_basis(set, set.bases[k], 2, "joint basis " + std::to_string(k));
+}
+
 BOOST_AUTO_TEST_CASE(thin_handle_needs_subdivision) {
   for (const auto& [n, m] : {std::pair{3, 3}, std::pair{24, 3}, std::pair{3, 24}}) {
     const mesh::Mesh t = grid_torus(n, m, 0.05);
