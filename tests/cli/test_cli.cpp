@@ -17,6 +17,7 @@
 
 namespace fs = std::filesystem;
 
+// Cases labelled "quick" (a few seconds in all) also run under the sanitizers as test_cli_quick.
 namespace {
 
 struct Run {
@@ -57,7 +58,7 @@ std::size_t header_count(const std::string& ply, const std::string& key) { retur
 
 BOOST_AUTO_TEST_SUITE(cli)
 
-BOOST_AUTO_TEST_CASE(help_and_version) {
+BOOST_AUTO_TEST_CASE(help_and_version, *boost::unit_test::label("quick")) {
   const Run h = topomap("--help");
   BOOST_TEST(h.code == 0);
   BOOST_TEST(h.out.find("info") != std::string::npos);
@@ -71,7 +72,7 @@ BOOST_AUTO_TEST_CASE(help_and_version) {
   BOOST_TEST(ih.out.find("--triangulate") != std::string::npos);
 }
 
-BOOST_AUTO_TEST_CASE(usage_errors_exit_2) {
+BOOST_AUTO_TEST_CASE(usage_errors_exit_2, *boost::unit_test::label("quick")) {
   for (const char* args : {"", "frobnicate", "info", "info a.off b.off", "info --no-such-flag x.off",
                            "demo --data"}) {
     const Run r = topomap(args);
@@ -80,7 +81,7 @@ BOOST_AUTO_TEST_CASE(usage_errors_exit_2) {
   }
 }
 
-BOOST_AUTO_TEST_CASE(info_json_on_a_valid_mesh) {
+BOOST_AUTO_TEST_CASE(info_json_on_a_valid_mesh, *boost::unit_test::label("quick")) {
   const Run r = topomap("info --json " + data("double_torus.off"));
   BOOST_TEST_REQUIRE(r.code == 0);
   const auto j = nlohmann::json::parse(r.out);
@@ -95,7 +96,7 @@ BOOST_AUTO_TEST_CASE(info_json_on_a_valid_mesh) {
   BOOST_TEST(j["vertices"].get<int>() - j["edges"].get<int>() + j["faces"].get<int>() == -2);
 }
 
-BOOST_AUTO_TEST_CASE(every_bad_file_exits_1_with_one_line_naming_file_and_reason) {
+BOOST_AUTO_TEST_CASE(every_bad_file_exits_1_with_one_line_naming_file_and_reason, *boost::unit_test::label("quick")) {
   std::size_t checked = 0;
   for (const auto& entry : fs::directory_iterator(fs::path(TOPOMAP_DATA_DIR) / "bad")) {
     const std::string file = entry.path().string();
@@ -117,14 +118,14 @@ BOOST_AUTO_TEST_CASE(every_bad_file_exits_1_with_one_line_naming_file_and_reason
   BOOST_TEST(checked >= 25u);
 }
 
-BOOST_AUTO_TEST_CASE(warnings_go_to_stderr_and_do_not_fail) {
+BOOST_AUTO_TEST_CASE(warnings_go_to_stderr_and_do_not_fail, *boost::unit_test::label("quick")) {
   const Run r = topomap("info " + data("bad/isolated_vertex.off"));
   BOOST_TEST(r.code == 0);
   BOOST_TEST(r.err.find("warning") != std::string::npos);
   BOOST_TEST(r.out.find("genus:                 0") != std::string::npos);
 }
 
-BOOST_AUTO_TEST_CASE(info_leaves_its_input_untouched) {
+BOOST_AUTO_TEST_CASE(info_leaves_its_input_untouched, *boost::unit_test::label("quick")) {
   const fs::path src = fs::path(TOPOMAP_DATA_DIR) / "torus.off";
   const std::string before = slurp(src);
   const auto mtime = fs::last_write_time(src);
@@ -195,7 +196,7 @@ BOOST_AUTO_TEST_SUITE_END()
 
 BOOST_AUTO_TEST_SUITE(cli_basis)
 
-BOOST_AUTO_TEST_CASE(basis_writes_mesh_loops_and_json) {
+BOOST_AUTO_TEST_CASE(basis_writes_mesh_loops_and_json, *boost::unit_test::label("quick")) {
   const fs::path dir = fs::temp_directory_path() / ("topomap_basis_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const Run r = topomap("basis " + data("torus.off") + " --count 2 -o '" + dir.string() + "'");
@@ -226,7 +227,7 @@ BOOST_AUTO_TEST_CASE(basis_writes_mesh_loops_and_json) {
   fs::remove_all(dir);
 }
 
-BOOST_AUTO_TEST_CASE(basis_refuses_what_it_cannot_map) {
+BOOST_AUTO_TEST_CASE(basis_refuses_what_it_cannot_map, *boost::unit_test::label("quick")) {
   const std::string out = "-o '" + (fs::temp_directory_path() / "topomap_basis_refused").string() + "'";
   const Run sphere = topomap("basis " + data("bad/isolated_vertex.off") + " " + out);  // a tetrahedron
   BOOST_TEST(sphere.code == 1);
@@ -403,7 +404,7 @@ BOOST_AUTO_TEST_CASE(map_writes_a_certified_meta_mesh_and_its_products) {
 
 // A written map tampered so that every meta-vertex still lies on its surface and every input
 // vertex is still a meta-vertex, but the lifted meta-mesh folds: verify must say NOT verified.
-BOOST_AUTO_TEST_CASE(verify_catches_folded_maps) {
+BOOST_AUTO_TEST_CASE(verify_catches_folded_maps, *boost::unit_test::label("quick")) {
   const fs::path dir = fs::temp_directory_path() / ("topomap_fold_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -588,7 +589,7 @@ BOOST_AUTO_TEST_CASE(map_homotopy_auto_on_genus_two_names_its_base) {
   fs::remove_all(dir);
 }
 
-BOOST_AUTO_TEST_CASE(map_refuses_with_one_line) {
+BOOST_AUTO_TEST_CASE(map_refuses_with_one_line, *boost::unit_test::label("quick")) {
   const std::string out = " -o '" + (fs::temp_directory_path() / "topomap_map_refused").string() + "'";
   auto one_error = [](const Run& r) { return r.code == 1 && r.err.find("topomap: error: ") == r.err.rfind("topomap: error: ") && lines(r.err) == 1; };
   const Run genus = topomap("map " + data("torus.off") + " " + data("double_torus.off") + out);
@@ -702,7 +703,7 @@ BOOST_AUTO_TEST_CASE(map_with_features_aligns_them_and_verifies) {
   fs::remove_all(dir);
 }
 
-BOOST_AUTO_TEST_CASE(bad_feature_files_exit_1_naming_the_curve) {
+BOOST_AUTO_TEST_CASE(bad_feature_files_exit_1_naming_the_curve, *boost::unit_test::label("quick")) {
   const fs::path dir = fs::temp_directory_path() / ("topomap_badfeatures_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
