@@ -56,12 +56,15 @@ topomap_add_test(test_feature_curves SOURCES features/test_feature_curves.cpp LI
 topomap_add_test(test_feature_map SOURCES features/test_feature_map.cpp LIBS topomap::features CGAL::CGAL LABELS "features;real-data")
 
 # Under the sanitizers (about ten times slower) the suites that take most of a minute or more in
-# Release are labelled `slow` and left out of .ci/run's sanitized pass; test_cli's quick cases
-# (help, refusals, bad files, a tiny map verified and tampered) run there as test_cli_quick.
+# Release are labelled `slow` and left out of .ci/run's sanitized pass (the three CGAL-heavy ones
+# are not even built by default there: `cmake --build build-sanitize --target test_relax_map`);
+# test_cli's quick cases (help, refusals, bad files, a tiny map verified and tampered) run there
+# as test_cli_quick.
 if(TOPOMAP_SANITIZE)
   foreach(t test_cli test_surface_map test_relax_map test_disk_embedding)
     set_property(TEST ${t} APPEND PROPERTY LABELS slow)
   endforeach()
+  set_target_properties(test_surface_map test_relax_map test_disk_embedding PROPERTIES EXCLUDE_FROM_ALL TRUE)
   add_test(NAME test_cli_quick COMMAND test_cli --log_level=test_suite --run_test=@quick)
   set_tests_properties(test_cli_quick PROPERTIES LABELS cli)
 endif()

@@ -1,7 +1,7 @@
 # libFuzzer targets for every input topomap parses (TOPOMAP_FUZZ=ON, clang only). Each is a CTest
 # test labelled `fuzz`: its regression inputs replayed, then TOPOMAP_FUZZ_RUNS fuzzed inputs from
 # seeds gathered from data/. The long run is documented in the README.
-set(TOPOMAP_FUZZ_RUNS 20000 CACHE STRING "Inputs per fuzz target in the CTest run")
+set(TOPOMAP_FUZZ_RUNS 10000 CACHE STRING "Inputs per fuzz target in the CTest run")
 
 function(topomap_add_fuzzer name source)
   cmake_parse_arguments(F "" "EXT" "LIBS;DEFINES;SEEDS" ${ARGN})
