@@ -145,6 +145,23 @@ bool next_line_tokens(std::istream& in, std::vector<std::string>& out, std::size
   return false;
 }
 
+// CGAL's OFF scanners convert colour values to unsigned char and a single value to an index
+// into a colour map, unchecked (out of range, that is undefined behaviour the fuzzer found),
+// reading them as 0..1 floats once any has a fraction (or, on one path, a '.'): a colour is one
+// integer 0..255 (a map index) or up to four values, integers 0..255 or, if any is written with
+// a '.' or a fraction, all 0..1.
+bool colour_in_range(const std::vector<std::string>& t, std::size_t first, std::size_t count) {
+  const std::size_t n = std::min<std::size_t>(count, 3);
+  std::vector<double> v;
+  bool fractional = false;
+  for (std::size_t i = first; i < first + n; ++i) {
+    v.push_back(std::strtod(t[i].c_str(), nullptr));
+    fractional = fractional || t[i].find('.') != std::string::npos || std::floor(v.back()) != v.back();
+  }
+  if (n == 1 && fractional) return false;
+  return std::all_of(v.begin(), v.end(), [&](double x) { return x >= 0 && x <= (fractional ? 1.0 : 255.0); });
+}
+
 Prescan prescan_off(const std::filesystem::path& file, std::uintmax_t size) {
   std::ifstream in(file, std::ios::binary);
   std::vector<std::string> t;
@@ -181,6 +198,10 @@ Prescan prescan_off(const std::filesystem::path& file, std::uintmax_t size) {
       if (i < 3 && !finite_number(t[i]))
         return {MeshIssue{Status::NonFiniteCoordinate, "vertex " + std::to_string(v) + " ('" + t[i] + "')"}, {}};
     }
+    // The colour follows the coordinates and normals (a texture pair comes last).
+    const std::size_t colour_at = (variant->four ? 4 : 3) + (variant->normal ? 3 : 0);
+    if (t.size() > fixed && !colour_in_range(t, colour_at, t.size() - fixed))
+      return malformed("vertex " + std::to_string(v) + ": colour values out of range (one index 0..255, or 0..255 integers, or 0..1)");
   }
   for (unsigned long long f = 0; f < nf; ++f) {
     if (!next_line_tokens(in, t, line_no))
@@ -199,6 +220,8 @@ Prescan prescan_off(const std::filesystem::path& file, std::uintmax_t size) {
         return malformed("face " + std::to_string(f) + ": colour value '" + t[i].substr(0, 32) + "' is not a number");
       }
     }
+    if (t.size() > 1 + static_cast<std::size_t>(k) && !colour_in_range(t, 1 + k, t.size() - 1 - k))
+      return malformed("face " + std::to_string(f) + ": colour values out of range (one index 0..255, or 0..255 integers, or 0..1)");
   }
   return {};
 }
