@@ -200,6 +200,11 @@ Prescan prescan_off(const std::filesystem::path& file, std::uintmax_t size) {
     }
     // The colour follows the coordinates and normals (a texture pair comes last).
     const std::size_t colour_at = (variant->four ? 4 : 3) + (variant->normal ? 3 : 0);
+    // CGAL's scanner reads one colour value or three whatever the line holds (out of bounds
+    // with none or two, which the fuzzer found): a COFF vertex has 1, 3 or 4.
+    if (variant->colour && t.size() - fixed != 1 && t.size() - fixed != 3 && t.size() - fixed != 4)
+      return malformed("vertex " + std::to_string(v) + " has " + std::to_string(t.size() - fixed) +
+                       " colour values, expected 1, 3 or 4 in a coloured OFF");
     if (t.size() > fixed && !colour_in_range(t, colour_at, t.size() - fixed))
       return malformed("vertex " + std::to_string(v) + ": colour values out of range (one index 0..255, or 0..255 integers, or 0..1)");
   }
