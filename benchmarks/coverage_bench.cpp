@@ -183,8 +183,7 @@ int main(int argc, char** argv) {
   for (const Row& r : rows) {
     out << csv_field(r.kind) << ',' << csv_field(r.what) << ',' << r.genus << ',' << r.vertices << ',' << r.outcome << ',' << r.seconds << ','
         << csv_field(r.reason) << '\n';
-    if (r.kind == "info" && r.outcome == "valid") continue;  // only what did not simply work is listed
-    if (r.outcome == "ok" && r.kind != "map" && r.kind.rfind("basis", 0) != 0) continue;
+    if (r.kind == "info" && r.outcome == "valid") continue;  // listed: invalid files, every basis and map run
     slow_refusals += r.outcome == "refused" && r.seconds > 5;
     std::ostringstream s;
     s << std::fixed << std::setprecision(1) << r.seconds;

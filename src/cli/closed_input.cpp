@@ -57,6 +57,13 @@ bool make_output_dir(const fs::path& dir) {
   return true;
 }
 
+bool basis_genus_supported(const std::string& file, long genus) {
+  if (genus <= topology::kMaxBasisGenus) return true;
+  report_input_error(file, "genus " + std::to_string(genus) + " is beyond what the basis search supports (genus 1 to " +
+                               std::to_string(topology::kMaxBasisGenus) + ")");
+  return false;
+}
+
 std::optional<ClosedMesh> read_closed_mesh(const std::string& file, bool genus_zero) {
   ClosedMesh m;
   std::optional<mesh::LoadedMesh> loaded = read_mesh(file);
@@ -67,11 +74,7 @@ std::optional<ClosedMesh> read_closed_mesh(const std::string& file, bool genus_z
     report_input_error(file, "surfaces with boundary are mapped through their features");
     return std::nullopt;
   }
-  if (m.report.genus > topology::kMaxBasisGenus) {
-    report_input_error(file, "genus " + std::to_string(m.report.genus) + " is beyond what the basis search supports (genus 1 to " +
-                                 std::to_string(topology::kMaxBasisGenus) + ")");
-    return std::nullopt;
-  }
+  if (!basis_genus_supported(file, m.report.genus)) return std::nullopt;
   if (m.report.genus == 0 && !genus_zero) {
     report_input_error(file, "genus-0 meshes are mapped by 'topomap map' (this command needs genus >= 1)");
     return std::nullopt;

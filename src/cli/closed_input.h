@@ -32,6 +32,10 @@ bool make_output_dir(const std::filesystem::path& dir);
 // genus_zero: closed genus-0 meshes are accepted too (topomap map maps them on the sphere).
 std::optional<ClosedMesh> read_closed_mesh(const std::string& file, bool genus_zero = false);
 
+// False, with the one-line refusal reported, when `genus` is beyond what the basis search
+// supports (topology::kMaxBasisGenus).
+bool basis_genus_supported(const std::string& file, long genus);
+
 // Whether two paths name the same existing file.
 bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
 

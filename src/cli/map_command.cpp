@@ -8,7 +8,6 @@
 #include "map/surface_map.h"
 #include "mesh/load_mesh.h"
 #include "mesh/memory_budget.h"
-#include "topology/canonical_basis.h"
 #include "mesh/topology_report.h"
 #include "mesh/triangle_indices.h"
 
@@ -192,11 +191,7 @@ int run_map(const Arguments& args) {
     report_input_error(target_file, std::to_string(boundaries[1]) + " boundary loops differ from the source's " + std::to_string(boundaries[0]));
     return kExitInvalidInput;
   }
-  if (feature_file && g0 > topology::kMaxBasisGenus) {
-    report_input_error(source_file, "genus " + std::to_string(g0) + " is beyond what the basis search supports (genus 1 to " +
-                                        std::to_string(topology::kMaxBasisGenus) + ")");
-    return kExitInvalidInput;
-  }
+  if (feature_file && !basis_genus_supported(source_file, g0)) return kExitInvalidInput;
   if (g0 != g1) {
     report_input_error(target_file, "genus " + std::to_string(g1) + " differs from the source's genus " + std::to_string(g0));
     return kExitInvalidInput;

@@ -43,10 +43,8 @@ double diagonal(const mesh::Mesh& m) {
 
 // Largest distance of the points to the surface and whether every surface vertex is one of the
 // points (within tol), both relative to the surface's bounding-box diagonal.
-std::pair<double, bool> against(const mesh::Mesh& surface, const std::vector<exact::Point3>& points, double tol) {
-  Tree tree(faces(surface).first, faces(surface).second, surface);
-  tree.accelerate_distance_queries();
-  const double d = diagonal(surface);
+std::pair<double, bool> against(const mesh::Mesh& surface, const Tree& tree, double d, const std::vector<exact::Point3>& points,
+                                double tol) {
   double worst = 0;
   for (const auto& p : points) worst = std::max(worst, std::sqrt(tree.squared_distance(mesh::Point3(p[0], p[1], p[2]))));
   std::vector<exact::Point3> sorted = points;
@@ -74,12 +72,9 @@ struct Cover {
   bool ok() const { return outside == 0 && reversed == 0 && area_off == 0; }
 };
 
-Cover covers_once(const mesh::Mesh& surface, const std::vector<exact::Point3>& points,
+Cover covers_once(const mesh::Mesh& surface, const Tree& tree, double d, const std::vector<exact::Point3>& points,
                   const std::vector<std::vector<std::size_t>>& triangles, double tol) {
   using K = mesh::Kernel;
-  Tree tree(faces(surface).first, faces(surface).second, surface);
-  tree.accelerate_distance_queries();
-  const double d = diagonal(surface);
   auto corner = [&](mesh::Face f, int k) {
     auto h = surface.halfedge(f);
     for (int i = 0; i < k; ++i) h = surface.next(h);
@@ -188,13 +183,16 @@ int run_verify(const Arguments& args) {
       continue;
     }
     check(sha256_file(file) == report[sides[i]]["sha256"].get<std::string>(), std::string(sides[i]) + " is the file that was mapped");
-    const auto [worst, all] = against(lm.mesh, (i == 0 ? ply.source : ply.target).points, 1e-9);
+    Tree tree(faces(lm.mesh).first, faces(lm.mesh).second, lm.mesh);
+    tree.accelerate_distance_queries();
+    const double d = diagonal(lm.mesh);
+    const auto [worst, all] = against(lm.mesh, tree, d, (i == 0 ? ply.source : ply.target).points, 1e-9);
     std::ostringstream w;
     w << worst;
     check(worst <= 1e-9, std::string("every meta-vertex on the ") + sides[i] + " (max distance " + w.str() + " of the diagonal)");
     check(all, std::string("every ") + sides[i] + " vertex is a meta-vertex");
     if (worst <= 1e-9) {
-      const Cover c = covers_once(lm.mesh, (i == 0 ? ply.source : ply.target).points, ply.source.polygons, 1e-9);
+      const Cover c = covers_once(lm.mesh, tree, d, (i == 0 ? ply.source : ply.target).points, ply.source.polygons, 1e-9);
       check(c.ok(), std::string("the meta-mesh covers the ") + sides[i] + " once (" + std::to_string(c.outside) +
                         " meta-triangles across an edge, " + std::to_string(c.reversed) + " turned over, " + std::to_string(c.area_off) +
                         " triangles of the " + sides[i] + " whose area is not covered exactly" +

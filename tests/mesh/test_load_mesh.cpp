@@ -253,11 +253,9 @@ BOOST_AUTO_TEST_CASE(inputs_beyond_the_memory_budget_are_refused_up_front) {
   BOOST_TEST(m.errors.front().describe().find("8.0 GiB available") != std::string::npos, m.errors.front().describe());
   BOOST_TEST(seconds < 5.0);  // the body was never read
   ::setenv("TOPOMAP_MEMORY_BUDGET", "1M", 1);
-  for (const char* f : {"torus.off"}) {
-    const LoadedMesh small = load_mesh(kData / f);
-    BOOST_TEST_REQUIRE(!small.ok(), f);
-    BOOST_TEST((small.errors.front().status == Status::TooLarge), f);
-  }
+  const LoadedMesh small = load_mesh(kData / "torus.off");
+  BOOST_TEST_REQUIRE(!small.ok());
+  BOOST_TEST((small.errors.front().status == Status::TooLarge));
   ::unsetenv("TOPOMAP_MEMORY_BUDGET");
   BOOST_TEST(load_mesh(kData / "torus.off").ok());
   fs::remove_all(dir);
