@@ -11,8 +11,10 @@
 // the true preimage to the B vertex over B's bounding-box diagonal: mean, p95, max), the map's
 // mean and p95 symmetric Dirichlet energy (report.json, checked here as well), the truth's own,
 // the meta-mesh over the combined input vertices, f*, time and peak memory of the command.
-// Pairs: libcgal-demo's cow and homer (genus 0, no features: mapped on the sphere; no auto
-// mode, genus 0 has one class), the bundled bumpy torus (no symmetry), torus (rotationally symmetric: its truth cannot
+// Pairs: libcgal-demo's cow and homer (genus 0, mapped on the sphere; no auto mode, genus 0 has
+// one class; also with three point features, 3pt-raw (--no-relax: the paper's cut tree) and
+// 3pt-rel (on the sphere, pinned and relaxed): three spread B vertices, each with the A vertex
+// nearest its true preimage), the bundled bumpy torus (no symmetry), torus (rotationally symmetric: its truth cannot
 // be told from its shape), bumpy double torus, double and triple torus, libcgal-demo's elk, and the
 // bumpy torus at ~25k + ~25k vertices (the speed goal's size).
 // Usage: quality_bench [--csv FILE] [--work DIR] [--topomap PATH] [--only NAME]
@@ -334,12 +336,39 @@ int main(int argc, char** argv) {
         worst = std::max(worst, std::sqrt(CGAL::squared_distance(deform(on_a(p->a, p->truth[v]), lo, size), p->b.point(Mesh::Vertex_index(v)))));
       std::cout << s.name << ": preimages checked, worst " << worst / diagonal(p->b) << " of the diagonal\n";
     }
-    for (const std::string mode : {"raw", "relaxed", "auto"}) {
+    // Genus 0: three point features too, as a user would click them: three B vertices spread
+    // out (farthest points), each matched with the A vertex nearest its true preimage.
+    const fs::path points = work / (s.name + "_points.json");
+    if (s.genus_zero) {
+      std::vector<Mesh::Vertex_index> picked{Mesh::Vertex_index(0)};
+      while (picked.size() < 3) {
+        Mesh::Vertex_index far = picked[0];
+        double best = -1;
+        for (auto v : p->b.vertices()) {
+          double d = 1e300;
+          for (auto q : picked) d = std::min(d, CGAL::squared_distance(p->b.point(v), p->b.point(q)));
+          if (d > best) best = d, far = v;
+        }
+        picked.push_back(far);
+      }
+      nlohmann::json f = nlohmann::json::array();
+      for (auto v : picked) {
+        const Point3 x = on_a(p->a, p->truth[v.idx()]);
+        f.push_back({{"name", "p" + std::to_string(v.idx())}, {"source", {{"points", {{x.x(), x.y(), x.z()}}}}}, {"target", {{"vertices", {v.idx()}}}}});
+      }
+      std::ofstream(points) << nlohmann::json{{"features", f}}.dump(1) << '\n';
+    }
+    for (const std::string mode : {"raw", "relaxed", "auto", "3pt-raw", "3pt-rel"}) {
       if (mode == "auto" && s.genus_zero) continue;  // genus 0 has one class
+      if (mode.starts_with("3pt") && !s.genus_zero) continue;
       const fs::path dir = work / (s.name + "_" + mode);
       std::vector<std::string> cmd = {topomap_binary, "map", a.string(), b.string(), "-o", dir.string(), "--morph", "0.5"};
-      if (mode == "raw") cmd.push_back("--no-relax");
+      if (mode == "raw" || mode == "3pt-raw") cmd.push_back("--no-relax");
       if (mode == "relaxed") cmd.push_back("--relax");
+      if (mode.starts_with("3pt")) {
+        cmd.push_back("--features");
+        cmd.push_back(points.string());
+      }
       if (mode == "auto") {
         cmd.push_back("--homotopy");
         cmd.push_back("auto");
@@ -365,7 +394,7 @@ int main(int argc, char** argv) {
                 << e.mean << std::setw(9) << e.p95 << std::setw(9) << e.max << std::setprecision(3) << std::setw(10) << sd << std::setw(10) << sd95
                 << std::setw(9) << truth << std::setprecision(2) << std::setw(8) << ratio << std::setw(8) << r.seconds << std::setw(8)
                 << std::setprecision(0) << r.peak_mb << (r.exit_code == 0 ? "" : "  (exit " + std::to_string(r.exit_code) + ")")
-                << (mode != std::string("raw") && r.exit_code == 0 && !relaxed ? "  (" + rep["relaxation"]["status"].get<std::string>() + ")" : "")
+                << (mode != "raw" && mode != "3pt-raw" && r.exit_code == 0 && !relaxed ? "  (" + rep["relaxation"]["status"].get<std::string>() + ")" : "")
                 << '\n';
       std::cout.unsetf(std::ios::fixed);
       out << s.name << ',' << genus << ',' << mode << ',' << p->a.number_of_vertices() << ',' << p->b.number_of_vertices() << ',' << r.exit_code << ','

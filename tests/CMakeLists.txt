@@ -54,17 +54,18 @@ topomap_add_test(test_base_search SOURCES map/test_base_search.cpp LIBS topomap:
 topomap_add_test(test_relax_map SOURCES relax/test_relax_map.cpp LIBS topomap::map CGAL::CGAL LABELS "relax;real-data")
 topomap_add_test(test_feature_curves SOURCES features/test_feature_curves.cpp LIBS topomap::features LABELS "features;real-data")
 topomap_add_test(test_feature_map SOURCES features/test_feature_map.cpp LIBS topomap::features CGAL::CGAL LABELS "features;real-data")
+topomap_add_test(test_point_features SOURCES features/test_point_features.cpp LIBS topomap::features CGAL::CGAL LABELS "features;real-data")
 
 # Under the sanitizers (about ten times slower) the suites that take most of a minute or more in
 # Release are labelled `slow` and left out of .ci/run's sanitized pass (the three CGAL-heavy ones
-# are not even built by default there: `cmake --build build-sanitize --target test_relax_map`);
+# are not even built by default there: `cmake --build build-sanitize --target test_relax_map`; likewise test_point_features);
 # test_cli's quick cases (help, refusals, bad files, a tiny map verified and tampered) run there
 # as test_cli_quick.
 if(TOPOMAP_SANITIZE)
-  foreach(t test_cli test_surface_map test_relax_map test_disk_embedding)
+  foreach(t test_cli test_surface_map test_relax_map test_disk_embedding test_point_features)
     set_property(TEST ${t} APPEND PROPERTY LABELS slow)
   endforeach()
-  set_target_properties(test_surface_map test_relax_map test_disk_embedding PROPERTIES EXCLUDE_FROM_ALL TRUE)
+  set_target_properties(test_surface_map test_relax_map test_disk_embedding test_point_features PROPERTIES EXCLUDE_FROM_ALL TRUE)
   add_test(NAME test_cli_quick COMMAND test_cli --log_level=test_suite --run_test=@quick)
   set_tests_properties(test_cli_quick PROPERTIES LABELS cli)
 endif()

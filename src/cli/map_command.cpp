@@ -258,6 +258,7 @@ int run_map(const Arguments& args) {
       features::FeatureMapOptions fo;
       fo.embed = options.embed;
       fo.preview = options.preview;
+      fo.relax = options.relax != map::MapOptions::Relax::Never;
       fm = features::map_with_features(meshes[0].mesh, meshes[1].mesh, curves[0], curves[1], markers[0], markers[1], fo);
       m = std::move(fm->map);
     } else if (wanted && g0 == 1 && options.relax != map::MapOptions::Relax::Never && !options.preview) {
@@ -350,9 +351,15 @@ int run_map(const Arguments& args) {
   }
   {
     const relax::RelaxReport& rr = m.relaxation;
-    j["relaxation"] = {{"requested", !fm && options.relax == map::MapOptions::Relax::Always},
+    const bool relaxable = !fm || fm->on_sphere();
+    std::string status = rr.relaxed ? std::string("relaxed") : rr.status;
+    if (!relaxable && options.relax == map::MapOptions::Relax::Never) status = "not asked (--no-relax): the paper's cut tree";
+    else if (!relaxable)
+      status = fm->sphere_status.empty() ? std::string("not relaxed: maps with feature curves are not relaxed yet")
+                                         : "not relaxed: the sphere map with the points pinned failed (" + fm->sphere_status + "); the cut tree was used";
+    j["relaxation"] = {{"requested", relaxable && options.relax == map::MapOptions::Relax::Always},
                        {"relaxed", rr.relaxed},
-                       {"status", rr.relaxed ? std::string("relaxed") : fm ? std::string("not relaxed: feature maps are not relaxed yet") : rr.status},
+                       {"status", status},
                        {"energy_raw", std::isfinite(rr.energy_before) ? json(rr.energy_before) : json(nullptr)},
                        {"energy_relaxed", rr.relaxed ? json(rr.energy_after) : json(nullptr)},
                        {"source_evened", rr.source_relaxed},

@@ -345,8 +345,8 @@ CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves, const s
     throw FeatureError(std::to_string(markers.size()) + " boundary markers for " + std::to_string(b) + " boundary loops");
   const bool closed = b == 0;
   if (closed && report.genus == 0 && curves.size() < 2)
-    throw FeatureError("a closed genus-0 surface needs at least two features (got " + std::to_string(curves.size()) +
-                       "): with fewer the cut tree does not open it into a polygon");
+    throw FeatureError("a closed genus-0 surface needs at least two features for a curve (got " + std::to_string(curves.size()) +
+                       "): one curve alone does not open it into a polygon; add another feature (a point will do)");
   std::vector<char> blocked(m.number_of_vertices(), 0);
   for (const FeatureCurve& c : curves)
     for (Vertex v : c.vertices) blocked[v.idx()] = 1;

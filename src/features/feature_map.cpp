@@ -5,6 +5,7 @@
 #include "param/slice_basis.h"
 #include "topology/canonical_basis.h"
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <set>
@@ -288,10 +289,44 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
   FeatureAlignment& fa = out.features;
   for (const FeatureCurve& c : sc) (c.is_point() ? fa.points : fa.curves) += 1;
   fa.boundaries = rs.boundary_loops.size();
-  fa.expected_doubled_genus = 2 * rs.genus + static_cast<long>(fa.curves + fa.boundaries) - 1;
+  // (points add no handle: with no curve and no boundary the surface is not doubled, g' = g)
+  fa.expected_doubled_genus = fa.curves + fa.boundaries == 0 ? rs.genus : 2 * rs.genus + static_cast<long>(fa.curves + fa.boundaries) - 1;
   fa.doubled_genus_source = doubled_genus(source, sc);
   fa.doubled_genus_target = doubled_genus(target, tc);
   if (sb.size() != tb.size()) throw FeatureError("unequal numbers of boundary markers on the two sides");
+  // Closed genus 0 with only point features: mapped on the sphere with the points pinned
+  // (relax/sphere_map.h), relaxed; the cut tree only where that is asked for (--no-relax with
+  // two or more points, the paper's construction) or the sphere fails.
+  const bool only_points = std::all_of(sc.begin(), sc.end(), [](const FeatureCurve& c) { return c.is_point(); });
+  if (rs.genus == 0 && fa.boundaries == 0 && only_points && !sc.empty() && (options.relax || sc.size() == 1)) {
+    map::MapOptions mo;
+    mo.embed = options.embed;
+    mo.preview = options.preview;
+    mo.relax = options.relax ? map::MapOptions::Relax::Always : map::MapOptions::Relax::Never;
+    for (std::size_t i = 0; i < sc.size(); ++i) mo.pins.emplace_back(sc[i].vertices.front(), tc[i].vertices.front());
+    const double resolving = seconds_since(t_start);
+    try {
+      out.map = map::map_surfaces(source, target, mo);
+      out.map.timings.features = resolving;
+    } catch (const std::runtime_error& e) {
+      if (sc.size() == 1) throw;
+      out.sphere_status = e.what();  // the cut tree instead
+    }
+    if (out.sphere_status.empty()) {
+      map::SurfaceMap& m = out.map;
+      m.certificate.features_requested = true;
+      if (options.preview) return out;
+      bool all = m.certificate.metamesh_manifold;
+      for (std::size_t i = 0; i < sc.size(); ++i) {
+        const bool ok = all && m.meta.source_vertex_at[sc[i].vertices.front().idx()] == m.meta.target_vertex_at[tc[i].vertices.front().idx()];
+        fa.aligned.push_back(ok);
+        all = all && ok;
+      }
+      m.certificate.features_aligned = all;
+      if (!all && m.certificate.problem.empty()) m.certificate.problem = "a point feature is not mapped onto its partner";
+      return out;
+    }
+  }
   const CutTree ts = cut_tree(source, sc, sb), tt = cut_tree(target, tc, tb);
   if (ts.role != tt.role) throw std::logic_error("map_with_features: the two cut trees differ in shape");
   for (int r : ts.role) fa.tethers += r < 0 ? 1 : 0;

@@ -39,6 +39,10 @@ namespace topomap::features {
 struct FeatureMapOptions {
   param::EmbedOptions embed;
   bool preview = false;  // stop after the embeddings
+  // Relax where the construction allows: closed genus 0 with only point features is mapped on
+  // the sphere with the points pinned (relax/sphere_map.h). false: the paper's cut tree (one
+  // point still goes on the sphere, unrelaxed: a cut tree needs two features).
+  bool relax = true;
 };
 
 struct FeatureAlignment {
@@ -57,6 +61,10 @@ struct FeatureMap {
   map::SurfaceMap map;  // genus 0; certificate.features_requested set
   FeatureAlignment features;
   std::vector<FeatureCurve> source_curves, target_curves;
+  // Points only on closed genus 0: empty when the map was made on the sphere, else why not
+  // (the cut tree was used instead).
+  std::string sphere_status;
+  bool on_sphere() const { return map.sphere.has_value() && sphere_status.empty(); }
 };
 
 // The cut graph one surface gets from its features on its own (topomap basis --features): the

@@ -423,6 +423,7 @@ SurfaceMap map_genus_zero(const Mesh& source, const Mesh& target, const MapOptio
   so.relax = options.relax != MapOptions::Relax::Never;
   so.max_iterations = options.relaxation.max_iterations;
   so.tolerance = options.relaxation.tolerance;
+  so.pins = options.pins;
   relax::SphereReport report;
   relax::SphereMap sm = relax::map_spheres(source, target, so, report);
   out.source = std::move(sm.source);

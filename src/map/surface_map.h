@@ -46,6 +46,8 @@ struct MapOptions {
   // Start the target's canonical loops at this vertex instead of the default one (a candidate of
   // homotopy_auto, say); f* is still reported in the default bases' coordinates.
   std::optional<mesh::Vertex> target_base;
+  // Genus 0: (source vertex, target vertex) pairs matched exactly (point features; relax/sphere_map.h).
+  std::vector<std::pair<mesh::Vertex, mesh::Vertex>> pins;
 };
 
 struct ClassCandidate {

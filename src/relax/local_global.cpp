@@ -85,6 +85,14 @@ bool LocalGlobalStep::add(const std::array<mesh::Vertex, 3>& cv, const RestShape
   return true;
 }
 
+void LocalGlobalStep::add_anchor(mesh::Vertex v, const Eigen::Vector3d& y, const Mat32& dy, const Eigen::Vector3d& goal, double weight) {
+  const int u = static_cast<int>(v.idx());
+  const Eigen::Matrix2d block = weight * dy.transpose() * dy;
+  rhs_.segment<2>(2 * u) += weight * dy.transpose() * (goal - y);
+  for (int r = 0; r < 2; ++r)
+    for (int c = 0; c < 2; ++c) triplets_.emplace_back(2 * u + r, 2 * u + c, block(r, c));
+}
+
 bool LocalGlobalStep::solve(Eigen::VectorXd& solution) {
   const int unknowns = static_cast<int>(2 * vertices_);
   const double mu = 1e-6 * diagonal_ / std::max(1, unknowns);

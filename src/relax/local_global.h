@@ -55,6 +55,9 @@ class LocalGlobalStep {
   // Adds face f's term, weighted by weight times its rest area; false when its triangle is flat.
   bool add(const std::array<mesh::Vertex, 3>& corners, const RestShapes& rest, std::size_t f, const std::array<Eigen::Vector3d, 3>& y,
            const std::array<Mat32, 3>& dy, double weight);
+  // Adds weight |y + dy delta - goal|^2 for one vertex (a point pulled onto a place: a pinned
+  // feature point, say).
+  void add_anchor(mesh::Vertex v, const Eigen::Vector3d& y, const Mat32& dy, const Eigen::Vector3d& goal, double weight);
   // The moves (2 per vertex) that minimize the model, with a small proximal term that keeps the
   // system definite and the step local. A factorization up to kDirectVertices vertices (its
   // pattern analysed once), conjugate gradients from the last step's moves above. False when

@@ -557,6 +557,94 @@ class SphereMover {
   }
   const Eigen::Matrix3d& frame() const { return frame_; }
 
+  // Pins: each target vertex pulled by weight |x - goal|^2 onto its goal (a point of the source's
+  // sphere, in the source's frame) while the map is measured (aim at a source).
+  void pin(std::vector<std::pair<std::uint32_t, Vec3>> pins, double weight) {
+    pins_ = std::move(pins);
+    pin_weight_ = weight;
+    if (onto_) energy_ = energy_at(x_, image_);
+  }
+  // The largest angle between a pinned vertex's image and its goal.
+  double pin_residual() const {
+    double worst = 0;
+    for (const auto& [v, goal] : pins_) worst = std::max(worst, std::atan2((frame_ * x_[v]).cross(goal).norm(), (frame_ * x_[v]).dot(goal)));
+    return worst;
+  }
+  // The pins held where they are now (their goals moved to their present images).
+  void hold_pins() {
+    for (auto& [v, goal] : pins_) goal = frame_ * x_[v];
+    if (onto_) energy_ = energy_at(x_, image_);
+  }
+
+  // Every vertex moved by one smooth field on the sphere that takes each pinned vertex to
+  // `goals[i]` (in the source's frame): a Gaussian of the angle (width `width`) interpolating the
+  // pins' exponential-map offsets, applied through the exponential map, scaled down until no
+  // triangle turns over. Returns the share of the way done (0 when nothing could move).
+  double drag(const std::vector<Vec3>& goals, double width) {
+    const std::size_t k = pins_.size();
+    auto angle = [](const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); };
+    auto log_map = [&](const Vec3& x, const Vec3& y) {  // the tangent vector at x pointing to y, of length their angle
+      const Vec3 t = y - y.dot(x) * x;
+      const double n = t.norm();
+      return n > 0 ? Vec3(angle(x, y) / n * t) : Vec3(Vec3::Zero());
+    };
+    Eigen::MatrixXd kernel(k, k), offsets(k, 3);
+    for (std::size_t i = 0; i < k; ++i) {
+      const Vec3& a = x_[pins_[i].first];
+      offsets.row(static_cast<Eigen::Index>(i)) = log_map(a, frame_.transpose() * goals[i]).transpose();
+      for (std::size_t j = 0; j < k; ++j)
+        kernel(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = std::exp(-std::pow(angle(a, x_[pins_[j].first]) / width, 2));
+    }
+    const Eigen::MatrixXd weights = kernel.ldlt().solve(offsets);
+    std::vector<Vec3> field(x_.size());
+    for (std::size_t v = 0; v < x_.size(); ++v) {
+      Vec3 d = Vec3::Zero();
+      for (std::size_t i = 0; i < k; ++i)
+        d += std::exp(-std::pow(angle(x_[v], x_[pins_[i].first]) / width, 2)) * weights.row(static_cast<Eigen::Index>(i)).transpose();
+      field[v] = d - d.dot(x_[v]) * x_[v];
+    }
+    for (std::size_t i = 0; i < k; ++i) field[pins_[i].first] = offsets.row(static_cast<Eigen::Index>(i)).transpose();
+    for (double share = std::min(1.0, 0.9 * turn_bound(field)); share > 1e-6; share /= 2) {
+      std::vector<Vec3> x(x_.size());
+      for (std::size_t v = 0; v < x_.size(); ++v) {
+        const double n = share * field[v].norm();
+        x[v] = n > 0 ? Vec3(std::cos(n) * x_[v] + std::sin(n) / field[v].norm() * field[v]) : x_[v];
+        if (share == 1.0 && n > 0) x[v].normalize();
+      }
+      bool turned = false;
+      for (const auto& c : corners_) turned = turned || !(det3(x[c[0].idx()], x[c[1].idx()], x[c[2].idx()]) > 0);
+      if (turned) continue;
+      std::vector<Vec3> image(x.size());
+      std::vector<std::uint32_t> hint = hint_;
+      if (onto_ && !images(x, image, hint)) continue;
+      x_ = std::move(x);
+      image_ = std::move(image);
+      hint_ = std::move(hint);
+      energy_ = energy_at(x_, image_);
+      return share;
+    }
+    return 0;
+  }
+
+  // Each pinned vertex put exactly onto its goal (seen in this mesh's frame); false, nothing
+  // changed, when that would turn one of its triangles over or an image cannot be found.
+  bool snap_pins() {
+    std::vector<Vec3> x = x_;
+    for (const auto& [v, goal] : pins_) x[v] = (frame_.transpose() * goal).normalized();
+    for (const auto& c : corners_)
+      if (!(det3(x[c[0].idx()], x[c[1].idx()], x[c[2].idx()]) > 0)) return false;
+    std::vector<Vec3> image(x.size());
+    std::vector<std::uint32_t> hint = hint_;
+    if (onto_ && !images(x, image, hint)) return false;
+    const double e = energy_at(x, image);
+    if (!std::isfinite(e)) return false;
+    x_ = std::move(x);
+    image_ = std::move(image);
+    hint_ = std::move(hint);
+    energy_ = e;
+    return true;
+  }
+
   // Capped map energy of some target faces (a cheap look at a rotation).
   double sampled_energy(const Eigen::Matrix3d& r, const std::vector<std::size_t>& faces, std::vector<std::uint32_t>& hint) const {
     double sum = 0, weight = 0;
@@ -612,6 +700,8 @@ class SphereMover {
       }
       if (!step_.add(cv, onto_rest_, f, y, dy, 1.0)) return false;
     }
+    if (onto_)
+      for (const auto& [v, goal] : pins_) step_.add_anchor(Vertex(v), x_[v], basis[v], frame_.transpose() * goal, pin_weight_);
     Eigen::VectorXd solution;
     if (!step_.solve(solution)) return false;
     std::vector<Vec3> d(n);
@@ -662,7 +752,10 @@ class SphereMover {
       self += self_.area[f] * self_energy(x, f);
       if (onto_) onto += onto_rest_.area[f] * face_energy(onto_rest_, f, corner(image, c, 0), corner(image, c, 1), corner(image, c, 2));
     }
-    return onto_ ? onto + kSelfWeight * self / self_total_ : self / self_total_;
+    if (!onto_) return self / self_total_;
+    double pull = 0;
+    for (const auto& [v, goal] : pins_) pull += (x[v] - frame_.transpose() * goal).squaredNorm();
+    return onto + kSelfWeight * self / self_total_ + pin_weight_ * pull;
   }
 
   // The largest step before a triangle turns over on the sphere: det(x + t d) is a cubic in t
@@ -703,6 +796,8 @@ class SphereMover {
   double self_total_ = 1;
   const SourceSphere* onto_ = nullptr;
   double energy_ = 0;
+  std::vector<std::pair<std::uint32_t, Vec3>> pins_;
+  double pin_weight_ = 0;
   Eigen::Matrix3d frame_ = Eigen::Matrix3d::Identity();
   LocalGlobalStep step_;
 };
@@ -789,6 +884,10 @@ class TetrahedronCut {
     }
   }
 
+  // Vertex v (of the input mesh, off the seams) goes exactly to `at` on the hexagon instead of
+  // its own central projection (a pinned point: its partner's place, a rounding away).
+  void prescribe(std::uint32_t v, const exact::Point2& at) { prescribed_[v] = at; }
+
   std::optional<param::DiskEmbedding> run(std::string& problem) {
     auto fail = [&](const std::string& why) {
       problem = why;
@@ -861,7 +960,8 @@ class TetrahedronCut {
         continue;
       }
       if (disk.is_border(d)) return fail("a vertex off the seams is on the border");
-      uv[d.idx()] = net_.to_hexagon(r, p);
+      const auto given = prescribed_.find(v);
+      uv[d.idx()] = given != prescribed_.end() ? given->second : net_.to_hexagon(r, p);
     }
     sliced.sides.resize(6);
     for (std::size_t k = 0; k < 6; ++k) {
@@ -1077,6 +1177,7 @@ class TetrahedronCut {
   std::vector<Vec3> sphere_;
   std::vector<std::int64_t> parameter_;
   std::vector<Location> refined_location_;
+  std::map<std::uint32_t, exact::Point2> prescribed_;
   std::string problem_;
 };
 
@@ -1088,6 +1189,82 @@ Eigen::Matrix3d tetrahedron_turn(std::size_t k) {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The pull on a pinned point while relaxing (the map energy is about 1 at unit area; a pin a
+// hundredth of a radian off costs 1e-4 of it), raised tenfold per round until pins sit.
+constexpr double kPinWeight = 1.0;
+// Pins held in place while the map relaxes around them.
+constexpr double kHoldWeight = 1e4;
+// Relaxation steps between two drags of the pins (the full relaxation follows once they are there).
+constexpr int kIterationsPerDrag = 6;
+
+// The rotations the map starts from, with their sampled energies, best first (at most `count`,
+// pairwise more than 0.6 rad apart). No pins: a cover of SO(3), judged on sampled target faces,
+// the best refined by small turns. One pin: the turns about it that put it onto its partner.
+// More: the least-squares fit of the pins (Kabsch), refined by small turns judged by energy
+// plus the pins' misfit.
+std::vector<std::pair<double, Eigen::Matrix3d>> rotations(const SphereMover& mt, const std::vector<std::pair<std::uint32_t, Vec3>>& goals,
+                                                          int count) {
+  std::vector<std::size_t> sample;
+  const std::size_t stride = std::max<std::size_t>(1, mt.faces() / 1500);
+  for (std::size_t f = 0; f < mt.faces(); f += stride) sample.push_back(f);
+  std::vector<std::uint32_t> hint(mt.positions().size(), UINT32_MAX);
+  auto misfit = [&](const Eigen::Matrix3d& r) {
+    double sum = 0;
+    for (const auto& [v, goal] : goals) sum += (r * mt.positions()[v] - goal).squaredNorm();
+    return sum;
+  };
+  auto score = [&](const Eigen::Matrix3d& r) {
+    std::fill(hint.begin(), hint.end(), UINT32_MAX);
+    return mt.sampled_energy(r, sample, hint) + (goals.size() >= 2 ? 10 * misfit(r) : 0.0);
+  };
+  std::vector<std::pair<double, Eigen::Matrix3d>> scored;
+  if (goals.empty()) {
+    for (const Eigen::Matrix3d& r : rotation_cover(60, 16)) scored.emplace_back(score(r), r);
+  } else if (goals.size() == 1) {
+    const Vec3 &a = mt.positions()[goals[0].first], &b = goals[0].second;
+    const Eigen::Matrix3d onto = Eigen::Quaterniond::FromTwoVectors(a, b).toRotationMatrix();
+    for (int k = 0; k < 64; ++k) {
+      const Eigen::Matrix3d r = axis_angle(b, 2 * std::numbers::pi * k / 64) * onto;
+      scored.emplace_back(score(r), r);
+    }
+  } else {
+    Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+    for (const auto& [v, goal] : goals) h += mt.positions()[v] * goal.transpose();
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d flip = Eigen::Matrix3d::Identity();
+    flip(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
+    const Eigen::Matrix3d r = svd.matrixV() * flip * svd.matrixU().transpose();
+    scored.emplace_back(score(r), r);
+  }
+  std::sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::pair<double, Eigen::Matrix3d>> candidates;
+  for (const auto& [e, r] : scored) {
+    bool distinct = true;
+    for (const auto& c : candidates) distinct = distinct && rotation_angle(c.second, r) > 0.6;
+    if (distinct) candidates.emplace_back(e, r);
+    if (candidates.size() == static_cast<std::size_t>(std::max(1, count))) break;
+  }
+  // the axes turned about: all three, or (one pin) only the pin's own, which keeps it in place
+  std::vector<Vec3> axes{Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
+  if (goals.size() == 1) axes = {goals[0].second};
+  for (auto& [e, r] : candidates)
+    for (double step = 0.12; step > 0.01; step /= 2)
+      for (bool better = true; better;) {
+        better = false;
+        for (const Vec3& axis : axes)
+          for (double sign : {-1.0, 1.0}) {
+            const Eigen::Matrix3d q = axis_angle(axis, sign * step) * r;
+            const double eq = score(q);
+            if (eq < e) {
+              e = eq;
+              r = q;
+              better = true;
+            }
+          }
+      }
+  return candidates;
 }
 
 }  // namespace
@@ -1102,45 +1279,20 @@ SphereMap map_spheres(const mesh::Mesh& source, const mesh::Mesh& target, const 
   const SourceSphere image(source, ms.positions(), 1 / std::sqrt(surface_area(source)));
   if (!mt.aim(&image)) throw std::runtime_error("sphere: the target's images cannot be found on the source");
 
-  // The rotation: a cover of SO(3), judged on sampled target faces, the best refined.
-  std::vector<std::size_t> sample;
-  const std::size_t stride = std::max<std::size_t>(1, mt.faces() / 1500);
-  for (std::size_t f = 0; f < mt.faces(); f += stride) sample.push_back(f);
-  std::vector<std::uint32_t> hint(target.number_of_vertices(), UINT32_MAX);
-  std::vector<std::pair<double, Eigen::Matrix3d>> scored;
-  for (const Eigen::Matrix3d& r : rotation_cover(60, 16)) {
-    std::fill(hint.begin(), hint.end(), UINT32_MAX);
-    scored.emplace_back(mt.sampled_energy(r, sample, hint), r);
+  // Pinned points: target vertex, and its partner's place on the source's sphere.
+  std::vector<std::pair<std::uint32_t, Vec3>> goals;
+  for (const auto& [sv, tv] : options.pins) {
+    if (sv.idx() >= source.number_of_vertices() || tv.idx() >= target.number_of_vertices())
+      throw std::invalid_argument("sphere: a pinned vertex is not a vertex of its mesh");
+    goals.emplace_back(tv.idx(), ms.positions()[sv.idx()]);
   }
-  std::sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  std::vector<std::pair<double, Eigen::Matrix3d>> candidates;
-  for (const auto& [e, r] : scored) {
-    bool distinct = true;
-    for (const auto& c : candidates) distinct = distinct && rotation_angle(c.second, r) > 0.6;
-    if (distinct) candidates.emplace_back(e, r);
-    if (candidates.size() == static_cast<std::size_t>(std::max(1, options.rotation_candidates))) break;
-  }
-  for (auto& [e, r] : candidates)  // refine each by small turns about the axes
-    for (double step = 0.12; step > 0.01; step /= 2)
-      for (bool better = true; better;) {
-        better = false;
-        for (int axis = 0; axis < 3; ++axis)
-          for (double sign : {-1.0, 1.0}) {
-            const Eigen::Matrix3d q = axis_angle(Vec3::Unit(axis), sign * step) * r;
-            std::fill(hint.begin(), hint.end(), UINT32_MAX);
-            const double eq = mt.sampled_energy(q, sample, hint);
-            if (eq < e) {
-              e = eq;
-              r = q;
-              better = true;
-            }
-          }
-      }
+  const std::vector<std::pair<double, Eigen::Matrix3d>> candidates = rotations(mt, goals, options.rotation_candidates);
   std::optional<SphereMover> best;
   double best_energy = std::numeric_limits<double>::infinity();
   for (const auto& [e, r] : candidates) {
     SphereMover trial = mt;
     trial.turn(r);
+    trial.pin(goals, kPinWeight);
     if (!trial.aim(&image)) continue;
     const double before = trial.map_energy();
     int done = options.relax ? iterate(trial, options.trial_iterations, options.tolerance) : 0;
@@ -1152,7 +1304,30 @@ SphereMap map_spheres(const mesh::Mesh& source, const mesh::Mesh& target, const 
     }
   }
   if (!best) throw std::runtime_error("sphere: no rotation gave the target images on the source");
+  // Pinned points still away from their partners: dragged there by smooth fields on the sphere
+  // (no triangle turning over), the map relaxed between drags with the pins held; after the full
+  // relaxation (which holds them only nearly) dragged back, then put there exactly.
+  std::vector<Vec3> places;
+  for (const auto& g : goals) places.push_back(g.second);
+  double width = 1.0;  // radians; the pins' nearest pair apart at most
+  for (std::size_t i = 0; i < goals.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) width = std::min(width, 0.6 * std::atan2(places[i].cross(places[j]).norm(), places[i].dot(places[j])));
+  auto drag_pins = [&](int relaxing) {
+    for (int round = 0; !goals.empty() && round < 40 && best->pin_residual() > 1e-12; ++round, ++report.pin_rounds) {
+      best->pin(goals, kHoldWeight);
+      if (best->drag(places, width) == 0) break;
+      best->hold_pins();
+      if (options.relax && relaxing > 0) report.iterations += iterate(*best, relaxing, options.tolerance);
+    }
+    best->pin(goals, kHoldWeight);
+  };
+  drag_pins(kIterationsPerDrag);
   if (options.relax) report.iterations += iterate(*best, options.max_iterations, options.tolerance);
+  drag_pins(0);
+  report.pin_residual = goals.empty() ? 0 : best->pin_residual();
+  if (!goals.empty() && !best->snap_pins())
+    throw std::runtime_error("sphere: a point feature cannot be put onto its partner without a triangle turning over (" +
+                             std::to_string(report.pin_residual) + " rad away after relaxing)");
   report.energy_after = best->map_energy();
   report.relaxed = options.relax;
   if (best->turned()) throw std::runtime_error("sphere: a target triangle turned over while relaxing");
@@ -1165,6 +1340,12 @@ SphereMap map_spheres(const mesh::Mesh& source, const mesh::Mesh& target, const 
     if (!es) continue;
     // the target's tetrahedron is the source's seen in the target's frame
     TetrahedronCut ct(target, best->positions(), best->frame().transpose() * tetrahedron_turn(k));
+    // a pinned target vertex goes exactly where its partner went (they agree to rounding)
+    if (!options.pins.empty()) {
+      std::map<std::uint32_t, exact::Point2> at;
+      for (Vertex d : es->sliced.disk.mesh.vertices()) at.emplace(es->sliced.disk.original_vertex[d.idx()].idx(), es->uv[d.idx()]);
+      for (const auto& [sv, tv] : options.pins) ct.prescribe(tv.idx(), at.at(sv.idx()));
+    }
     std::optional<param::DiskEmbedding> et = ct.run(why);
     if (!et) continue;
     report.seconds = seconds_since(t0);

@@ -32,10 +32,19 @@
 //    projection is projective, so it stays straight; seam vertices get exact dyadic side
 //    parameters, and each disk is certified as any embedding (exact/embedding_certificate.h).
 //    The caller overlays them exactly.
+// Pinned points (point features): pairs of a source and a target vertex the map must match
+// exactly. They choose the rotation (one pin: the turns about it that put it onto its partner;
+// more: their least-squares fit, refined by energy plus misfit), pull their target vertices
+// onto their partners' places during the relaxation (a quadratic term in the same local-global
+// step, raised tenfold per round until each is there to rounding), are then put there exactly
+// (only if no triangle turns over), and in the cut each target pin gets its partner's hexagon
+// point bit for bit, so the exact overlay makes them one meta-vertex.
 // Floating point throughout: the certificates decide.
 #include "param/disk_embedding.h"
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace topomap::relax {
 
@@ -45,6 +54,9 @@ struct SphereOptions {
   double tolerance = 1e-4;    // stop a stage when an iteration lowers the energy by less than this fraction
   int rotation_candidates = 3;
   int trial_iterations = 8;   // per candidate before the best goes on
+  // (source vertex, target vertex) pairs matched exactly; honoured also when relax is false
+  // (one pin needs no relaxing; more are pulled into place by the map's relaxation).
+  std::vector<std::pair<mesh::Vertex, mesh::Vertex>> pins;
 };
 
 struct SphereReport {
@@ -52,6 +64,8 @@ struct SphereReport {
   int source_iterations = 0, target_iterations = 0, iterations = 0;  // evening out each, relaxing the map
   double energy_before = 0;   // the map's, at the rotation chosen, before relaxing it
   double energy_after = 0;
+  int pin_rounds = 0;         // drags that took the pins to their partners
+  double pin_residual = 0;    // the largest angle (on the sphere) from a pin to its partner before it was put there
   double seconds = 0;
 };
 

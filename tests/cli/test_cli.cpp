@@ -703,6 +703,36 @@ BOOST_AUTO_TEST_CASE(map_with_features_aligns_them_and_verifies) {
   fs::remove_all(dir);
 }
 
+// Point features alone on closed genus 0 (one is enough): mapped on the sphere with the points
+// pinned, relaxed, certified and verified; each point a meta-vertex on both partners.
+BOOST_AUTO_TEST_CASE(map_with_only_point_features_on_the_sphere) {
+  const fs::path dir = fs::temp_directory_path() / ("topomap_points_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path one = dir / "one.json", two = dir / "two.json";
+  std::ofstream(one) << R"({"features": [{"name": "north", "source": {"vertices": [0]}, "target": {"vertices": [10]}}]})";
+  std::ofstream(two) << R"({"features": [{"name": "north", "source": {"vertices": [0]}, "target": {"vertices": [10]}},
+                                          {"name": "east", "source": {"points": [[0, 10, 0]]}, "target": {"points": [[10, 0, 0]]}}]})";
+  for (const fs::path& f : {one, two}) {
+    const fs::path out = dir / f.stem();
+    const Run r = topomap("map " + external("sphere966.off") + " " + external("sphere966.off") + " --features '" + f.string() + "' -o '" + out.string() + "'");
+    BOOST_TEST_REQUIRE(r.code == 0, r.err);
+    BOOST_TEST(r.out.find("every feature aligned") != std::string::npos);
+    const auto j = nlohmann::json::parse(slurp(out / "report.json"));
+    BOOST_TEST(j["point_features"].get<int>() == (f == one ? 1 : 2));
+    BOOST_TEST(j["feature_curves"].get<int>() == 0);
+    BOOST_TEST(j["genus_after_features"].get<int>() == 0);
+    BOOST_TEST(j["relaxation"]["relaxed"].get<bool>());
+    BOOST_TEST(j["certificate"]["features_aligned"].get<bool>());
+    BOOST_TEST(j["certificate"]["valid"].get<bool>());
+    BOOST_TEST(j["metamesh"]["euler_characteristic"].get<int>() == 2);
+    BOOST_TEST(j["distortion"]["symmetric_dirichlet"]["mean"].get<double>() < 3.0);
+    const Run v = topomap("verify '" + out.string() + "'");
+    BOOST_TEST(v.code == 0, v.out << v.err);
+  }
+  fs::remove_all(dir);
+}
+
 BOOST_AUTO_TEST_CASE(bad_feature_files_exit_1_naming_the_curve, *boost::unit_test::label("quick")) {
   const fs::path dir = fs::temp_directory_path() / ("topomap_badfeatures_" + std::to_string(::getpid()));
   fs::remove_all(dir);
@@ -722,7 +752,8 @@ BOOST_AUTO_TEST_CASE(bad_feature_files_exit_1_naming_the_curve, *boost::unit_tes
       {R"({"features": [{"name": "gap", "source": {"vertices": [0, 2000]}, "target": {"vertices": [0]}}]})", "feature 1 ('gap') (source) is not an edge path"},
       {R"({"features": [{"name": "far", "source": {"points": [[5, 5, 5]]}, "target": {"vertices": [0]}}]})", "from the surface"},
       {R"({"features": [{"name": "big", "source": {"vertices": [99999]}, "target": {"vertices": [0]}}]})", "vertex 99999 is not a vertex of the mesh"},
-      {R"({"features": [{"name": "one", "source": {"vertices": [5]}, "target": {"vertices": [5]}}]})", "at least two features"},
+      {R"({"features": [{"name": "one", "source": {"vertices": [5, 7]}, "target": {"points": [[-0.328926, 0.119837, 0.0891343], [-0.330385, 0.0996919, 0.138198]]}}]})",
+       "a point will do"},
       {R"({"features": [{"name": "p", "source": {"vertices": [5]}, "target": {"vertices": [5]}}, {"name": "q", "source": {"vertices": [5]}, "target": {"vertices": [9]}}]})",
        "touches or crosses feature 1 ('p')"},
   };

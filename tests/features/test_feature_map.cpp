@@ -159,6 +159,45 @@ BOOST_AUTO_TEST_CASE(reversed_curves_are_mapped_reversed) {
   check_curves_geometrically(m);
 }
 
+// Point features alone on a closed genus-0 surface (libcgal-demo's 926-vertex sphere onto
+// itself, each point sent to another vertex): mapped on the sphere with the points pinned, relaxed,
+// certified, every point one meta-vertex at both vertices; one point works (the cut tree needs
+// two features), and --no-relax with two or more keeps the paper's cut tree.
+FeatureCurve point_at(std::uint32_t v, const char* name) {
+  FeatureCurve c;
+  c.name = name;
+  c.vertices = {mesh::Vertex(v)};
+  return c;
+}
+
+BOOST_AUTO_TEST_CASE(point_features_alone_are_pinned_on_the_sphere) {
+  Mapped m;
+  m.source = m.target = fixtures::load_fixture({"sphere966.off", true, 0});
+  const std::vector<FeatureCurve> from{point_at(0, "a"), point_at(500, "b"), point_at(300, "c")}, to{point_at(10, "a"), point_at(700, "b"), point_at(100, "c")};
+  for (std::size_t n : {1u, 3u}) {
+    const std::vector<FeatureCurve> sc(from.begin(), from.begin() + static_cast<std::ptrdiff_t>(n)), tc(to.begin(), to.begin() + static_cast<std::ptrdiff_t>(n));
+    m.map = map_with_features(m.source, m.target, sc, tc);
+    const map::SurfaceMap& sm = m.map.map;
+    BOOST_TEST(sm.certificate.valid(), n << " points: " << sm.certificate.problem);
+    BOOST_TEST(sm.certificate.features_aligned);
+    BOOST_TEST_REQUIRE(m.map.on_sphere(), n << " points: " << m.map.sphere_status);
+    BOOST_TEST(sm.relaxation.relaxed);
+    BOOST_TEST(m.map.features.points == n);
+    BOOST_TEST(m.map.features.expected_doubled_genus == 0);  // points add no handle
+    BOOST_TEST(sm.sphere->pin_residual < 1e-6);               // relaxed into place, then put there exactly
+    BOOST_TEST(mesh::compute_topology_report(sm.meta.mesh).euler_characteristic == 2);
+    BOOST_TEST(sm.distortion.symmetric_dirichlet.mean < 3.0, n << " points: " << sm.distortion.symmetric_dirichlet.mean);  // measured 1.02 and 1.68
+    check_curves_geometrically(m);
+  }
+  FeatureMapOptions raw;
+  raw.relax = false;
+  m.map = map_with_features(m.source, m.target, {from[0], from[1]}, {to[0], to[1]}, raw);
+  BOOST_TEST(m.map.map.certificate.valid(), m.map.map.certificate.problem);
+  BOOST_TEST(!m.map.on_sphere());  // the cut tree
+  BOOST_TEST(m.map.map.certificate.features_aligned);
+  check_curves_geometrically(m);
+}
+
 BOOST_AUTO_TEST_CASE(topologies_it_cannot_map_are_refused) {
   const mesh::Mesh cow = fixtures::load_fixture(kCowBull.source), bull = fixtures::load_fixture(kCowBull.target);
   const mesh::Mesh torus = fixtures::load_fixture({"torus.off", false, 1});

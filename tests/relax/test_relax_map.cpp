@@ -6,6 +6,7 @@
 #include "map/surface_map.h"
 #include "mesh/topology_report.h"
 #include "support/deformed_copy.h"
+#include "support/ground_truth.h"
 #include "support/mesh_fixtures.h"
 
 #include <algorithm>
@@ -27,7 +28,6 @@ const Pair kTorusPairs[] = {{{"torus.off", false, 1}, {"elk.off", true, 1}},
                             {{"torus.off", false, 1}, {"knot1.off", true, 1}},
                             {{"bumpy_torus.off", false, 1}, {"torus.off", false, 1}}};
 
-double diagonal(const mesh::Mesh& m) { return mesh::compute_topology_report(m).bbox_diagonal; }
 
 map::MapOptions options(map::MapOptions::Relax r) {
   map::MapOptions o;
@@ -75,21 +75,6 @@ BOOST_AUTO_TEST_CASE(any_torus_class_is_realized) {
   }
 }
 
-// Ground-truth error of a map of A onto its deformed copy, over A's diagonal (mean, max): each
-// B vertex is a meta-vertex; its place on A against its true preimage.
-std::pair<double, double> ground_truth_error(const map::SurfaceMap& m, const mesh::Mesh& a, const fixtures::DeformedCopy& c) {
-  const std::uint32_t n = static_cast<std::uint32_t>(a.number_of_vertices());
-  const double diag = diagonal(a);
-  double mean = 0, worst = 0;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const mesh::Vertex mv = m.meta.target_vertex_at[i];
-    const double e = std::sqrt(CGAL::squared_distance(m.meta.mesh.point(mv), a.point(mesh::Vertex(c.order[i])))) / diag;
-    mean += e / n;
-    worst = std::max(worst, e);
-  }
-  return {mean, worst};
-}
-
 // Synthetic pairs with a known map: a mesh without symmetry against a smoothly deformed,
 // shuffled copy of itself; --homotopy auto finds the class and the map lands near the truth.
 // Genus 1 chooses among the flat torus' automorphisms, genus 2 searches the target's base.
@@ -113,7 +98,7 @@ BOOST_DATA_TEST_CASE(a_deformed_copy_is_recovered, bdata::make(kRecoveries), r) 
   BOOST_TEST_REQUIRE(m.certificate.valid(), m.certificate.problem);
   BOOST_TEST_REQUIRE(m.relaxation.relaxed, m.relaxation.status);
   BOOST_TEST(m.candidates.size() >= 2u);
-  const auto [mean, worst] = ground_truth_error(m, a, c);
+  const auto [mean, worst] = fixtures::ground_truth_error(m, a, c);
   BOOST_TEST_MESSAGE(r << ": ground-truth error mean " << mean << ", max " << worst << ", symmetric Dirichlet " << m.distortion.symmetric_dirichlet.mean);
   BOOST_TEST(mean <= r.mean);
   BOOST_TEST(worst <= r.worst);
@@ -138,7 +123,7 @@ BOOST_AUTO_TEST_CASE(a_genus_zero_deformed_copy_is_recovered_on_the_sphere) {
   BOOST_TEST(m.sphere->relaxed);
   BOOST_TEST(m.sphere->energy_after <= m.sphere->energy_before);
   BOOST_TEST(m.computed.empty());
-  const auto [mean, worst] = ground_truth_error(m, a, c);
+  const auto [mean, worst] = fixtures::ground_truth_error(m, a, c);
   BOOST_TEST_MESSAGE("homer: ground-truth error mean " << mean << ", max " << worst << ", symmetric Dirichlet " << m.distortion.symmetric_dirichlet.mean);
   BOOST_TEST(mean <= kGenusZeroMean);
   BOOST_TEST(worst <= kGenusZeroWorst);
