@@ -14,7 +14,8 @@
 // Pairs: libcgal-demo's cow and homer (genus 0, mapped on the sphere; no auto mode, genus 0 has
 // one class; also with three point features, 3pt-raw (--no-relax: the paper's cut tree) and
 // 3pt-rel (on the sphere, pinned and relaxed): three spread B vertices, each with the A vertex
-// nearest its true preimage), the bundled bumpy torus (no symmetry), torus (rotationally symmetric: its truth cannot
+// nearest its true preimage), libcgal-demo's mannequin-devil (a head open at the neck: genus 0,
+// one boundary, no feature file needed), the bundled bumpy torus (no symmetry), torus (rotationally symmetric: its truth cannot
 // be told from its shape), bumpy double torus, double and triple torus, libcgal-demo's elk, and the
 // bumpy torus at ~25k + ~25k vertices (the speed goal's size).
 // Usage: quality_bench [--csv FILE] [--work DIR] [--topomap PATH] [--only NAME]
@@ -290,6 +291,7 @@ int main(int argc, char** argv) {
   const std::string data = TOPOMAP_DATA_DIR, external = TOPOMAP_EXTERNAL_DATA_DIR;
   const std::vector<Source> sources = {{"cow", external + "/cow.off", 3000, 0, true},
                                        {"homer", external + "/homer.off", 4000, 0, true},
+                                       {"devil", external + "/mannequin-devil.off", 4000, 4000, true},
                                        {"bumpy_torus", data + "/bumpy_torus.off", 4000},
                                        {"torus", data + "/torus.off", 4000},
                                        {"elk", external + "/elk.off", 3000},

@@ -161,20 +161,23 @@ int run_map(const Arguments& args) {
   long genus[2] = {0, 0};
   std::size_t boundaries[2] = {0, 0};
   for (int i = 0; i < 2; ++i) {
-    if (feature_file) {
-      std::optional<mesh::LoadedMesh> read = read_mesh(files[i]);
-      if (!read) return kExitInvalidInput;
-      meshes[i] = std::move(*read);
-      const mesh::TopologyReport r = mesh::compute_topology_report(meshes[i].mesh);
-      genus[i] = r.genus;
-      boundaries[i] = r.boundary_loops.size();
-      continue;
-    }
-    std::optional<ClosedMesh> closed = read_closed_mesh(files[i], true);
-    if (!closed) return kExitInvalidInput;
-    meshes[i] = std::move(closed->loaded);
-    genus[i] = closed->report.genus;
+    std::optional<mesh::LoadedMesh> read = read_mesh(files[i]);
+    if (!read) return kExitInvalidInput;
+    meshes[i] = std::move(*read);
+    const mesh::TopologyReport r = mesh::compute_topology_report(meshes[i].mesh);
+    genus[i] = r.genus;
+    boundaries[i] = r.boundary_loops.size();
   }
+  // Surfaces with boundary go through the feature construction, with or without a file (the
+  // boundary is a feature already); closed ones without a file through the bases or the sphere.
+  const bool open_pair = !feature_file && (boundaries[0] > 0 || boundaries[1] > 0);
+  const bool feature_mode = feature_file || open_pair;
+  if (open_pair && (args.value("--rotate") || args.value("--source-basis") || args.value("--target-basis") || args.value("--homology") ||
+                    args.value("--homotopy") || target_base))
+    throw UsageError("surfaces with boundary are mapped through the feature construction; --rotate, --source-basis, --target-basis, --homology, --homotopy and --target-base do not apply");
+  if (!feature_mode)
+    for (int i = 0; i < 2; ++i)
+      if (!basis_genus_supported(files[i], genus[i])) return kExitInvalidInput;
   const long g0 = genus[0], g1 = genus[1];
   // Refused before the work starts, not killed by the kernel halfway through writing.
   if (const auto budget = mesh::memory_budget()) {
@@ -187,11 +190,11 @@ int run_map(const Arguments& args) {
     }
   }
 
-  if (feature_file && boundaries[0] != boundaries[1]) {
+  if (feature_mode && boundaries[0] != boundaries[1]) {
     report_input_error(target_file, std::to_string(boundaries[1]) + " boundary loops differ from the source's " + std::to_string(boundaries[0]));
     return kExitInvalidInput;
   }
-  if (feature_file && !basis_genus_supported(source_file, g0)) return kExitInvalidInput;
+  if (feature_mode && !basis_genus_supported(source_file, g0)) return kExitInvalidInput;
   if (g0 != g1) {
     report_input_error(target_file, "genus " + std::to_string(g1) + " differs from the source's genus " + std::to_string(g0));
     return kExitInvalidInput;
@@ -248,7 +251,7 @@ int run_map(const Arguments& args) {
     }
   }
   try {
-    if (feature_file) {
+    if (feature_mode) {
       std::vector<features::FeatureCurve> curves[2];
       std::vector<mesh::Vertex> markers[2];
       for (int i = 0; i < 2; ++i) {
@@ -261,35 +264,13 @@ int run_map(const Arguments& args) {
       fo.relax = options.relax != map::MapOptions::Relax::Never;
       fm = features::map_with_features(meshes[0].mesh, meshes[1].mesh, curves[0], curves[1], markers[0], markers[1], fo);
       m = std::move(fm->map);
-    } else if (wanted && g0 == 1 && options.relax != map::MapOptions::Relax::Never && !options.preview) {
-      // On the torus every class is a linear automorphism of the flat torus applied to the
-      // relaxed map: f* = A^-T with the default bases, so A = F^-T.
-      const map::Matrix& f = *wanted;
-      options.relaxation.torus_class = {f[1][1], -f[1][0], -f[0][1], f[0][0]};
-      m = map::map_surfaces(meshes[0].mesh, meshes[1].mesh, options);
-      if (!m.relaxation.relaxed) {
-        report_input_error(source_file, "--homology: the map in that class could not be relaxed (" + m.relaxation.status + ")");
-        return kExitInvalidInput;
-      }
     } else if (wanted) {
-      constexpr std::size_t kSearchBases = 3;
-      const topology::BasisSet ss = map::default_bases(meshes[0].mesh, kSearchBases);
-      const topology::BasisSet ts = map::default_bases(meshes[1].mesh, kSearchBases);
-      const std::optional<map::Choice> choice = map::realize_homology(ss, ts, *wanted);
-      if (!choice) {
-        report_input_error(source_file, "--homology cannot be realized within the search (" + std::to_string(kSearchBases) +
-                                            " bases per mesh, every rotation)");
-        return kExitInvalidInput;
-      }
-      options.source_basis = choice->source_basis;
-      options.target_basis = choice->target_basis;
-      options.rotate = choice->rotate;
-      m = map::map_surfaces(ss, ts, options);
+      m = map::map_in_class(meshes[0].mesh, meshes[1].mesh, options, *wanted);
     } else {
       m = map::map_surfaces(meshes[0].mesh, meshes[1].mesh, options);
     }
   } catch (const features::FeatureError& e) {
-    report_input_error(*feature_file, e.what());
+    report_input_error(feature_file.value_or(source_file), e.what());
     return kExitInvalidInput;
   } catch (const std::runtime_error& e) {
     report_input_error(source_file, e.what());
@@ -355,7 +336,7 @@ int run_map(const Arguments& args) {
     std::string status = rr.relaxed ? std::string("relaxed") : rr.status;
     if (!relaxable && options.relax == map::MapOptions::Relax::Never) status = "not asked (--no-relax): the paper's cut tree";
     else if (!relaxable)
-      status = fm->sphere_status.empty() ? std::string("not relaxed: maps with feature curves are not relaxed yet")
+      status = fm->sphere_status.empty() ? std::string("not relaxed: feature maps are relaxed only for points on closed genus 0 yet")
                                          : "not relaxed: the sphere map with the points pinned failed (" + fm->sphere_status + "); the cut tree was used";
     j["relaxation"] = {{"requested", relaxable && options.relax == map::MapOptions::Relax::Always},
                        {"relaxed", rr.relaxed},
@@ -395,6 +376,11 @@ int run_map(const Arguments& args) {
     json rims = json::array();
     for (bool a : fa.boundaries_aligned) rims.push_back(a);
     j["boundaries_aligned"] = rims;  // per boundary loop, in the file's "boundaries" order
+    if (fa.boundary_start) {
+      // a disc without features: the target boundary vertex (as numbered in its file) the map starts from, and each start tried
+      const std::uint32_t v = fa.boundary_start->idx();
+      j["boundary_start"] = {{"target_vertex", meshes[1].input_vertex.empty() ? v : meshes[1].input_vertex[v]}, {"energies", fa.start_energies}};
+    }
     j["certificate"]["features_aligned"] = c.features_aligned;
   }
   j["timings_s"] = {{"features", m.timings.features}, {"bases", m.timings.bases}, {"embeddings", m.timings.embeddings}, {"relax", m.timings.relax},

@@ -125,7 +125,8 @@ std::vector<FeatureSpec> parse_features(const std::string& text, const std::stri
     s.target = parse_curve(f["target"], where + " target");
     out.push_back(std::move(s));
   }
-  if (out.empty()) throw FeatureError(file + ": the feature list is empty");
+  if (out.empty() && (!j.contains("boundaries") || !j["boundaries"].is_array() || j["boundaries"].empty()))
+    throw FeatureError(file + ": the feature list is empty (and no \"boundaries\" list pairs boundary loops)");
   if (j.contains("boundaries")) {
     const json& list = j["boundaries"];
     if (!list.is_array()) throw FeatureError(file + ": \"boundaries\" must be a list of {\"name\", \"source\", \"target\"}");
@@ -334,13 +335,13 @@ topology::Loop boundary_walk(const Mesh& m, Vertex x) {
   return loop;
 }
 
-CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves, const std::vector<Vertex>& markers) {
-  if (curves.empty()) throw FeatureError("no feature curves");
+CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves, const std::vector<Vertex>& markers, const std::vector<double>& disc_corners) {
   const mesh::TopologyReport report = mesh::compute_topology_report(m);
   const std::size_t b = report.boundary_loops.size();
+  if (curves.empty() && b == 0) throw FeatureError("no feature curves");
   if (b > 1 && markers.size() != b)
     throw FeatureError("the surface has " + std::to_string(b) +
-                       " boundary loops: the feature file needs a \"boundaries\" list naming a vertex on each, in matching order");
+                       " boundary loops: pair them with a feature file's \"boundaries\" list (--features FILE) naming a vertex on each, in matching order");
   if (!markers.empty() && markers.size() != b)
     throw FeatureError(std::to_string(markers.size()) + " boundary markers for " + std::to_string(b) + " boundary loops");
   const bool closed = b == 0;
@@ -368,7 +369,33 @@ CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves, const s
   };
   auto rim_from = [&](Vertex x) { return boundary_walk(m, x); };
   auto name = [&](std::size_t i) { return describe(i, curves[i].name); };
-  if (!closed) {
+  if (!closed && curves.empty()) {
+    const Vertex start = markers.empty() ? rim.front() : markers[0];
+    if (b == 1) {
+      // A disc with no feature: no tree; its boundary from the marker, in three sides (a polygon
+      // needs three) cut at the vertices nearest the given shares of its length (a third and two
+      // thirds when none are given; the partner's shares keep the two surfaces' corners alike).
+      const topology::Loop whole = rim_from(start);
+      if (whole.size() < 3) throw FeatureError("the boundary has fewer than three edges");
+      std::vector<double> run{0};
+      for (Halfedge h : whole) run.push_back(run.back() + std::sqrt(CGAL::squared_distance(m.point(m.source(h)), m.point(m.target(h)))));
+      const std::size_t n = whole.size();
+      const double shares[2] = {disc_corners.size() == 2 ? disc_corners[0] : 1.0 / 3, disc_corners.size() == 2 ? disc_corners[1] : 2.0 / 3};
+      std::size_t cut[4] = {0, 1, 2, n};
+      for (std::size_t k = 1; k <= 2; ++k) {  // each side one edge at least
+        const double at = shares[k - 1] * run.back();
+        std::size_t i = cut[k - 1] + 1;
+        const std::size_t last = n - (3 - k);
+        while (i < last && std::abs(run[i + 1] - at) < std::abs(run[i] - at)) ++i;
+        cut[k] = i;
+        t.disc_corners.push_back(run[i] / run.back());
+      }
+      for (std::size_t k = 0; k < 3; ++k)
+        t.boundaries.emplace_back(whole.begin() + static_cast<std::ptrdiff_t>(cut[k]), whole.begin() + static_cast<std::ptrdiff_t>(cut[k + 1]));
+      return t;
+    }
+    t.boundaries.push_back(rim_from(start));
+  } else if (!closed) {
     add_tether(markers.empty() ? rim : std::vector<Vertex>{markers[0]}, curves[0].vertices.front(), "the boundary and " + name(0));
     t.boundaries.push_back(rim_from(m.source(t.paths.front().front())));
   }
@@ -384,12 +411,12 @@ CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves, const s
   for (std::size_t j = 1; j < b; ++j) {
     std::vector<Vertex> from;
     if (j == 1) {
-      from = {curves.back().vertices.back()};
+      from = {curves.empty() ? markers[0] : curves.back().vertices.back()};
     } else {
       for (Halfedge h : rim_from(markers[j - 1]))
         if (m.source(h) != markers[j - 1]) from.push_back(m.source(h));
     }
-    add_tether(from, markers[j], (j == 1 ? name(curves.size() - 1) : "boundary " + std::to_string(j)) + " and boundary " + std::to_string(j + 1));
+    add_tether(from, markers[j], (j == 1 && !curves.empty() ? name(curves.size() - 1) : "boundary " + std::to_string(j)) + " and boundary " + std::to_string(j + 1));
     if (j >= 2) {
       const Vertex y = m.source(t.paths.back().front());
       const topology::Loop whole = rim_from(markers[j - 1]);

@@ -104,13 +104,17 @@ struct CutTree {
   // boundary whole (from where the tree meets them), a middle one in two pieces.
   std::vector<topology::Loop> boundaries;
   std::size_t tether_edges = 0;
+  std::vector<double> disc_corners;     // a disc without features: where its sides meet, as shares of its boundary's length
 };
 
 // \pre curves validated by resolve_curves, markers by resolve_boundaries, on `mesh`; mesh
 // connected. Throws FeatureError when two consecutive pieces cannot be joined, when a surface
 // with two or more boundary loops has no markers, or when the tree would not cut a closed
 // surface into a polygon (fewer than two features on a closed genus-0 surface).
-CutTree cut_tree(const Mesh& mesh, const std::vector<FeatureCurve>& curves, const std::vector<Vertex>& boundary_markers = {});
+// A disc without features (one boundary, no curve) is no tree: its boundary, from the marker,
+// in three sides cut near `disc_corners` (shares of its length; thirds when empty).
+CutTree cut_tree(const Mesh& mesh, const std::vector<FeatureCurve>& curves, const std::vector<Vertex>& boundary_markers = {},
+                 const std::vector<double>& disc_corners = {});
 
 // The genus of the double cover the paper builds (section 3.4): the surface cut along every
 // feature curve (point features excepted), glued to its mirror image along all boundaries. For a

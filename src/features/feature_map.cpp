@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -294,6 +295,53 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
   fa.doubled_genus_source = doubled_genus(source, sc);
   fa.doubled_genus_target = doubled_genus(target, tc);
   if (sb.size() != tb.size()) throw FeatureError("unequal numbers of boundary markers on the two sides");
+  constexpr std::size_t kDiscStarts = 8;
+  // A disc without features: where its boundary starts on the target is free. Eight starts
+  // spread along the target's boundary are mapped, then halfway to the best's neighbours three
+  // times, and the least distorted map is kept (the source's boundary starts at its first
+  // boundary vertex). The boundary does not slide further: that is the relaxation's, not built yet.
+  if (sc.empty() && fa.boundaries == 1 && sb.empty() && !options.preview) {
+    auto first_rim_vertex = [](const Mesh& m) {
+      for (Vertex v : m.vertices())
+        if (m.is_border(v)) return v;
+      return Mesh::null_vertex();
+    };
+    const topology::Loop rim = boundary_walk(target, first_rim_vertex(target));
+    std::vector<double> run{0};
+    for (Halfedge h : rim) run.push_back(run.back() + std::sqrt(CGAL::squared_distance(target.point(target.source(h)), target.point(target.target(h)))));
+    std::optional<FeatureMap> best;
+    std::vector<double> energies;
+    std::vector<Vertex> starts;
+    std::size_t chosen = 0;
+    double chosen_at = 0;
+    // the start at arc-length share t of the target's boundary (its nearest vertex), if not tried yet
+    auto try_start = [&](double t) {
+      t -= std::floor(t);
+      std::size_t i = 0;
+      while (i + 1 < rim.size() && run[i + 1] <= t * run.back()) ++i;
+      if (i + 1 < rim.size() && run[i + 1] - t * run.back() < t * run.back() - run[i]) ++i;
+      const Vertex v = target.source(rim[i]);
+      if (std::find(starts.begin(), starts.end(), v) != starts.end()) return;
+      starts.push_back(v);
+      FeatureMap candidate = map_with_features(source, target, sc, tc, {first_rim_vertex(source)}, {v}, options);
+      energies.push_back(candidate.map.certificate.valid() ? candidate.map.distortion.symmetric_dirichlet.mean : std::numeric_limits<double>::infinity());
+      if (!best || energies.back() < energies[chosen]) {
+        best = std::move(candidate);
+        chosen = energies.size() - 1;
+        chosen_at = t;
+      }
+    };
+    for (std::size_t k = 0; k < kDiscStarts; ++k) try_start(static_cast<double>(k) / kDiscStarts);
+    for (double step = 0.5 / kDiscStarts; step > 1.0 / (16 * kDiscStarts); step /= 2) {
+      const double around = chosen_at;
+      try_start(around - step);
+      try_start(around + step);
+    }
+    if (!best) throw FeatureError("the target's boundary has no vertex to start from");
+    best->features.start_energies = energies;
+    best->features.boundary_start = starts[chosen];
+    return std::move(*best);
+  }
   // Closed genus 0 with only point features: mapped on the sphere with the points pinned
   // (relax/sphere_map.h), relaxed; the cut tree only where that is asked for (--no-relax with
   // two or more points, the paper's construction) or the sphere fails.
@@ -327,7 +375,7 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
       return out;
     }
   }
-  const CutTree ts = cut_tree(source, sc, sb), tt = cut_tree(target, tc, tb);
+  const CutTree ts = cut_tree(source, sc, sb), tt = cut_tree(target, tc, tb, ts.disc_corners);
   if (ts.role != tt.role) throw std::logic_error("map_with_features: the two cut trees differ in shape");
   for (int r : ts.role) fa.tethers += r < 0 ? 1 : 0;
   fa.source_tether_edges = ts.tether_edges;

@@ -55,6 +55,10 @@ struct FeatureAlignment {
   std::size_t refinements = 0;             // midpoint refinements the genus >= 1 cut needed
   std::vector<bool> aligned;               // per feature
   std::vector<bool> boundaries_aligned;    // per boundary loop (in the markers' order)
+  // A disc without features or markers: the target vertex its boundary was found to start from
+  // (the source's starts at its first boundary vertex), and each start's mean symmetric Dirichlet.
+  std::optional<mesh::Vertex> boundary_start;
+  std::vector<double> start_energies;
 };
 
 struct FeatureMap {

@@ -272,6 +272,25 @@ Matrix predicted_homology(const topology::BasisSet& ss, const topology::BasisSet
   return to_integer(multiply(multiply(multiply(s0, inverse(si)), r), t0i));
 }
 
+SurfaceMap map_in_class(const Mesh& source, const Mesh& target, MapOptions options, const Matrix& wanted) {
+  if (wanted.size() == 2 && options.relax != MapOptions::Relax::Never && !options.preview) {
+    // f* = A^-T with the default bases, so A = F^-T.
+    options.relaxation.torus_class = {wanted[1][1], -wanted[1][0], -wanted[0][1], wanted[0][0]};
+    SurfaceMap m = map_surfaces(source, target, options);
+    if (!m.relaxation.relaxed) throw std::invalid_argument("--homology: the map in that class could not be relaxed (" + m.relaxation.status + ")");
+    return m;
+  }
+  const topology::BasisSet ss = default_bases(source, kHomologySearchBases), ts = default_bases(target, kHomologySearchBases);
+  const std::optional<Choice> choice = realize_homology(ss, ts, wanted);
+  if (!choice)
+    throw std::invalid_argument("--homology cannot be realized within the search (" + std::to_string(kHomologySearchBases) +
+                                " bases per mesh, every rotation)");
+  options.source_basis = choice->source_basis;
+  options.target_basis = choice->target_basis;
+  options.rotate = choice->rotate;
+  return map_surfaces(ss, ts, options);
+}
+
 std::optional<Choice> realize_homology(const topology::BasisSet& ss, const topology::BasisSet& ts, const Matrix& wanted) {
   const int genus = static_cast<int>(ss.bases.at(0).loops.size() / 2);
   const int rotations = genus == 1 ? 4 : genus;

@@ -166,4 +166,12 @@ struct Choice {
 };
 std::optional<Choice> realize_homology(const topology::BasisSet& source, const topology::BasisSet& target, const Matrix& wanted);
 
+// The map whose induced map is `wanted` (2g x 2g, in source/target basis 0 coordinates; \pre
+// symplectic): on the torus, relaxed (unless options say never, or preview), every class is a
+// linear automorphism of the flat torus applied to the target, realized exactly; otherwise the
+// bases (kHomologySearchBases per mesh) and rotations are searched for it. Throws
+// std::invalid_argument when the class is not reached (naming why).
+constexpr std::size_t kHomologySearchBases = 3;
+SurfaceMap map_in_class(const mesh::Mesh& source, const mesh::Mesh& target, MapOptions options, const Matrix& wanted);
+
 }  // namespace topomap::map

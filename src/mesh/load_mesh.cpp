@@ -71,18 +71,25 @@ LoadedMesh load_mesh(const std::filesystem::path& file, const LoadOptions& optio
     out.errors.push_back(*read.error);
     return out;
   }
-  out.soup_vertices = read.soup.points.size();
-  out.soup_faces = read.soup.polygons.size();
-  if (options.largest_component) keep_largest_component(read.soup, out.warnings);
-  ValidationResult v = validate_soup(std::move(read.soup), {.triangulate = options.triangulate});
+  out = load_soup(std::move(read.soup), options);
+  if (!out.ok()) return out;
+  if (!read.vertex_colors.empty())
+    for (std::size_t file_vertex : out.input_vertex) out.vertex_colors.push_back(read.vertex_colors.at(file_vertex));
+  return out;
+}
+
+LoadedMesh load_soup(PolygonSoup soup, const LoadOptions& options) {
+  LoadedMesh out;
+  out.soup_vertices = soup.points.size();
+  out.soup_faces = soup.polygons.size();
+  if (options.largest_component) keep_largest_component(soup, out.warnings);
+  ValidationResult v = validate_soup(std::move(soup), {.triangulate = options.triangulate});
   out.errors = std::move(v.errors);
   out.warnings.insert(out.warnings.end(), v.warnings.begin(), v.warnings.end());
   out.soup_edges = v.edges;
   out.soup_components = v.components;
   if (!out.ok()) return out;
   out.input_vertex = std::move(v.input_vertex);
-  if (!read.vertex_colors.empty())
-    for (std::size_t file_vertex : out.input_vertex) out.vertex_colors.push_back(read.vertex_colors.at(file_vertex));
   out.mesh = mesh_from_valid_soup(v.soup);
   return out;
 }

@@ -31,6 +31,9 @@ struct LoadedMesh {
 };
 
 LoadedMesh load_mesh(const std::filesystem::path& file, const LoadOptions& options = {});
+// The same for a soup already in memory (arrays from Python, say): the same validation, the
+// same messages; no vertex colours.
+LoadedMesh load_soup(PolygonSoup soup, const LoadOptions& options = {});
 
 // Builds a Surface_mesh from a validated triangle soup. \pre validate_soup(soup).ok()
 // Throws std::logic_error (with file:line) if CGAL's builder disagrees with the validation.

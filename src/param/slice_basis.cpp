@@ -235,7 +235,7 @@ SlicedSurface slice_along_loops(const Mesh& mesh, const std::vector<InputLocatio
 
 SlicedSurface slice_along_paths(const Mesh& mesh, const std::vector<InputLocation>& input_location, const std::vector<Loop>& paths,
                                 const std::vector<Loop>& boundaries) {
-  if (paths.empty()) throw std::invalid_argument("slice_along_paths: no paths");
+  if (paths.empty() && boundaries.size() < 3) throw std::invalid_argument("slice_along_paths: no paths, and fewer than three boundary sides");
   if (input_location.size() != mesh.number_of_vertices()) throw std::invalid_argument("slice_along_paths: one input location per vertex");
   std::size_t border_edges = 0, boundary_edges = 0;
   for (Halfedge h : mesh.halfedges()) border_edges += mesh.is_border(h) ? 1 : 0;
@@ -268,7 +268,7 @@ SlicedSurface slice_along_paths(const Mesh& mesh, const std::vector<InputLocatio
   out.loops.assign(sub.loops.begin(), sub.loops.begin() + static_cast<std::ptrdiff_t>(paths.size()));
   const std::vector<Loop> rims(sub.loops.begin() + static_cast<std::ptrdiff_t>(paths.size()), sub.loops.end());
   const Mesh& m = out.surface;
-  out.base = m.source(out.loops.front().front());
+  out.base = m.source(out.loops.empty() ? rims.front().front() : out.loops.front().front());
   const std::map<std::size_t, int> letter = cut_to_one_disk(out, rims, "slice_along_paths", "paths");
   const topology::CutMesh& d = out.disk;
   // Corners: where the boundary passes from one path (or boundary) to another, or turns round at
@@ -315,7 +315,9 @@ SlicedSurface slice_along_paths(const Mesh& mesh, const std::vector<InputLocatio
     }
     sides.push_back(std::move(s));
   }
-  const auto first = std::find_if(sides.begin(), sides.end(), [](const DiskSide& s) { return s.letter == 1; });
+  // (from path 1 forward; with no path, from the first boundary side)
+  const int start = out.loops.empty() ? kBoundaryLetter : 1;
+  const auto first = std::find_if(sides.begin(), sides.end(), [&](const DiskSide& s) { return s.letter == start; });
   std::rotate(sides.begin(), first, sides.end());
   for (const DiskSide& s : sides) out.word.push_back(s.letter);
   out.sides = std::move(sides);

@@ -733,6 +733,41 @@ BOOST_AUTO_TEST_CASE(map_with_only_point_features_on_the_sphere) {
   fs::remove_all(dir);
 }
 
+// Surfaces with boundary need no feature file: a disc onto itself (its boundary's start on the
+// target searched for: the identity is found) and head.off's three boundaries paired by a file
+// with only a "boundaries" list.
+BOOST_AUTO_TEST_CASE(map_open_surfaces_without_feature_curves) {
+  const fs::path dir = fs::temp_directory_path() / ("topomap_open_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const Run r = topomap("map " + external("nefertiti.off") + " " + external("nefertiti.off") + " -o '" + (dir / "disc").string() + "'");
+  BOOST_TEST_REQUIRE(r.code == 0, r.err);
+  const auto j = nlohmann::json::parse(slurp(dir / "disc" / "report.json"));
+  BOOST_TEST(j["certificate"]["valid"].get<bool>());
+  BOOST_TEST(j["certificate"]["metamesh_manifold_with_boundary"].get<bool>());
+  BOOST_TEST(j["features"].get<int>() == 0);
+  BOOST_TEST(j["boundaries_aligned"].size() == 1u);
+  BOOST_TEST(j["boundary_start"]["energies"].size() >= 8u);
+  BOOST_TEST(j["distortion"]["symmetric_dirichlet"]["mean"].get<double>() < 1.001);  // the identity
+  BOOST_TEST(topomap("verify '" + (dir / "disc").string() + "'").code == 0);
+  const fs::path rims = dir / "rims.json";
+  std::ofstream(rims) << R"({"features": [], "boundaries": [{"name": "neck", "source": {"vertices": [18]}, "target": {"vertices": [18]}},
+    {"name": "eye", "source": {"vertices": [397]}, "target": {"vertices": [488]}}, {"name": "other eye", "source": {"vertices": [488]}, "target": {"vertices": [397]}}]})";
+  const Run h = topomap("map " + external("head.off") + " " + external("head.off") + " --features '" + rims.string() + "' -o '" + (dir / "head").string() + "'");
+  BOOST_TEST_REQUIRE(h.code == 0, h.err);
+  const auto jh = nlohmann::json::parse(slurp(dir / "head" / "report.json"));
+  BOOST_TEST(jh["boundary_loops"].get<int>() == 3);
+  BOOST_TEST(jh["metamesh"]["euler_characteristic"].get<int>() == -1);
+  for (const auto& a : jh["boundaries_aligned"]) BOOST_TEST(a.get<bool>());
+  BOOST_TEST(topomap("verify '" + (dir / "head").string() + "'").code == 0);
+  // Three boundaries and no file: which loop goes where is the user's to say.
+  const Run none = topomap("map " + external("head.off") + " " + external("head.off") + " -o '" + (dir / "none").string() + "'");
+  BOOST_TEST(none.code == 1);
+  BOOST_TEST(lines(none.err) == 1u, none.err);
+  BOOST_TEST(none.err.find("\"boundaries\" list") != std::string::npos, none.err);
+  fs::remove_all(dir);
+}
+
 BOOST_AUTO_TEST_CASE(bad_feature_files_exit_1_naming_the_curve, *boost::unit_test::label("quick")) {
   const fs::path dir = fs::temp_directory_path() / ("topomap_badfeatures_" + std::to_string(::getpid()));
   fs::remove_all(dir);

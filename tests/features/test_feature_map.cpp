@@ -3,6 +3,8 @@
 
 #include "features/feature_map.h"
 #include "mesh/topology_report.h"
+#include "support/deformed_copy.h"
+#include "support/ground_truth.h"
 #include "support/mesh_fixtures.h"
 
 #include <algorithm>
@@ -198,6 +200,47 @@ BOOST_AUTO_TEST_CASE(point_features_alone_are_pinned_on_the_sphere) {
   check_curves_geometrically(m);
 }
 
+// Open genus-0 surfaces without any feature curve: a disc (nefertiti, one boundary) onto a
+// deformed, shuffled copy of itself needs no file (its boundary's start on the target is searched
+// for), and head.off (three boundaries) onto itself with only the "boundaries" list pairing them.
+BOOST_AUTO_TEST_CASE(open_surfaces_without_feature_curves) {
+  Mapped m;
+  m.source = fixtures::load_fixture({"nefertiti.off", true, 0});
+  const fixtures::DeformedCopy c = fixtures::deformed_copy(m.source, 5);
+  m.target = c.b;
+  m.map = map_with_features(m.source, m.target, {}, {});
+  const map::SurfaceMap& sm = m.map.map;
+  BOOST_TEST_REQUIRE(sm.certificate.valid(), sm.certificate.problem);
+  BOOST_TEST(m.map.features.boundaries_aligned.size() == 1u);
+  BOOST_TEST(m.map.features.boundaries_aligned[0]);
+  BOOST_TEST(m.map.features.expected_doubled_genus == 0);  // the double of a disc is a sphere
+  BOOST_TEST((m.map.features.doubled_genus_source == 0L));
+  BOOST_TEST_REQUIRE(m.map.features.boundary_start.has_value());
+  BOOST_TEST(m.map.features.start_energies.size() >= 8u);
+  const mesh::TopologyReport r = mesh::compute_topology_report(sm.meta.mesh);
+  BOOST_TEST(r.euler_characteristic == 1);
+  BOOST_TEST(r.boundary_loops.size() == 1u);
+  const auto [mean, worst] = fixtures::ground_truth_error(sm, m.source, c);
+  BOOST_TEST_MESSAGE("nefertiti onto its deformed copy, no features: ground-truth error mean " << mean << ", max " << worst
+                                                                                               << ", symmetric Dirichlet " << sm.distortion.symmetric_dirichlet.mean);
+  // Measured 4.8% and 12%: the boundary is fixed on the polygon by arc length, and the copy's
+  // anisotropic scale moves arc-length shares along the rim; #13's goal (1%, 5%) needs the
+  // boundary to slide in the relaxation, not built yet. This holds on to what there is.
+  BOOST_TEST(mean <= 0.06);
+  BOOST_TEST(worst <= 0.15);
+  BOOST_TEST(sm.distortion.symmetric_dirichlet.mean <= 1.3);
+  // Three boundaries paired by the list alone: tethers between them, each loop onto its partner.
+  const mesh::Mesh head = fixtures::load_fixture({"head.off", true, 0});
+  const std::vector<FeatureSpec> specs = read_feature_file(std::filesystem::path(TOPOMAP_DATA_DIR) / "features" / "head_head_eyes_swapped.json");
+  const std::vector<mesh::Vertex> sb = resolve_boundaries(head, specs, true), tb = resolve_boundaries(head, specs, false);
+  const FeatureMap fm = map_with_features(head, head, {}, {}, sb, tb);
+  BOOST_TEST(fm.map.certificate.valid(), fm.map.certificate.problem);
+  BOOST_TEST(fm.features.boundaries_aligned.size() == 3u);
+  for (bool a : fm.features.boundaries_aligned) BOOST_TEST(a);
+  BOOST_TEST(fm.features.expected_doubled_genus == 2);
+  BOOST_TEST(mesh::compute_topology_report(fm.map.meta.mesh).euler_characteristic == -1);
+}
+
 BOOST_AUTO_TEST_CASE(topologies_it_cannot_map_are_refused) {
   const mesh::Mesh cow = fixtures::load_fixture(kCowBull.source), bull = fixtures::load_fixture(kCowBull.target);
   const mesh::Mesh torus = fixtures::load_fixture({"torus.off", false, 1});
@@ -276,7 +319,7 @@ BOOST_AUTO_TEST_CASE(several_boundaries_are_paired_as_the_file_says) {
   } catch (const FeatureError& x) {
     e = x.what();
   }
-  BOOST_TEST(e.find("needs a \"boundaries\" list") != std::string::npos, e);
+  BOOST_TEST(e.find("\"boundaries\" list (--features FILE)") != std::string::npos, e);
   specs.back().source = specs[specs.size() - 2].source;  // two markers on one eye
   e.clear();
   try {
@@ -286,5 +329,6 @@ BOOST_AUTO_TEST_CASE(several_boundaries_are_paired_as_the_file_says) {
   }
   BOOST_TEST(e.find("is on the same boundary loop as") != std::string::npos, e);
 }
+
 
 BOOST_AUTO_TEST_SUITE_END()
