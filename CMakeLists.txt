@@ -6,6 +6,8 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The libraries also go into the Python module (a shared object).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -15,6 +17,8 @@ option(TOPOMAP_BUILD_TESTS "Build the Boost.Test suites" ON)
 option(TOPOMAP_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(TOPOMAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TOPOMAP_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+option(TOPOMAP_PYTHON "Build the Python module (pybind11, numpy; not with TOPOMAP_SANITIZE)" ON)
+set(TOPOMAP_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The interpreter the Python module is built and tested for (Debian's)")
 set(TOPOMAP_EXTERNAL_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data/external"
     CACHE PATH "Where setup.sh unpacked the libcgal-demo meshes")
 

@@ -56,6 +56,13 @@ topomap_add_test(test_feature_curves SOURCES features/test_feature_curves.cpp LI
 topomap_add_test(test_feature_map SOURCES features/test_feature_map.cpp LIBS topomap::features CGAL::CGAL LABELS "features;real-data")
 topomap_add_test(test_point_features SOURCES features/test_point_features.cpp LIBS topomap::features CGAL::CGAL LABELS "features;real-data")
 
+# The Python module's tests: pytest under Debian's interpreter, the module from build/python.
+if(TARGET topomap_python)
+  add_test(NAME test_python COMMAND ${TOPOMAP_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(test_python PROPERTIES LABELS python ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;TOPOMAP_DATA_DIR=${PROJECT_SOURCE_DIR}/data;TOPOMAP_EXTERNAL_DATA_DIR=${TOPOMAP_EXTERNAL_DATA_DIR};TOPOMAP_BINARY=$<TARGET_FILE:topomap>;TOPOMAP_PYTHON=${TOPOMAP_PYTHON_EXECUTABLE}")
+endif()
+
 # Under the sanitizers (about ten times slower) the suites that take most of a minute or more in
 # Release are labelled `slow` and left out of .ci/run's sanitized pass (the three CGAL-heavy ones
 # are not even built by default there: `cmake --build build-sanitize --target test_relax_map`; likewise test_point_features);

@@ -428,17 +428,10 @@ int run_map(const Arguments& args) {
     std::vector<PlyVertex> transfer = coloured(ts, m.meta.target_vertex_at, true, true);
     const std::vector<mesh::Rgb>& colors = meshes[0].vertex_colors;
     if (!colors.empty()) {
-      const mesh::Mesh& sd = m.source.sliced.disk.mesh;
       for (auto x : ts.vertices()) {
-        const std::uint32_t mv = m.meta.target_vertex_at[x.idx()].idx();
-        const mesh::Face f(m.meta.source_face[mv]);
         double rgb[3] = {0, 0, 0};
-        int k = 0;
-        for (auto d : sd.vertices_around_face(sd.halfedge(f))) {
-          const double w = m.meta.source_bary[mv][k++];
-          for (const auto& [input, share] : m.source.sliced.input_location[m.source.sliced.disk.original_vertex[d.idx()].idx()])
-            for (int i = 0; i < 3; ++i) rgb[i] += w * share * colors[input.idx()][i];
-        }
+        for (const auto& [input, w] : map::source_input_location(m, m.meta.target_vertex_at[x.idx()]))
+          for (int i = 0; i < 3; ++i) rgb[i] += w * colors[input.idx()][i];
         for (int i = 0; i < 3; ++i) transfer[x.idx()].rgb[i] = static_cast<int>(std::clamp(std::lround(rgb[i]), 0L, 255L));
       }
     }

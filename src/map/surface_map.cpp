@@ -272,6 +272,17 @@ Matrix predicted_homology(const topology::BasisSet& ss, const topology::BasisSet
   return to_integer(multiply(multiply(multiply(s0, inverse(si)), r), t0i));
 }
 
+topology::InputLocation source_input_location(const SurfaceMap& m, Vertex v) {
+  const Mesh& sd = m.source.sliced.disk.mesh;
+  topology::InputLocation out;
+  std::size_t k = 0;
+  for (Vertex d : sd.vertices_around_face(sd.halfedge(mesh::Face(m.meta.source_face[v.idx()])))) {
+    const double w = m.meta.source_bary[v.idx()][k++];
+    for (const auto& [input, share] : m.source.sliced.input_location[m.source.sliced.disk.original_vertex[d.idx()].idx()]) out.emplace_back(input, w * share);
+  }
+  return out;
+}
+
 SurfaceMap map_in_class(const Mesh& source, const Mesh& target, MapOptions options, const Matrix& wanted) {
   if (wanted.size() == 2 && options.relax != MapOptions::Relax::Never && !options.preview) {
     // f* = A^-T with the default bases, so A = F^-T.

@@ -151,6 +151,11 @@ bool overlay_and_glue(SurfaceMap& out, GluedOverlay& glued, std::size_t boundari
 // onto the meta-mesh and intersected there.
 void measure_homology(SurfaceMap& out, const GluedOverlay& glued, const topology::BasisSet& source, const topology::BasisSet& target);
 
+// Where meta-vertex v lies on the source input mesh: weights of input vertices (the source disk
+// triangle holding it, each corner's own place on the input). Colours, texture coordinates or
+// any per-vertex field of the source interpolate with these.
+topology::InputLocation source_input_location(const SurfaceMap& m, mesh::Vertex v);
+
 // The bases both meshes get by default: through a vertex of highest valence, `count` of them.
 topology::BasisSet default_bases(const mesh::Mesh& m, std::size_t count);
 

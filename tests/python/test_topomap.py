@@ -1,0 +1,178 @@
+"""Tests of the Python module `topomap` (run by CTest as test_python with Debian's /usr/bin/python3).
+
+PYTHONPATH points at build/python; TOPOMAP_DATA_DIR, TOPOMAP_EXTERNAL_DATA_DIR and TOPOMAP_BINARY
+come from CTest.
+"""
+import json
+import os
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import topomap
+
+DATA = os.environ["TOPOMAP_DATA_DIR"]
+EXTERNAL = os.environ["TOPOMAP_EXTERNAL_DATA_DIR"]
+BINARY = os.environ["TOPOMAP_BINARY"]
+
+
+def read_off(path):
+    """A minimal OFF reader of our own (triangles only), to get arrays independently of topomap."""
+    tokens = []
+    with open(path) as f:
+        for line in f:
+            line = line.split("#", 1)[0]
+            tokens += line.split()
+    assert tokens[0] == "OFF"
+    nv, nf = int(tokens[1]), int(tokens[2])
+    at = 4
+    v = np.array(tokens[at:at + 3 * nv], dtype=float).reshape(nv, 3)
+    at += 3 * nv
+    faces = []
+    for _ in range(nf):
+        n = int(tokens[at])
+        faces.append([int(x) for x in tokens[at + 1:at + 1 + n]])
+        at += 1 + n
+    return v, np.array(faces, dtype=np.int64)
+
+
+TETRA_V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
+TETRA_F = np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]], dtype=np.int32)
+
+
+def test_info_on_arrays_and_files():
+    d = topomap.info(TETRA_V, TETRA_F)
+    assert d["valid"] and d["vertices"] == 4 and d["faces"] == 4 and d["genus"] == 0 and d["euler_characteristic"] == 2
+    t = topomap.info(os.path.join(DATA, "torus.off"))
+    assert t["valid"] and t["genus"] == 1
+    # an invalid mesh is described, not raised: the same errors as `topomap info --json`
+    bad = topomap.info(TETRA_V, np.array([[0, 2, 1], [0, 1, 7]]))
+    assert not bad["valid"] and bad["genus"] is None and "uses vertex 7" in json.dumps(bad["errors"])
+    assert topomap.info(TETRA_V, TETRA_F[:3])["boundaries"] == 1  # a tetrahedron without a face: a disc
+    cli = json.loads(subprocess.run([BINARY, "info", "--json", os.path.join(DATA, "torus.off")], capture_output=True, text=True, check=True).stdout)
+    for key in ("vertices", "edges", "faces", "components", "euler_characteristic", "genus", "valid"):
+        assert t[key] == cli[key], key
+
+
+@pytest.mark.parametrize("v, f, message", [
+    (TETRA_V[:, :2], TETRA_F, "V must be an array of shape (n, 3)"),
+    (TETRA_V, TETRA_F.astype(float), "F must hold integers"),
+    (TETRA_V, TETRA_F[:, :2], "F must be an integer array of shape (m, 3)"),
+    (TETRA_V, np.array([[0, 1, -1]]), "which is negative"),
+    (TETRA_V, np.array([[0, 2, 1], [0, 1, 7], [0, 3, 2], [1, 2, 3]]), "uses vertex 7 but there are 4 vertices"),
+    (np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, np.nan]]), TETRA_F, "non-finite"),
+    (np.array([["a", "b", "c"]] * 4), TETRA_F, "V must hold numbers"),
+])
+def test_bad_arrays_raise_value_error_with_one_line(v, f, message):
+    with pytest.raises(ValueError) as e:
+        topomap.map(v, f, TETRA_V, TETRA_F)
+    assert message in str(e.value)
+    assert "\n" not in str(e.value)
+
+
+def test_non_manifold_and_genus_mismatch_are_refused():
+    # three triangles on one edge
+    v = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1]], dtype=float)
+    f = np.array([[0, 1, 2], [1, 0, 3], [0, 1, 4]])
+    with pytest.raises(ValueError, match="shared by 3 faces"):
+        topomap.map(v, f, TETRA_V, TETRA_F)
+    with pytest.raises(ValueError, match="genus 1 differs"):
+        topomap.map(TETRA_V, TETRA_F, os.path.join(DATA, "torus.off"), None)
+    with pytest.raises(ValueError, match="not symplectic"):
+        topomap.map(os.path.join(DATA, "torus.off"), None, os.path.join(DATA, "torus.off"), None, homology=[[1, 1], [1, 1]])
+
+
+def test_fortran_order_and_strided_arrays_are_accepted():
+    v, f = read_off(os.path.join(DATA, "torus.off"))
+    a = topomap.info(v, f)
+    b = topomap.info(np.asfortranarray(v), np.asfortranarray(f))
+    wide = np.zeros((v.shape[0], 6))
+    wide[:, ::2] = v  # a strided view
+    c = topomap.info(wide[:, ::2], f.astype(np.uint32))
+    assert a == b == c
+
+
+def test_map_agrees_with_the_command(tmp_path):
+    torus = os.path.join(DATA, "torus.off")
+    m = topomap.map(torus, None, torus, None, rotate=1)
+    subprocess.run([BINARY, "map", torus, torus, "--rotate", "1", "-o", str(tmp_path)], check=True, capture_output=True)
+    report = json.load(open(tmp_path / "report.json"))
+    assert m.certificate["valid"] and report["certificate"]["valid"]
+    assert m.source_positions.shape == (report["metamesh"]["vertices"], 3)
+    assert m.faces.shape == (report["metamesh"]["faces"], 3)
+    assert m.f_star == report["homology_matrix_measured"] == m.f_star_predicted
+    assert m.distortion["symmetric_dirichlet"]["mean"] == pytest.approx(report["distortion"]["symmetric_dirichlet"]["mean"], rel=1e-12)
+    # the same arrays give the same map
+    v, f = read_off(torus)
+    again = topomap.map(v, f, v, f, rotate=1)
+    assert np.array_equal(again.target_positions, m.target_positions)
+
+
+def test_transfer_of_a_linear_function_is_exact_and_morph_interpolates():
+    v, f = read_off(os.path.join(DATA, "bumpy_torus.off"))
+    m = topomap.map(v, f, v, f)
+    # x, y, z of the source carried to the target: each target vertex's place on the source,
+    # exactly what the meta-mesh says (values are linear inside each source triangle)
+    carried = m.transfer(v)
+    expected = m.source_positions[m.target_vertex]
+    assert np.abs(carried - expected).max() <= 1e-9 * np.ptp(v, axis=0).max()
+    assert m.transfer(v[:, 0]).shape == (v.shape[0],)
+    with pytest.raises(ValueError, match="one value"):
+        m.transfer(v[:10])
+    assert np.allclose(m.morph(0.0), m.source_positions) and np.allclose(m.morph(1.0), m.target_positions)
+    # every target vertex is a meta-vertex at its own place
+    assert np.abs(m.target_positions[m.target_vertex] - v).max() <= 1e-9 * np.ptp(v, axis=0).max()
+
+
+def test_features_as_python_structures():
+    sphere = os.path.join(EXTERNAL, "sphere966.off")
+    features = {"features": [{"name": "north", "source": {"vertices": [0]}, "target": {"vertices": [10]}}]}
+    m = topomap.map(sphere, None, sphere, None, features=features)
+    assert m.certificate["features_aligned"] and m.certificate["valid"] and m.relaxed
+    assert m.source_vertex[0] == m.target_vertex[10]
+    with pytest.raises(ValueError, match="vertex 99999 is not a vertex of the mesh"):
+        topomap.map(sphere, None, sphere, None, features={"features": [{"source": {"vertices": [99999]}, "target": {"vertices": [0]}}]})
+
+
+def test_the_gil_is_released_while_a_map_computes():
+    torus = os.path.join(DATA, "bumpy_torus.off")
+    ticks = []
+    done = threading.Event()
+
+    def count():
+        while not done.is_set():
+            ticks.append(time.monotonic())
+            time.sleep(0.005)
+
+    t = threading.Thread(target=count)
+    t.start()
+    start = time.monotonic()
+    topomap.map(torus, None, torus, None)
+    elapsed = time.monotonic() - start
+    done.set()
+    t.join()
+    during = [x for x in ticks if start < x < start + elapsed]
+    assert elapsed > 0.2
+    assert len(during) >= 0.5 * elapsed / 0.005 * 0.5, f"{len(during)} ticks in {elapsed:.2f} s"
+
+
+def test_examples_run(tmp_path):
+    here = os.path.join(os.path.dirname(__file__), "..", "..", "src", "python", "examples")
+    env = dict(os.environ)
+    out = subprocess.run([os.environ.get("TOPOMAP_PYTHON", "/usr/bin/python3"), os.path.join(here, "transfer_colours.py"),
+                          os.path.join(DATA, "bumpy_torus.off"), os.path.join(DATA, "torus.off"), str(tmp_path / "colours.ply")],
+                         capture_output=True, text=True, env=env)
+    assert out.returncode == 0, out.stderr
+    assert (tmp_path / "colours.ply").read_text().startswith("ply")
+    folder = tmp_path / "scans"
+    folder.mkdir()
+    for name in ("a.off", "b.off"):
+        (folder / name).write_text(open(os.path.join(DATA, "bumpy_torus.off")).read())
+    out = subprocess.run([os.environ.get("TOPOMAP_PYTHON", "/usr/bin/python3"), os.path.join(here, "batch_map.py"),
+                          os.path.join(DATA, "torus.off"), str(folder), str(tmp_path / "maps")], capture_output=True, text=True, env=env)
+    assert out.returncode == 0, out.stderr
+    summary = json.load(open(tmp_path / "maps" / "summary.json"))
+    assert len(summary) == 2 and all(s["valid"] for s in summary)
