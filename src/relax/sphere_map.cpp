@@ -1191,8 +1191,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// The pull on a pinned point while relaxing (the map energy is about 1 at unit area; a pin a
-// hundredth of a radian off costs 1e-4 of it), raised tenfold per round until pins sit.
+// The pull on pinned points while the candidate rotations are relaxed briefly (the map energy is
+// about 1 at unit area; a pin a hundredth of a radian off costs 1e-4 of it); drags then take them
+// the rest of the way.
 constexpr double kPinWeight = 1.0;
 // Pins held in place while the map relaxes around them.
 constexpr double kHoldWeight = 1e4;
