@@ -18,21 +18,14 @@ namespace topomap::cli {
 namespace fs = std::filesystem;
 
 
-bool write_basis_outputs(const std::filesystem::path& dir, const std::string& file, const mesh::Mesh& input,
-                         long genus, const topology::BasisSet& set) {
-  if (!mesh::write_mesh(dir / "mesh.off", set.mesh)) {
-    report_input_error((dir / "mesh.off").string(), "cannot write");
-    return false;
-  }
+nlohmann::json basis_json(long genus, std::size_t input_vertices, const topology::BasisSet& set) {
   using nlohmann::json;
   json j;
-  j["input"] = file;
-  j["input_sha256"] = sha256_file(file);
   j["genus"] = genus;
   j["base_vertex"] = set.base.idx();
   j["ucs_layers"] = set.ucs_layers;
   j["vertices"] = set.mesh.number_of_vertices();
-  j["input_vertices"] = input.number_of_vertices();
+  j["input_vertices"] = input_vertices;
   j["boundary_reading"] = set.bases.empty() || set.bases[0].counter_clockwise ? "counter-clockwise" : "clockwise";
   // Classes of basis k relative to basis 0: rows of C_k C_0^-1 (integer, symplectic).
   const auto& c0 = set.bases.front().classes;
@@ -60,8 +53,7 @@ bool write_basis_outputs(const std::filesystem::path& dir, const std::string& fi
       for (std::size_t k = 0; k < n; ++k) inv[i][k] = static_cast<double>(a[i][n + k]);
   }
   json bases = json::array();
-  for (std::size_t k = 0; k < set.bases.size(); ++k) {
-    const topology::HomologyBasis& b = set.bases[k];
+  for (const topology::HomologyBasis& b : set.bases) {
     json jb;
     json loops = json::array();
     for (const topology::Loop& l : b.loops) {
@@ -86,6 +78,22 @@ bool write_basis_outputs(const std::filesystem::path& dir, const std::string& fi
     }
     jb["relative_classes"] = rel;
     bases.push_back(jb);
+  }
+  j["bases"] = bases;
+  return j;
+}
+
+bool write_basis_outputs(const std::filesystem::path& dir, const std::string& file, const mesh::Mesh& input,
+                         long genus, const topology::BasisSet& set) {
+  if (!mesh::write_mesh(dir / "mesh.off", set.mesh)) {
+    report_input_error((dir / "mesh.off").string(), "cannot write");
+    return false;
+  }
+  nlohmann::json j = basis_json(genus, input.number_of_vertices(), set);
+  j["input"] = file;
+  j["input_sha256"] = sha256_file(file);
+  for (std::size_t k = 0; k < set.bases.size(); ++k) {
+    const topology::HomologyBasis& b = set.bases[k];
     // The loops as polylines for viewing.
     std::ofstream obj(dir / ("basis_" + std::to_string(k) + ".obj"));
     obj.precision(std::numeric_limits<double>::max_digits10);
@@ -106,7 +114,6 @@ bool write_basis_outputs(const std::filesystem::path& dir, const std::string& fi
       obj << ' ' << index[set.base.idx()] << '\n';
     }
   }
-  j["bases"] = bases;
   std::ofstream(dir / "basis.json") << j.dump(1) << '\n';
   return true;
 }

@@ -36,6 +36,10 @@ mesh::LoadOptions& input_options() {
   return options;
 }
 
+void report_input_error(const std::string& file, const std::string& reason) {
+  std::cerr << "topomap: error: " << file << ": " << reason << '\n';
+}
+
 std::optional<mesh::LoadedMesh> read_mesh(const std::string& file) {
   mesh::LoadedMesh loaded = mesh::load_mesh(file, input_options());
   for (const std::string& w : loaded.warnings) std::cerr << "topomap: warning: " << file << ": " << w << '\n';

@@ -5,6 +5,8 @@
 #include "param/disk_embedding.h"
 #include "topology/canonical_basis.h"
 
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
 
 #include <string>
@@ -30,6 +32,11 @@ int run_basis(const Arguments& args);
 int run_param(const Arguments& args);
 int run_map(const Arguments& args);
 int run_verify(const Arguments& args);
+
+// basis.json's content for a set of bases (without the input's name and checksum): genus, base,
+// per basis its loops (vertex indices of set.mesh, base to base), lengths, intersection matrix,
+// classes and classes relative to basis 0.
+nlohmann::json basis_json(long genus, std::size_t input_vertices, const topology::BasisSet& set);
 
 // Writes DIR/mesh.off, DIR/basis_K.obj and DIR/basis.json for a set of bases of `file`; false
 // (after reporting) if a file cannot be written.

@@ -12,10 +12,6 @@
 
 namespace topomap::cli {
 
-void report_input_error(const std::string& file, const std::string& reason) {
-  std::cerr << "topomap: error: " << file << ": " << reason << '\n';
-}
-
 const std::vector<Command>& commands() {
   static const std::vector<Command> all = {
       {{"info",

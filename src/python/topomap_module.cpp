@@ -4,6 +4,7 @@
 // once) or as a file path, and go through the same validation as the command's files: a bad
 // mesh raises ValueError with the command's one-line reason. Results are numpy arrays and plain
 // Python objects; nothing is written unless asked. Long computations release the GIL.
+#include "cli/commands.h"
 #include "cli/distortion_json.h"
 #include "cli/info_report.h"
 #include "features/feature_map.h"
@@ -11,6 +12,7 @@
 #include "mesh/load_mesh.h"
 #include "mesh/topology_report.h"
 #include "mesh/triangle_indices.h"
+#include "param/slice_basis.h"
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -94,6 +96,36 @@ std::vector<mesh::Point3> mesh_points(const mesh::Mesh& m) {
   return p;
 }
 
+py::array_t<std::int64_t> triangles_array(const mesh::Mesh& m) {
+  const auto t = mesh::triangle_indices(m);
+  py::array_t<std::int64_t> a({static_cast<py::ssize_t>(t.size()), static_cast<py::ssize_t>(3)});
+  auto w = a.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < t.size(); ++i)
+    for (int k = 0; k < 3; ++k) w(static_cast<py::ssize_t>(i), k) = t[i][static_cast<std::size_t>(k)];
+  return a;
+}
+
+// A closed mesh of genus >= 1 (the basis and param commands' input), or ValueError as they refuse.
+Input closed_input(const py::object& v, const py::object& f, long& genus) {
+  Input in = read_input(v, f, "mesh");
+  const mesh::TopologyReport r = mesh::compute_topology_report(in.loaded.mesh);
+  if (!r.boundary_loops.empty()) throw py::value_error(in.name + ": surfaces with boundary are mapped through their features (topomap.map)");
+  if (r.genus == 0) throw py::value_error(in.name + ": genus-0 meshes are mapped by topomap.map (this needs genus >= 1)");
+  genus = r.genus;
+  return in;
+}
+
+topology::BasisSet bases_of(const Input& in, std::size_t count) {
+  try {
+    py::gil_scoped_release unlocked;
+    return map::default_bases(in.loaded.mesh, count);
+  } catch (const std::runtime_error& e) {
+    throw py::value_error(in.name + ": " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(in.name + ": " + e.what());
+  }
+}
+
 // A computed map and what the Python side reads off it.
 struct Map {
   Input source, target;
@@ -102,14 +134,7 @@ struct Map {
 
   py::array_t<double> source_positions() const { return points_array(mesh_points(m.meta.mesh)); }
   py::array_t<double> target_positions() const { return points_array(m.meta.target_position); }
-  py::array_t<std::int64_t> faces() const {
-    const auto t = mesh::triangle_indices(m.meta.mesh);
-    py::array_t<std::int64_t> a({static_cast<py::ssize_t>(t.size()), static_cast<py::ssize_t>(3)});
-    auto w = a.mutable_unchecked<2>();
-    for (std::size_t i = 0; i < t.size(); ++i)
-      for (int k = 0; k < 3; ++k) w(static_cast<py::ssize_t>(i), k) = t[i][static_cast<std::size_t>(k)];
-    return a;
-  }
+  py::array_t<std::int64_t> faces() const { return triangles_array(m.meta.mesh); }
   // Per input vertex (as numbered in the array or file), its meta-vertex.
   py::array_t<std::int64_t> vertex_at(bool target) const {
     const Input& in = target ? this->target : source;
@@ -272,6 +297,68 @@ PYBIND11_MODULE(topomap, module) {
       py::arg("V"), py::arg("F") = py::none(),
       "Vertices, edges, faces, components, boundary loops, Euler characteristic, genus, validity and errors of a mesh "
       "((V, F) arrays or a file path): the keys of `topomap info --json`.");
+
+  module.def(
+      "basis",
+      [](const py::object& v, const py::object& f, std::size_t count) {
+        if (count == 0) throw py::value_error("count: expected a positive integer");
+        long genus = 0;
+        const Input in = closed_input(v, f, genus);
+        const topology::BasisSet set = bases_of(in, count);
+        py::dict d = to_python(cli::basis_json(genus, in.loaded.mesh.number_of_vertices(), set));
+        d["V"] = points_array(mesh_points(set.mesh));
+        d["F"] = triangles_array(set.mesh);
+        return d;
+      },
+      py::arg("V"), py::arg("F") = py::none(), py::kw_only(), py::arg("count") = 1,
+      "`count` canonical homology bases of a closed mesh of genus >= 1 through one base vertex, as `topomap basis` "
+      "writes them in basis.json (loops as vertex indices of the mesh they live on, from the base to the base; intersection "
+      "matrix; classes), with that mesh as V and F (the input subdivided where loops needed room; its first vertices are the input's).");
+
+  module.def(
+      "param",
+      [](const py::object& v, const py::object& f, std::size_t basis) {
+        long genus = 0;
+        const Input in = closed_input(v, f, genus);
+        const topology::BasisSet set = bases_of(in, basis + 1);
+        if (basis >= set.bases.size())
+          throw py::value_error(in.name + ": basis " + std::to_string(basis) + " not found (" + std::to_string(set.bases.size()) + " bases)");
+        param::DiskEmbedding e;
+        try {
+          py::gil_scoped_release unlocked;
+          e = param::embed_disk(param::slice_along_basis(set, basis));
+        } catch (const std::exception& x) {
+          throw py::value_error(in.name + ": " + x.what());
+        }
+        if (!e.certificate.valid()) throw py::value_error(in.name + ": the embedding failed its certificate: " + e.certificate.describe());
+        const mesh::Mesh& disk = e.sliced.disk.mesh;
+        py::array_t<double> uv({static_cast<py::ssize_t>(e.uv.size()), static_cast<py::ssize_t>(2)});
+        auto w = uv.mutable_unchecked<2>();
+        for (std::size_t i = 0; i < e.uv.size(); ++i) {
+          w(static_cast<py::ssize_t>(i), 0) = e.uv[i].x;
+          w(static_cast<py::ssize_t>(i), 1) = e.uv[i].y;
+        }
+        py::array_t<std::int64_t> to_surface(static_cast<py::ssize_t>(disk.number_of_vertices()));
+        auto t = to_surface.mutable_unchecked<1>();
+        for (mesh::Vertex d : disk.vertices()) t(d.idx()) = e.sliced.disk.original_vertex[d.idx()].idx();
+        std::vector<std::array<double, 2>> corners;
+        for (const exact::Point2& c : e.domain.corners) corners.push_back({c.x, c.y});
+        py::dict d;
+        d["UV"] = std::move(uv);
+        d["F"] = triangles_array(disk);
+        d["to_surface"] = std::move(to_surface);
+        d["surface_V"] = points_array(mesh_points(e.sliced.surface));
+        d["surface_F"] = triangles_array(e.sliced.surface);
+        d["corners"] = corners;
+        d["letters"] = e.domain.letters;
+        d["certificate"] = py::dict(py::arg("valid") = e.certificate.valid(), py::arg("problem") = e.certificate.valid() ? std::string() : e.certificate.describe());
+        return d;
+      },
+      py::arg("V"), py::arg("F") = py::none(), py::kw_only(), py::arg("basis") = 0,
+      "The canonical fundamental domain of a closed mesh of genus >= 1 (as `topomap param`): the mesh cut along canonical "
+      "basis `basis` (UV: the disk on the unit square or regular 4g-gon, F: its triangles, to_surface: per disk vertex its "
+      "vertex of surface_V/surface_F, the closed mesh it was cut from), the polygon's corners and side letters, and the "
+      "certificate (the embedding is refused unless certified injective).");
 
   py::class_<Map>(module, "Map", "A certified map from the source surface onto the target (its meta-mesh carries both geometries).")
       .def_property_readonly("source_positions", &Map::source_positions, "meta-vertices on the source surface (N x 3)")

@@ -176,3 +176,34 @@ def test_examples_run(tmp_path):
     assert out.returncode == 0, out.stderr
     summary = json.load(open(tmp_path / "maps" / "summary.json"))
     assert len(summary) == 2 and all(s["valid"] for s in summary)
+
+
+def test_basis_and_param_agree_with_the_commands(tmp_path):
+    mesh = os.path.join(DATA, "double_torus.off")
+    b = topomap.basis(mesh, count=2)
+    subprocess.run([BINARY, "basis", mesh, "--count", "2", "-o", str(tmp_path / "b")], check=True, capture_output=True)
+    cli = json.load(open(tmp_path / "b" / "basis.json"))
+    assert b["genus"] == 2 and len(b["bases"]) == 2
+    assert [x["loops"] for x in b["bases"]] == [x["loops"] for x in cli["bases"]]
+    assert b["bases"][0]["intersection_matrix"] == [[0, 1, 0, 0], [-1, 0, 0, 0], [0, 0, 0, 1], [0, 0, -1, 0]]
+    assert b["V"].shape == (cli["vertices"], 3)
+    # every loop is a closed edge walk of the returned mesh
+    edges = {tuple(sorted(e)) for f in b["F"] for e in ((f[0], f[1]), (f[1], f[2]), (f[2], f[0]))}
+    for loop in b["bases"][1]["loops"]:
+        assert loop[0] == loop[-1] == b["base_vertex"]
+        assert all(tuple(sorted((p, q))) in edges for p, q in zip(loop, loop[1:]))
+    p = topomap.param(mesh, basis=1)
+    assert p["certificate"]["valid"]
+    assert len(p["corners"]) == 8 and sorted(p["letters"]) == [-4, -3, -2, -1, 1, 2, 3, 4]
+    uv, f = p["UV"], p["F"]
+    # every triangle counter-clockwise, areas adding up to the octagon's
+    a = uv[f[:, 1]] - uv[f[:, 0]]
+    c = uv[f[:, 2]] - uv[f[:, 0]]
+    cross = a[:, 0] * c[:, 1] - a[:, 1] * c[:, 0]
+    assert (cross > 0).all()
+    corners = np.array(p["corners"])
+    octagon = 0.5 * np.sum(corners[:, 0] * np.roll(corners[:, 1], -1) - np.roll(corners[:, 0], -1) * corners[:, 1])
+    assert 0.5 * cross.sum() == pytest.approx(octagon, rel=1e-9)
+    assert p["to_surface"].max() < len(p["surface_V"])
+    with pytest.raises(ValueError, match="genus >= 1"):
+        topomap.basis(TETRA_V, TETRA_F)
