@@ -54,8 +54,10 @@ const std::vector<Command>& commands() {
         "4g-gon, tau a rotation, an exact overlay glued into one closed meta-mesh carrying both\n"
         "geometries; the induced map on homology is predicted and measured on the meta-mesh.\n"
         "Writes report.json, metamesh.ply, source_colored.ply, target_colored.ply, transfer.ply\n"
-        "and morph_T.ply. With --features (genus 0 closed or with one boundary, or closed)\n"
-        "every feature curve is sent exactly onto its partner.",
+        "and morph_T.ply. Closed genus 0 is mapped on the sphere, relaxed. With --features\n"
+        "(genus 0 closed or with boundaries, or closed genus >= 1) every feature curve and point\n"
+        "is sent exactly onto its partner (points alone on closed genus 0: pinned on the sphere).\n"
+        "Surfaces with one boundary loop each need no file; with more, a file's \"boundaries\" list.",
         {"SOURCE", "TARGET"},
         {{"-o", "DIR", "output directory (created if needed)"},
          {"--largest-component", "", "keep the connected component with the most faces instead of refusing a file of several"},
@@ -65,11 +67,11 @@ const std::vector<Command>& commands() {
          {"--target-base", "V", "start the target's loops at vertex V, as numbered in the file (a candidate of --homotopy auto)"},
          {"--homology", "MATRIX", "the induced map on H1 wanted, JSON rows in source/target basis 0 coordinates"},
          {"--morph", "T1,T2,...", "morph times in [0, 1] (default 0.25,0.5,0.75)"},
-         {"--features", "FILE", "feature curves to align exactly (JSON, see the README): genus 0 closed or with one boundary, or closed genus >= 1"},
+         {"--features", "FILE", "feature curves, points and boundary pairs to align exactly (JSON, see the README): genus 0 closed or with boundaries, or closed genus >= 1"},
          {"--preview", "", "quick look: vertex correspondence (correspondence.csv) and colours, no meta-mesh"},
          {"--homotopy", "auto", "choose the homotopy class: the least distorted relaxed map among the likely classes"},
          {"--relax", "", "relax the map in its class over the glued polygon (the default; kept for scripts)"},
-         {"--no-relax", "", "keep the paper's construction: no relaxation over the glued polygon (genus 0 without features: the two evened sphere embeddings, turned into place, the map not relaxed)"}}},
+         {"--no-relax", "", "keep the paper's construction: no relaxation over the glued polygon (genus 0 without features: the two evened sphere embeddings, turned into place, the map not relaxed; two or more point features: the paper's cut tree)"}}},
        run_map},
       {{"verify",
         "Re-check what `topomap map` wrote, independently of the code that wrote it.\n"
