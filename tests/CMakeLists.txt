@@ -67,12 +67,15 @@ endif()
 # Release are labelled `slow` and left out of .ci/run's sanitized pass (the three CGAL-heavy ones
 # are not even built by default there: `cmake --build build-sanitize --target test_relax_map`; likewise test_point_features);
 # test_cli's quick cases (help, refusals, bad files, a tiny map verified and tampered) run there
-# as test_cli_quick.
+# as test_cli_quick, test_feature_map's (the genus-1 pair relaxed in its cut disk, points on the
+# sphere, discs, refusals) as test_feature_map_quick.
 if(TOPOMAP_SANITIZE)
-  foreach(t test_cli test_surface_map test_relax_map test_disk_embedding test_point_features)
+  foreach(t test_cli test_feature_map test_surface_map test_relax_map test_disk_embedding test_point_features)
     set_property(TEST ${t} APPEND PROPERTY LABELS slow)
   endforeach()
   set_target_properties(test_surface_map test_relax_map test_disk_embedding test_point_features PROPERTIES EXCLUDE_FROM_ALL TRUE)
   add_test(NAME test_cli_quick COMMAND test_cli --log_level=test_suite --run_test=@quick)
   set_tests_properties(test_cli_quick PROPERTIES LABELS cli)
+  add_test(NAME test_feature_map_quick COMMAND test_feature_map --log_level=test_suite --run_test=@quick)
+  set_tests_properties(test_feature_map_quick PROPERTIES LABELS features)
 endif()

@@ -332,13 +332,12 @@ int run_map(const Arguments& args) {
   }
   {
     const relax::RelaxReport& rr = m.relaxation;
-    const bool relaxable = !fm || fm->on_sphere();
+    const bool cut_tree = fm && !fm->on_sphere();  // relaxed in its cut disk (relax/disk_relax.h)
     std::string status = rr.relaxed ? std::string("relaxed") : rr.status;
-    if (!relaxable && options.relax == map::MapOptions::Relax::Never) status = "not asked (--no-relax): the paper's cut tree";
-    else if (!relaxable)
-      status = fm->sphere_status.empty() ? std::string("not relaxed: feature maps are relaxed only for points on closed genus 0 yet")
-                                         : "not relaxed: the sphere map with the points pinned failed (" + fm->sphere_status + "); the cut tree was used";
-    j["relaxation"] = {{"requested", relaxable && options.relax == map::MapOptions::Relax::Always},
+    if (cut_tree && options.relax == map::MapOptions::Relax::Never) status = "not asked (--no-relax): the paper's cut tree";
+    else if (cut_tree && !fm->sphere_status.empty())
+      status += " (the sphere map with the points pinned failed: " + fm->sphere_status + "; the cut tree was used)";
+    j["relaxation"] = {{"requested", options.relax == map::MapOptions::Relax::Always},
                        {"relaxed", rr.relaxed},
                        {"status", status},
                        {"energy_raw", std::isfinite(rr.energy_before) ? json(rr.energy_before) : json(nullptr)},

@@ -3,6 +3,7 @@
 #include "mesh/build_mesh.h"
 #include "mesh/topology_report.h"
 #include "param/slice_basis.h"
+#include "relax/disk_relax.h"
 #include "topology/canonical_basis.h"
 
 #include <algorithm>
@@ -299,7 +300,7 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
   // A disc without features: where its boundary starts on the target is free. Eight starts
   // spread along the target's boundary are mapped, then halfway to the best's neighbours three
   // times, and the least distorted map is kept (the source's boundary starts at its first
-  // boundary vertex). The boundary does not slide further: that is the relaxation's, not built yet.
+  // boundary vertex), then relaxed: the boundary slides from there.
   if (sc.empty() && fa.boundaries == 1 && sb.empty() && !options.preview) {
     auto first_rim_vertex = [](const Mesh& m) {
       for (Vertex v : m.vertices())
@@ -310,6 +311,8 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
     std::vector<double> run{0};
     for (Halfedge h : rim) run.push_back(run.back() + std::sqrt(CGAL::squared_distance(target.point(target.source(h)), target.point(target.target(h)))));
     std::optional<FeatureMap> best;
+    FeatureMapOptions raw = options;  // the starts are compared unrelaxed, the best one relaxed
+    raw.relax = false;
     std::vector<double> energies;
     std::vector<Vertex> starts;
     std::size_t chosen = 0;
@@ -323,7 +326,7 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
       const Vertex v = target.source(rim[i]);
       if (std::find(starts.begin(), starts.end(), v) != starts.end()) return;
       starts.push_back(v);
-      FeatureMap candidate = map_with_features(source, target, sc, tc, {first_rim_vertex(source)}, {v}, options);
+      FeatureMap candidate = map_with_features(source, target, sc, tc, {first_rim_vertex(source)}, {v}, raw);
       energies.push_back(candidate.map.certificate.valid() ? candidate.map.distortion.symmetric_dirichlet.mean : std::numeric_limits<double>::infinity());
       if (!best || energies.back() < energies[chosen]) {
         best = std::move(candidate);
@@ -338,6 +341,10 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
       try_start(around + step);
     }
     if (!best) throw FeatureError("the target's boundary has no vertex to start from");
+    if (options.relax) {
+      FeatureMap relaxed = map_with_features(source, target, sc, tc, {first_rim_vertex(source)}, {starts[chosen]}, options);
+      if (relaxed.map.certificate.valid() || !best->map.certificate.valid()) best = std::move(relaxed);
+    }
     best->features.start_energies = energies;
     best->features.boundary_start = starts[chosen];
     return std::move(*best);
@@ -449,9 +456,23 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
   m.certificate.target_embedding_injective = m.target.certificate.valid();
   m.timings.embeddings = seconds_since(t0);
   if (options.preview) return out;
+  if (options.relax) {
+    // Everything but the features moves: both disks evened out, then the target over the
+    // source, side vertices sliding along their sides (relax/disk_relax.h), certified again;
+    // the raw map otherwise.
+    t0 = std::chrono::steady_clock::now();
+    if (auto relaxed = relax::relax_disk_map(m.source, m.target, options.relaxation, m.relaxation)) {
+      m.source = std::move(relaxed->source);
+      m.target = std::move(relaxed->target);
+      m.certificate.source_embedding_injective = m.source.certificate.valid();
+      m.certificate.target_embedding_injective = m.target.certificate.valid();
+    }
+    m.timings.relax = seconds_since(t0);
+  }
 
   map::GluedOverlay glued;
   if (!map::overlay_and_glue(m, glued, fa.boundaries)) return out;
+
   if (rs.genus == 0) {
     // H1 of a genus-0 surface is trivial: the induced map is the empty matrix, and the meta-mesh
     // just certified as genus 0 is what makes that so.

@@ -39,10 +39,12 @@ namespace topomap::features {
 struct FeatureMapOptions {
   param::EmbedOptions embed;
   bool preview = false;  // stop after the embeddings
-  // Relax where the construction allows: closed genus 0 with only point features is mapped on
-  // the sphere with the points pinned (relax/sphere_map.h). false: the paper's cut tree (one
-  // point still goes on the sphere, unrelaxed: a cut tree needs two features).
+  // Relax: closed genus 0 with only point features is mapped on the sphere with the points
+  // pinned (relax/sphere_map.h); every other pair is relaxed in its cut disk, features held and
+  // boundaries sliding (relax/disk_relax.h). false: the paper's cut tree as is (one point still
+  // goes on the sphere, unrelaxed: a cut tree needs two features).
   bool relax = true;
+  relax::RelaxOptions relaxation;  // every other feature map: the target relaxed over the source in the cut disk (relax/disk_relax.h)
 };
 
 struct FeatureAlignment {

@@ -24,6 +24,11 @@ namespace topomap::relax {
 
 using Mat32 = Eigen::Matrix<double, 3, 2>;
 
+// The share of a moving mesh's own parameterization energy (on the polygon, on the sphere)
+// beside the map's energy: small, but a barrier against triangles that flatten where the
+// images' chords on the other surface do not see it (a long thin triangle over a curved part).
+inline constexpr double kParameterizationWeight = 0.05;
+
 // The mesh's total area.
 double surface_area(const mesh::Mesh& m);
 

@@ -293,14 +293,6 @@ struct State {
   }
 };
 
-// The weight of the parameterization's own energy beside the map's: small, but a barrier
-// against chart triangles that flatten where the images' chords do not see it (a long thin
-// triangle over a curved part of the source).
-constexpr double kPolygonWeight = 0.05;
-
-
-
-
 // --- cutting the relaxed target along the polygon's sides ---------------------------------
 
 // A vertex of a face's piece inside one tile: a corner of the face, or where one of its edges
@@ -515,7 +507,7 @@ class Relaxation {
         dy[k].setZero();
         dy[k].topRows<2>() = measure.jacobian(x[k]) * s_.chart[f][k].jacobian(s_.p[cv[k].idx()]);
       }
-      if (!step_.add(cv, rest_self_, f, y, dy, (onto_ ? kPolygonWeight : 1.0) / self_area)) return false;
+      if (!step_.add(cv, rest_self_, f, y, dy, (onto_ ? kParameterizationWeight : 1.0) / self_area)) return false;
       if (!onto_) continue;
       for (std::size_t k = 0; k < 3; ++k) {  // on the source
         const Point3& q = s_.image[cv[k].idx()];
@@ -681,7 +673,7 @@ class Relaxation {
       self += rest_self_.area[f] * face_energy(rest_self_, f, y[0], y[1], y[2]);
     }
     const double polygon = rest_self_.total_area();
-    return onto_ ? onto + kPolygonWeight * self / polygon : self / polygon;
+    return onto_ ? onto + kParameterizationWeight * self / polygon : self / polygon;
   }
 
   double flip_bound(const std::vector<Point2>& d) const {

@@ -515,7 +515,6 @@ class SourceSphere {
 
 // --- 2 and 4. one mesh moving on the sphere --------------------------------------------------
 
-constexpr double kSelfWeight = 0.05;  // the barrier share of the mesh's own sphere energy beside the map's
 
 class SphereMover {
  public:
@@ -692,7 +691,7 @@ class SphereMover {
         y[k] = p / h;
         dy[k] = ((Eigen::Matrix3d::Identity() - p * c.transpose() / h) / h) * basis[cv[k].idx()];
       }
-      if (!step_.add(cv, self_, f, y, dy, (onto_ ? kSelfWeight : 1.0) / self_total_)) return false;
+      if (!step_.add(cv, self_, f, y, dy, (onto_ ? kParameterizationWeight : 1.0) / self_total_)) return false;
       if (!onto_) continue;
       for (std::size_t k = 0; k < 3; ++k) {
         y[k] = image_[cv[k].idx()];
@@ -755,7 +754,7 @@ class SphereMover {
     if (!onto_) return self / self_total_;
     double pull = 0;
     for (const auto& [v, goal] : pins_) pull += (x[v] - frame_.transpose() * goal).squaredNorm();
-    return onto + kSelfWeight * self / self_total_ + pin_weight_ * pull;
+    return onto + kParameterizationWeight * self / self_total_ + pin_weight_ * pull;
   }
 
   // The largest step before a triangle turns over on the sphere: det(x + t d) is a cubic in t

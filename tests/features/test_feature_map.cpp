@@ -32,12 +32,12 @@ struct Mapped {
   FeatureMap map;
 };
 
-Mapped map_pair(const Pair& p) {
+Mapped map_pair(const Pair& p, const FeatureMapOptions& options = {}) {
   Mapped m;
   m.source = fixtures::load_fixture(p.source);
   m.target = fixtures::load_fixture(p.target);
   const std::vector<FeatureSpec> specs = read_feature_file(std::filesystem::path(TOPOMAP_DATA_DIR) / "features" / p.features);
-  m.map = map_with_features(m.source, m.target, resolve_curves(m.source, specs, true), resolve_curves(m.target, specs, false));
+  m.map = map_with_features(m.source, m.target, resolve_curves(m.source, specs, true), resolve_curves(m.target, specs, false), options);
   return m;
 }
 
@@ -93,8 +93,27 @@ void check_curves_geometrically(const Mapped& m) {
   }
 }
 
-void check_map(const Pair& p) {
+// The default map is relaxed in its cut disk (relax/disk_relax.h) and less distorted, measured
+// on the meta-mesh, than the paper's construction of the same pair (--no-relax), which must
+// pass every check too.
+// (p95_improves: false where the 95th percentile lies in the band along the cut tree that
+// sliding does not reach; see check_map's callers.)
+void check_map(const Pair& p, bool p95_improves = true) {
   const Mapped m = map_pair(p);
+  const relax::RelaxReport& rr = m.map.map.relaxation;
+  BOOST_TEST(rr.relaxed, rr.status);
+  BOOST_TEST(rr.energy_after < rr.energy_before);
+  FeatureMapOptions raw_options;
+  raw_options.relax = false;
+  const Mapped raw = map_pair(p, raw_options);
+  BOOST_TEST(!raw.map.map.relaxation.relaxed);
+  BOOST_TEST(raw.map.map.certificate.valid(), raw.map.map.certificate.problem);
+  check_curves_geometrically(raw);
+  BOOST_TEST(m.map.map.distortion.symmetric_dirichlet.mean < raw.map.map.distortion.symmetric_dirichlet.mean);
+  if (p95_improves) BOOST_TEST(m.map.map.distortion.symmetric_dirichlet.p95 < raw.map.map.distortion.symmetric_dirichlet.p95);
+  BOOST_TEST_MESSAGE(p.features << ": symmetric Dirichlet mean " << m.map.map.distortion.symmetric_dirichlet.mean << ", p95 "
+                                << m.map.map.distortion.symmetric_dirichlet.p95 << " (raw " << raw.map.map.distortion.symmetric_dirichlet.mean
+                                << ", " << raw.map.map.distortion.symmetric_dirichlet.p95 << ")");
   const map::MapCertificate& c = m.map.map.certificate;
   BOOST_TEST(c.valid(), c.problem);
   BOOST_TEST(c.features_requested);
@@ -139,13 +158,16 @@ void check_map(const Pair& p) {
 
 }  // namespace
 
+// Cases labelled "quick" (seconds each) also run under the sanitizers as test_feature_map_quick.
 BOOST_AUTO_TEST_SUITE(feature_map_suite)
 
-BOOST_AUTO_TEST_CASE(closed_genus_0_animals_with_six_features) { check_map(kCowBull); }
+// Cow -> bull: mean 754 -> 18; the 95th percentile stays about 35, in a band along the cut tree
+// (tethers and curves fixed as sets on both sides) where sliding does not reach.
+BOOST_AUTO_TEST_CASE(closed_genus_0_animals_with_six_features) { check_map(kCowBull, false); }
 
 BOOST_AUTO_TEST_CASE(open_faces_with_one_boundary_and_four_features) { check_map(kDevilNefertiti); }
 
-BOOST_AUTO_TEST_CASE(a_genus_1_pair_with_two_features) { check_map(kTorusElk); }
+BOOST_AUTO_TEST_CASE(a_genus_1_pair_with_two_features, *boost::unit_test::label("quick")) { check_map(kTorusElk); }
 
 BOOST_AUTO_TEST_CASE(reversed_curves_are_mapped_reversed) {
   // Reversing one target curve changes which end goes where; the map must follow.
@@ -155,7 +177,9 @@ BOOST_AUTO_TEST_CASE(reversed_curves_are_mapped_reversed) {
   std::vector<FeatureSpec> specs = read_feature_file(std::filesystem::path(TOPOMAP_DATA_DIR) / "features" / kCowBull.features);
   std::reverse(specs[0].target.points.begin(), specs[0].target.points.end());
   const std::vector<FeatureCurve> sc = resolve_curves(m.source, specs, true), tc = resolve_curves(m.target, specs, false);
-  m.map = map_with_features(m.source, m.target, sc, tc);
+  FeatureMapOptions options;
+  options.relax = false;  // the ends' order is the cut tree's; the relaxation keeps it (check_map)
+  m.map = map_with_features(m.source, m.target, sc, tc, options);
   BOOST_TEST(m.map.map.certificate.valid(), m.map.map.certificate.problem);
   BOOST_TEST((m.map.map.meta.source_vertex_at[sc[0].vertices.front().idx()] == m.map.map.meta.target_vertex_at[tc[0].vertices.front().idx()]));
   check_curves_geometrically(m);
@@ -172,7 +196,7 @@ FeatureCurve point_at(std::uint32_t v, const char* name) {
   return c;
 }
 
-BOOST_AUTO_TEST_CASE(point_features_alone_are_pinned_on_the_sphere) {
+BOOST_AUTO_TEST_CASE(point_features_alone_are_pinned_on_the_sphere, *boost::unit_test::label("quick")) {
   Mapped m;
   m.source = m.target = fixtures::load_fixture({"sphere966.off", true, 0});
   const std::vector<FeatureCurve> from{point_at(0, "a"), point_at(500, "b"), point_at(300, "c")}, to{point_at(10, "a"), point_at(700, "b"), point_at(100, "c")};
@@ -203,7 +227,7 @@ BOOST_AUTO_TEST_CASE(point_features_alone_are_pinned_on_the_sphere) {
 // Open genus-0 surfaces without any feature curve: a disc (nefertiti, one boundary) onto a
 // deformed, shuffled copy of itself needs no file (its boundary's start on the target is searched
 // for), and head.off (three boundaries) onto itself with only the "boundaries" list pairing them.
-BOOST_AUTO_TEST_CASE(open_surfaces_without_feature_curves) {
+BOOST_AUTO_TEST_CASE(open_surfaces_without_feature_curves, *boost::unit_test::label("quick")) {
   Mapped m;
   m.source = fixtures::load_fixture({"nefertiti.off", true, 0});
   const fixtures::DeformedCopy c = fixtures::deformed_copy(m.source, 5);
@@ -223,12 +247,13 @@ BOOST_AUTO_TEST_CASE(open_surfaces_without_feature_curves) {
   const auto [mean, worst] = fixtures::ground_truth_error(sm, m.source, c);
   BOOST_TEST_MESSAGE("nefertiti onto its deformed copy, no features: ground-truth error mean " << mean << ", max " << worst
                                                                                                << ", symmetric Dirichlet " << sm.distortion.symmetric_dirichlet.mean);
-  // Measured 4.8% and 12%: the boundary is fixed on the polygon by arc length, and the copy's
-  // anisotropic scale moves arc-length shares along the rim; #13's goal (1%, 5%) needs the
-  // boundary to slide in the relaxation, not built yet. This holds on to what there is.
-  BOOST_TEST(mean <= 0.06);
-  BOOST_TEST(worst <= 0.15);
-  BOOST_TEST(sm.distortion.symmetric_dirichlet.mean <= 1.3);
+  // Measured 1.8% and 8.8%, symmetric Dirichlet 1.06, with the rim sliding in the relaxation
+  // (4.8% and 12% with it fixed by arc length; #13's goal is 1% and 5%: the three corners the
+  // rim is split at stay where the start search put them).
+  BOOST_TEST(sm.relaxation.relaxed, sm.relaxation.status);
+  BOOST_TEST(mean <= 0.025);
+  BOOST_TEST(worst <= 0.10);
+  BOOST_TEST(sm.distortion.symmetric_dirichlet.mean <= 1.1);
   // Three boundaries paired by the list alone: tethers between them, each loop onto its partner.
   const mesh::Mesh head = fixtures::load_fixture({"head.off", true, 0});
   const std::vector<FeatureSpec> specs = read_feature_file(std::filesystem::path(TOPOMAP_DATA_DIR) / "features" / "head_head_eyes_swapped.json");
@@ -241,7 +266,7 @@ BOOST_AUTO_TEST_CASE(open_surfaces_without_feature_curves) {
   BOOST_TEST(mesh::compute_topology_report(fm.map.meta.mesh).euler_characteristic == -1);
 }
 
-BOOST_AUTO_TEST_CASE(topologies_it_cannot_map_are_refused) {
+BOOST_AUTO_TEST_CASE(topologies_it_cannot_map_are_refused, *boost::unit_test::label("quick")) {
   const mesh::Mesh cow = fixtures::load_fixture(kCowBull.source), bull = fixtures::load_fixture(kCowBull.target);
   const mesh::Mesh torus = fixtures::load_fixture({"torus.off", false, 1});
   const mesh::Mesh face = fixtures::load_fixture(kDevilNefertiti.target);
@@ -266,7 +291,7 @@ BOOST_AUTO_TEST_CASE(topologies_it_cannot_map_are_refused) {
   BOOST_TEST(message([&] { map_with_features(cow, bull, sc, point); }).find("is a curve on the source but a point on the target") != std::string::npos);
 }
 
-BOOST_AUTO_TEST_CASE(several_boundaries_are_paired_as_the_file_says) {
+BOOST_AUTO_TEST_CASE(several_boundaries_are_paired_as_the_file_says, *boost::unit_test::label("quick")) {
   // head.off: neck and two eye holes. Mapped onto itself with the eyes kept, then exchanged.
   const mesh::Mesh head = fixtures::load_fixture({"head.off", true, 0});
   const double tol = 1e-9 * diagonal(head);
