@@ -14,7 +14,8 @@
 // Pairs: libcgal-demo's cow and homer (genus 0, mapped on the sphere; no auto mode, genus 0 has
 // one class; also with three point features, 3pt-raw (--no-relax: the paper's cut tree) and
 // 3pt-rel (on the sphere, pinned and relaxed): three spread B vertices, each with the A vertex
-// nearest its true preimage), libcgal-demo's mannequin-devil (a head open at the neck: genus 0,
+// nearest its true preimage; and with six short feature curves, 6c-raw and 6c-rel, relaxed in
+// the cut disk), libcgal-demo's mannequin-devil (a head open at the neck: genus 0,
 // one boundary, no feature file needed), the bundled bumpy torus (no symmetry), torus (rotationally symmetric: its truth cannot
 // be told from its shape), bumpy double torus, double and triple torus, libcgal-demo's elk, and the
 // bumpy torus at ~25k + ~25k vertices (the speed goal's size).
@@ -360,16 +361,63 @@ int main(int argc, char** argv) {
       }
       std::ofstream(points) << nlohmann::json{{"features", f}}.dump(1) << '\n';
     }
-    for (const std::string mode : {"raw", "relaxed", "auto", "3pt-raw", "3pt-rel"}) {
+    // Genus 0: six short feature curves too (the "6 curves" rows): from each of six spread
+    // B vertices to the B vertex nearest 4% of the diagonal away, each end's true preimage on A;
+    // both sides given as points, joined by shortest edge paths on each mesh.
+    const fs::path curves = work / (s.name + "_curves.json");
+    if (s.genus_zero) {
+      // (on an open surface, ends at least 8% of the diagonal from the boundary, so that no
+      // curve runs into it)
+      std::vector<Point3> rim;
+      for (auto v : p->b.vertices())
+        if (p->b.is_border(v)) rim.push_back(p->b.point(v));
+      auto clear_of_rim = [&](Mesh::Vertex_index v) {
+        for (const Point3& q : rim)
+          if (CGAL::squared_distance(q, p->b.point(v)) < std::pow(0.08 * diagonal(p->b), 2)) return false;
+        return true;
+      };
+      Mesh::Vertex_index first(0);
+      while (!clear_of_rim(first)) first = Mesh::Vertex_index(first.idx() + 1);
+      std::vector<Mesh::Vertex_index> picked{first};
+      auto nearest_picked = [&](Mesh::Vertex_index v) {
+        double d = 1e300;
+        for (auto q : picked) d = std::min(d, CGAL::squared_distance(p->b.point(v), p->b.point(q)));
+        return d;
+      };
+      while (picked.size() < 6) {
+        Mesh::Vertex_index far = picked[0];
+        double best = -1;
+        for (auto v : p->b.vertices())
+          if (nearest_picked(v) > best && clear_of_rim(v)) best = nearest_picked(v), far = v;
+        picked.push_back(far);
+      }
+      const double reach = 0.04 * diagonal(p->b);
+      nlohmann::json f = nlohmann::json::array();
+      for (auto v : picked) {
+        Mesh::Vertex_index end = v;
+        double off = 1e300;
+        for (auto w : p->b.vertices()) {
+          const double d = std::abs(std::sqrt(CGAL::squared_distance(p->b.point(v), p->b.point(w))) - reach);
+          if (d < off && clear_of_rim(w)) off = d, end = w;
+        }
+        const Point3 x = on_a(p->a, p->truth[v.idx()]), y = on_a(p->a, p->truth[end.idx()]);
+        const Point3 &bx = p->b.point(v), &by = p->b.point(end);
+        f.push_back({{"name", "c" + std::to_string(v.idx())},
+                     {"source", {{"points", {{x.x(), x.y(), x.z()}, {y.x(), y.y(), y.z()}}}}},
+                     {"target", {{"points", {{bx.x(), bx.y(), bx.z()}, {by.x(), by.y(), by.z()}}}}}});
+      }
+      std::ofstream(curves) << nlohmann::json{{"features", f}}.dump(1) << '\n';
+    }
+    for (const std::string mode : {"raw", "relaxed", "auto", "3pt-raw", "3pt-rel", "6c-raw", "6c-rel"}) {
       if (mode == "auto" && s.genus_zero) continue;  // genus 0 has one class
-      if (mode.starts_with("3pt") && !s.genus_zero) continue;
+      if ((mode.starts_with("3pt") || mode.starts_with("6c")) && !s.genus_zero) continue;
       const fs::path dir = work / (s.name + "_" + mode);
       std::vector<std::string> cmd = {topomap_binary, "map", a.string(), b.string(), "-o", dir.string(), "--morph", "0.5"};
-      if (mode == "raw" || mode == "3pt-raw") cmd.push_back("--no-relax");
+      if (mode.ends_with("raw")) cmd.push_back("--no-relax");
       if (mode == "relaxed") cmd.push_back("--relax");
-      if (mode.starts_with("3pt")) {
+      if (mode.starts_with("3pt") || mode.starts_with("6c")) {
         cmd.push_back("--features");
-        cmd.push_back(points.string());
+        cmd.push_back((mode.starts_with("3pt") ? points : curves).string());
       }
       if (mode == "auto") {
         cmd.push_back("--homotopy");
@@ -396,7 +444,7 @@ int main(int argc, char** argv) {
                 << e.mean << std::setw(9) << e.p95 << std::setw(9) << e.max << std::setprecision(3) << std::setw(10) << sd << std::setw(10) << sd95
                 << std::setw(9) << truth << std::setprecision(2) << std::setw(8) << ratio << std::setw(8) << r.seconds << std::setw(8)
                 << std::setprecision(0) << r.peak_mb << (r.exit_code == 0 ? "" : "  (exit " + std::to_string(r.exit_code) + ")")
-                << (mode != "raw" && mode != "3pt-raw" && r.exit_code == 0 && !relaxed ? "  (" + rep["relaxation"]["status"].get<std::string>() + ")" : "")
+                << (!mode.ends_with("raw") && r.exit_code == 0 && !relaxed ? "  (" + rep["relaxation"]["status"].get<std::string>() + ")" : "")
                 << '\n';
       std::cout.unsetf(std::ios::fixed);
       out << s.name << ',' << genus << ',' << mode << ',' << p->a.number_of_vertices() << ',' << p->b.number_of_vertices() << ',' << r.exit_code << ','

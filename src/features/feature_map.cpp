@@ -10,6 +10,7 @@
 #include <chrono>
 #include <limits>
 #include <map>
+#include <memory>
 #include <set>
 
 namespace topomap::features {
@@ -456,12 +457,17 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
   m.certificate.target_embedding_injective = m.target.certificate.valid();
   m.timings.embeddings = seconds_since(t0);
   if (options.preview) return out;
+  // Everything but the features moves: both disks evened out, then the target over the source,
+  // side vertices sliding along their sides (relax/disk_relax.h), certified again. The relaxed
+  // map is kept only if its meta-mesh is less distorted than the raw map's (the relaxation
+  // lowers an estimate, the energy of the target's triangles against their corners' images,
+  // which does not see the band along the cut where the two surfaces' edge paths zigzag
+  // differently); else the raw map, and the report says so.
+  std::optional<map::SurfaceMap> raw;
   if (options.relax) {
-    // Everything but the features moves: both disks evened out, then the target over the
-    // source, side vertices sliding along their sides (relax/disk_relax.h), certified again;
-    // the raw map otherwise.
     t0 = std::chrono::steady_clock::now();
     if (auto relaxed = relax::relax_disk_map(m.source, m.target, options.relaxation, m.relaxation)) {
+      raw = m;
       m.source = std::move(relaxed->source);
       m.target = std::move(relaxed->target);
       m.certificate.source_embedding_injective = m.source.certificate.valid();
@@ -469,20 +475,37 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
     }
     m.timings.relax = seconds_since(t0);
   }
-
-  map::GluedOverlay glued;
-  if (!map::overlay_and_glue(m, glued, fa.boundaries)) return out;
+  auto glued = std::make_unique<map::GluedOverlay>();
+  const bool overlaid = map::overlay_and_glue(m, *glued, fa.boundaries);
+  if (raw) {
+    auto raw_glued = std::make_unique<map::GluedOverlay>();
+    const double relaxed_energy = overlaid ? m.distortion.symmetric_dirichlet.mean : std::numeric_limits<double>::infinity();
+    if (map::overlay_and_glue(*raw, *raw_glued, fa.boundaries) && !(relaxed_energy < raw->distortion.symmetric_dirichlet.mean)) {
+      raw->relaxation = m.relaxation;
+      raw->relaxation.relaxed = false;
+      raw->relaxation.status = "not relaxed: the relaxed map's meta-mesh measured a mean symmetric Dirichlet energy of " +
+                               std::to_string(relaxed_energy) + ", the raw map's " + std::to_string(raw->distortion.symmetric_dirichlet.mean);
+      raw->timings.relax = m.timings.relax;
+      m = std::move(*raw);
+      glued = std::move(raw_glued);
+    } else {
+      m.timings.overlay += raw->timings.overlay;
+      m.timings.metamesh += raw->timings.metamesh;
+    }
+    raw.reset();
+  }
+  if (!m.certificate.overlay_valid || !m.certificate.metamesh_manifold || !m.certificate.contains_every_vertex) return out;
 
   if (rs.genus == 0) {
     // H1 of a genus-0 surface is trivial: the induced map is the empty matrix, and the meta-mesh
     // just certified as genus 0 is what makes that so.
     m.certificate.homology_matches_prediction = m.certificate.metamesh_manifold;
   } else {
-    map::measure_homology(m, glued, bs->set, bt->set);
+    map::measure_homology(m, *glued, bs->set, bt->set);
   }
 
   t0 = std::chrono::steady_clock::now();
-  const std::vector<std::set<EdgeKey>> a = meta_edges_along(m, glued, true, align_s), b = meta_edges_along(m, glued, false, align_t);
+  const std::vector<std::set<EdgeKey>> a = meta_edges_along(m, *glued, true, align_s), b = meta_edges_along(m, *glued, false, align_t);
   bool all = true;
   for (std::size_t i = 0; i < sc.size(); ++i) {
     auto meta = [&](const std::vector<Vertex>& at, Vertex v) { return at[v.idx()]; };
@@ -513,7 +536,7 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
     rims_s.push_back(loop_curve(source, sb, i));
     rims_t.push_back(loop_curve(target, tb, i));
   }
-  const std::vector<std::set<EdgeKey>> ra = meta_edges_along(m, glued, true, rims_s), rb = meta_edges_along(m, glued, false, rims_t);
+  const std::vector<std::set<EdgeKey>> ra = meta_edges_along(m, *glued, true, rims_s), rb = meta_edges_along(m, *glued, false, rims_t);
   for (std::size_t i = 0; i < fa.boundaries; ++i) {
     const bool ok = !ra[i].empty() && ra[i] == rb[i] &&
                     m.meta.source_vertex_at[rims_s[i].vertices.front().idx()] != Mesh::null_vertex();

@@ -282,6 +282,7 @@ class DiskRelaxation {
     }
     step_.begin(n);
     const auto& corners = motion_.corners();
+    const double self_weight = (image_ ? kParameterizationWeight : 1.0) / rest_self_.total_area();
     for (std::size_t f = 0; f < corners.size(); ++f) {
       const auto& cv = corners[f];
       std::array<Vec3, 3> y;
@@ -292,7 +293,7 @@ class DiskRelaxation {
         dy[k].setZero();
         dy[k].topRows<2>() = motion_.derivative(d);
       }
-      if (!step_.add(cv, rest_self_, f, y, dy, (image_ ? kParameterizationWeight : 1.0) / rest_self_.total_area())) return false;
+      if (!step_.add(cv, rest_self_, f, y, dy, self_weight)) return false;
       if (!image_) continue;
       for (std::size_t k = 0; k < 3; ++k) {
         y[k] = images_[cv[k].idx()];
