@@ -4,7 +4,8 @@
 // torus and libcgal-demo's eight), plus both remeshed isotropically to ~25k vertices (the
 // issue's goal size). Then feature maps of genus-0 pairs: the bundled cow/bull and devil/face
 // feature files, and the feature goal size: armadillo (26k) onto the bull refined once (24.8k),
-// with 8 features at farthest-point-sampled places (curves of 4 edges, g' = 7). Prints tables and
+// with 8 features at farthest-point-sampled places (curves of 4 edges, g' = 7), each raw (the
+// paper's construction) and relaxed in the cut disk (the default). Prints tables and
 // writes per-stage CSV (feature rows to FILE with "_features" before the extension).
 // Usage: map_bench [--csv FILE] [--max-vertices N] [--min-vertices N] [--features-only]
 #include "features/feature_map.h"
@@ -108,11 +109,12 @@ int main(int argc, char** argv) {
   // Feature maps.
   const std::string fcsv = csv.substr(0, csv.rfind('.')) + "_features.csv";
   std::ofstream fout(fcsv);
-  fout << "pair,source_vertices,target_vertices,features,boundaries,genus_after_features,metamesh_vertices,features_s,embeddings_s,"
-          "overlay_s,metamesh_s,alignment_s,total_s,peak_rss_mb,certified,aligned\n";
-  std::cout << '\n' << std::left << std::setw(22) << "feature pair" << std::right << std::setw(8) << "src V" << std::setw(8) << "tgt V"
-            << std::setw(5) << "n" << std::setw(4) << "g'" << std::setw(9) << "meta V" << std::setw(8) << "feat" << std::setw(8) << "embed"
-            << std::setw(9) << "overlay" << std::setw(8) << "meta" << std::setw(8) << "total" << std::setw(7) << "MB" << "  ok\n";
+  fout << "pair,mode,source_vertices,target_vertices,features,boundaries,genus_after_features,metamesh_vertices,features_s,embeddings_s,"
+          "relax_s,overlay_s,metamesh_s,alignment_s,total_s,peak_rss_mb,certified,aligned,relaxed,sd_mean\n";
+  std::cout << '\n' << std::left << std::setw(22) << "feature pair" << std::right << std::setw(8) << "mode" << std::setw(8) << "src V"
+            << std::setw(8) << "tgt V" << std::setw(5) << "n" << std::setw(4) << "g'" << std::setw(9) << "meta V" << std::setw(8) << "feat"
+            << std::setw(8) << "embed" << std::setw(8) << "relax" << std::setw(9) << "overlay" << std::setw(8) << "meta" << std::setw(8)
+            << "total" << std::setw(7) << "MB" << std::setw(9) << "SD" << "  ok\n";
   // n well-spread vertices (Euclidean farthest-point sampling from vertex 0), each starting a
   // curve of `edges` edges that keeps clear of the others.
   auto spread_features = [](const mesh::Mesh& m, std::size_t n, std::size_t edges) {
@@ -189,28 +191,38 @@ int main(int argc, char** argv) {
       double total;
       std::size_t meta, n, b;
       long g;
-      bool ok, aligned;
+      bool ok, aligned, relaxed;
+      double sd;
     };
+    // The paper's construction (raw, --no-relax) and the default relaxed in the cut disk.
+    for (const bool relax : {false, true}) {
     const auto r = bench::in_child([&] {
       const auto t0 = bench::Clock::now();
-      const features::FeatureMap m = features::map_with_features(s, t, sc, tc);
+      features::FeatureMapOptions o;
+      o.relax = relax;
+      const features::FeatureMap m = features::map_with_features(s, t, sc, tc, o);
       const map::SurfaceMap& x = m.map;
       return Result{x.timings, bench::seconds_since(t0), x.meta.mesh.number_of_vertices(), m.features.curves + m.features.points,
-                    m.features.boundaries, m.features.expected_doubled_genus, x.certificate.valid(), x.certificate.features_aligned};
+                    m.features.boundaries, m.features.expected_doubled_genus, x.certificate.valid(), x.certificate.features_aligned,
+                    x.relaxation.relaxed, x.distortion.symmetric_dirichlet.mean};
     });
     if (!r) {
       std::cerr << "map_bench: the feature map " << p.name << " failed\n";
       return 1;
     }
     const Result& x = r->first;
-    std::cout << std::left << std::setw(22) << p.name << std::right << std::setw(8) << s.number_of_vertices() << std::setw(8)
-              << t.number_of_vertices() << std::setw(5) << x.n << std::setw(4) << x.g << std::setw(9) << x.meta << std::fixed
-              << std::setprecision(2) << std::setw(8) << x.t.features << std::setw(8) << x.t.embeddings << std::setw(9) << x.t.overlay
-              << std::setw(8) << x.t.metamesh << std::setw(8) << x.total << std::setprecision(0) << std::setw(7) << r->second << "  "
-              << (x.ok && x.aligned ? "yes" : "NO") << '\n';
-    fout << p.name << ',' << s.number_of_vertices() << ',' << t.number_of_vertices() << ',' << x.n << ',' << x.b << ',' << x.g << ','
-         << x.meta << ',' << x.t.features << ',' << x.t.embeddings << ',' << x.t.overlay << ',' << x.t.metamesh << ',' << x.t.homology
-         << ',' << x.total << ',' << r->second << ',' << x.ok << ',' << x.aligned << '\n';
+    const char* mode = relax ? "relaxed" : "raw";
+    std::cout << std::left << std::setw(22) << p.name << std::right << std::setw(8) << mode << std::setw(8) << s.number_of_vertices()
+              << std::setw(8) << t.number_of_vertices() << std::setw(5) << x.n << std::setw(4) << x.g << std::setw(9) << x.meta << std::fixed
+              << std::setprecision(2) << std::setw(8) << x.t.features << std::setw(8) << x.t.embeddings << std::setw(8) << x.t.relax
+              << std::setw(9) << x.t.overlay << std::setw(8) << x.t.metamesh << std::setw(8) << x.total << std::setprecision(0) << std::setw(7)
+              << r->second << std::setprecision(2) << std::setw(9) << x.sd << "  " << (x.ok && x.aligned ? "yes" : "NO")
+              << (relax && !x.relaxed ? " (raw kept)" : "") << '\n';
+    fout << p.name << ',' << mode << ',' << s.number_of_vertices() << ',' << t.number_of_vertices() << ',' << x.n << ',' << x.b << ','
+         << x.g << ',' << x.meta << ',' << x.t.features << ',' << x.t.embeddings << ',' << x.t.relax << ',' << x.t.overlay << ','
+         << x.t.metamesh << ',' << x.t.homology << ',' << x.total << ',' << r->second << ',' << x.ok << ',' << x.aligned << ','
+         << x.relaxed << ',' << x.sd << '\n';
+    }
   }
   std::cout << "wrote " << fcsv << '\n';
   return 0;

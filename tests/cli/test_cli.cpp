@@ -664,6 +664,11 @@ BOOST_AUTO_TEST_CASE(map_with_features_aligns_them_and_verifies) {
   BOOST_TEST(j["certificate"]["valid"].get<bool>());
   BOOST_TEST(j["metamesh"]["euler_characteristic"].get<int>() == 2);
   for (const auto& f : j["feature_curves_list"]) BOOST_TEST(f["aligned"].get<bool>());
+  // Relaxed in the cut disk by default, the chord energy lowered and the report saying so.
+  BOOST_TEST(j["relaxation"]["requested"].get<bool>());
+  BOOST_TEST(j["relaxation"]["relaxed"].get<bool>(), j["relaxation"]["status"]);
+  BOOST_TEST(j["relaxation"]["energy_relaxed"].get<double>() < j["relaxation"]["energy_raw"].get<double>());
+  BOOST_TEST(j["distortion"]["symmetric_dirichlet"]["mean"].get<double>() < 100.0);  // 754 raw, 18 relaxed
   const Run v = topomap("verify '" + dir.string() + "'");
   BOOST_TEST(v.code == 0, v.out << v.err);
   BOOST_TEST(v.out.find("every feature curve vertex lands on its partner curve") != std::string::npos);
