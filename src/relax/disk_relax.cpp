@@ -204,16 +204,7 @@ class DiskMotion {
         const std::size_t v = e_.sliced.disk.original_vertex[cd[k]].idx();
         dx[k] = derivative(cd[k]) * move.segment<2>(static_cast<Eigen::Index>(2 * v));
       }
-      const Vec2 e1 = x[1] - x[0], e2 = x[2] - x[0], d1 = dx[1] - dx[0], d2 = dx[2] - dx[0];
-      const double c0 = cross(e1, e2), c1 = cross(e1, d2) + cross(d1, e2), c2 = cross(d1, d2);
-      if (std::abs(c2) < 1e-300) {
-        if (c1 < 0) alpha = std::min(alpha, -c0 / c1);
-        continue;
-      }
-      const double disc = c1 * c1 - 4 * c2 * c0;
-      if (disc < 0) continue;
-      for (double r : {(-c1 - std::sqrt(disc)) / (2 * c2), (-c1 + std::sqrt(disc)) / (2 * c2)})
-        if (r > 0) alpha = std::min(alpha, r);
+      alpha = std::min(alpha, first_flip(x[1] - x[0], x[2] - x[0], dx[1] - dx[0], dx[2] - dx[0]));
     }
     return alpha;
   }

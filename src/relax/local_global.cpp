@@ -2,7 +2,9 @@
 
 #include "mesh/distortion.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace topomap::relax {
 
@@ -14,6 +16,19 @@ double surface_area(const mesh::Mesh& m) {
     a += 0.5 * std::sqrt(CGAL::cross_product(q - p, r - p).squared_length());
   }
   return a;
+}
+
+double first_flip(const Eigen::Vector2d& e1, const Eigen::Vector2d& e2, const Eigen::Vector2d& d1, const Eigen::Vector2d& d2) {
+  auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); };
+  const double c0 = cross(e1, e2), c1 = cross(e1, d2) + cross(d1, e2), c2 = cross(d1, d2);
+  double t = std::numeric_limits<double>::infinity();
+  if (std::abs(c2) < 1e-300) return c1 < 0 ? -c0 / c1 : t;
+  const double disc = c1 * c1 - 4 * c2 * c0;
+  if (disc < 0) return t;
+  const double sq = std::sqrt(disc);
+  for (double r : {(-c1 - sq) / (2 * c2), (-c1 + sq) / (2 * c2)})
+    if (r > 0) t = std::min(t, r);
+  return t;
 }
 
 double RestShapes::total_area() const {

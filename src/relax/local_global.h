@@ -29,6 +29,10 @@ using Mat32 = Eigen::Matrix<double, 3, 2>;
 // images' chords on the other surface do not see it (a long thin triangle over a curved part).
 inline constexpr double kParameterizationWeight = 0.05;
 
+// The first time t > 0 at which a planar triangle with edges e1 + t d1, e2 + t d2 (from one
+// corner) turns over: the smallest positive root of cross(e1 + t d1, e2 + t d2), or +infinity.
+double first_flip(const Eigen::Vector2d& e1, const Eigen::Vector2d& e2, const Eigen::Vector2d& d1, const Eigen::Vector2d& d2);
+
 // The mesh's total area.
 double surface_area(const mesh::Mesh& m);
 

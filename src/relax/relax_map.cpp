@@ -687,18 +687,8 @@ class Relaxation {
         const Eigen::Vector2d m = s_.chart[f][k].jacobian(s_.p[v]) * Eigen::Vector2d(d[v].x, d[v].y);
         dx[k] = {m[0], m[1]};  // to first order: the energy's check of every chart triangle decides
       }
-      const Point2 e1 = x[1] - x[0], e2 = x[2] - x[0], d1 = dx[1] - dx[0], d2 = dx[2] - dx[0];
-      const double c0 = cross(e1, e2), c1 = cross(e1, d2) + cross(d1, e2), c2 = cross(d1, d2);
-      // the smallest positive root of c0 + c1 t + c2 t^2
-      if (std::abs(c2) < 1e-300) {
-        if (c1 < 0) alpha = std::min(alpha, -c0 / c1);
-        continue;
-      }
-      const double disc = c1 * c1 - 4 * c2 * c0;
-      if (disc < 0) continue;
-      const double sq = std::sqrt(disc);
-      for (double r : {(-c1 - sq) / (2 * c2), (-c1 + sq) / (2 * c2)})
-        if (r > 0) alpha = std::min(alpha, r);
+      auto vec = [](Point2 p) { return Eigen::Vector2d(p.x, p.y); };
+      alpha = std::min(alpha, first_flip(vec(x[1] - x[0]), vec(x[2] - x[0]), vec(dx[1] - dx[0]), vec(dx[2] - dx[0])));
     }
     return alpha;
   }
