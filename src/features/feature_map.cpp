@@ -261,6 +261,140 @@ FeatureCutGraph feature_cut_graph(const Mesh& mesh, const std::vector<FeatureCur
   return out;
 }
 
+namespace {
+
+// A disc without features: where its boundary starts on the target is free. Eight starts
+// spread along the target's boundary are mapped, then halfway to the best's neighbours three
+// times, and the least distorted map is kept (the source's boundary starts at its first
+// boundary vertex), then relaxed: the boundary slides from there.
+FeatureMap map_disc_searching_start(const Mesh& source, const Mesh& target, const std::vector<FeatureCurve>& sc,
+                                    const std::vector<FeatureCurve>& tc, const FeatureMapOptions& options) {
+  constexpr std::size_t kDiscStarts = 8;
+  auto first_rim_vertex = [](const Mesh& m) {
+    for (Vertex v : m.vertices())
+      if (m.is_border(v)) return v;
+    return Mesh::null_vertex();
+  };
+  const topology::Loop rim = boundary_walk(target, first_rim_vertex(target));
+  std::vector<double> run{0};
+  for (Halfedge h : rim) run.push_back(run.back() + std::sqrt(CGAL::squared_distance(target.point(target.source(h)), target.point(target.target(h)))));
+  std::optional<FeatureMap> best;
+  FeatureMapOptions raw = options;  // the starts are compared unrelaxed, the best one relaxed
+  raw.relax = false;
+  std::vector<double> energies;
+  std::vector<Vertex> starts;
+  std::size_t chosen = 0;
+  double chosen_at = 0;
+  // the start at arc-length share t of the target's boundary (its nearest vertex), if not tried yet
+  auto try_start = [&](double t) {
+    t -= std::floor(t);
+    std::size_t i = 0;
+    while (i + 1 < rim.size() && run[i + 1] <= t * run.back()) ++i;
+    if (i + 1 < rim.size() && run[i + 1] - t * run.back() < t * run.back() - run[i]) ++i;
+    const Vertex v = target.source(rim[i]);
+    if (std::find(starts.begin(), starts.end(), v) != starts.end()) return;
+    starts.push_back(v);
+    FeatureMap candidate = map_with_features(source, target, sc, tc, {first_rim_vertex(source)}, {v}, raw);
+    energies.push_back(candidate.map.certificate.valid() ? candidate.map.distortion.symmetric_dirichlet.mean : std::numeric_limits<double>::infinity());
+    if (!best || energies.back() < energies[chosen]) {
+      best = std::move(candidate);
+      chosen = energies.size() - 1;
+      chosen_at = t;
+    }
+  };
+  for (std::size_t k = 0; k < kDiscStarts; ++k) try_start(static_cast<double>(k) / kDiscStarts);
+  for (double step = 0.5 / kDiscStarts; step > 1.0 / (16 * kDiscStarts); step /= 2) {
+    const double around = chosen_at;
+    try_start(around - step);
+    try_start(around + step);
+  }
+  if (!best) throw FeatureError("the target's boundary has no vertex to start from");
+  if (options.relax) {
+    FeatureMap relaxed = map_with_features(source, target, sc, tc, {first_rim_vertex(source)}, {starts[chosen]}, options);
+    if (relaxed.map.certificate.valid() || !best->map.certificate.valid()) best = std::move(relaxed);
+  }
+  best->features.start_energies = energies;
+  best->features.boundary_start = starts[chosen];
+  return std::move(*best);
+}
+
+// Closed genus 0 with only point features, on the sphere with the points pinned
+// (relax/sphere_map.h): true when out was filled so; false with out.sphere_status saying why
+// (the cut tree instead).
+bool map_points_on_sphere(const Mesh& source, const Mesh& target, const std::vector<FeatureCurve>& sc, const std::vector<FeatureCurve>& tc,
+                          const FeatureMapOptions& options, double resolving, FeatureMap& out) {
+  FeatureAlignment& fa = out.features;
+  map::MapOptions mo;
+  mo.embed = options.embed;
+  mo.preview = options.preview;
+  mo.relax = options.relax ? map::MapOptions::Relax::Always : map::MapOptions::Relax::Never;
+  for (std::size_t i = 0; i < sc.size(); ++i) mo.pins.emplace_back(sc[i].vertices.front(), tc[i].vertices.front());
+  try {
+    out.map = map::map_surfaces(source, target, mo);
+    out.map.timings.features = resolving;
+  } catch (const std::runtime_error& e) {
+    if (sc.size() == 1) throw;
+    out.sphere_status = e.what();  // the cut tree instead
+  }
+  if (out.sphere_status.empty()) {
+    map::SurfaceMap& m = out.map;
+    m.certificate.features_requested = true;
+    if (options.preview) return true;
+    bool all = m.certificate.metamesh_manifold;
+    for (std::size_t i = 0; i < sc.size(); ++i) {
+      const bool ok = all && m.meta.source_vertex_at[sc[i].vertices.front().idx()] == m.meta.target_vertex_at[tc[i].vertices.front().idx()];
+      fa.aligned.push_back(ok);
+      all = all && ok;
+    }
+    m.certificate.features_aligned = all;
+    if (!all && m.certificate.problem.empty()) m.certificate.problem = "a point feature is not mapped onto its partner";
+    return true;
+  }
+  return false;
+}
+
+// Everything but the features moves: both disks evened out, then the target over the source,
+// side vertices sliding along their sides (relax/disk_relax.h), certified again. The relaxed
+// map is kept only if its meta-mesh is less distorted than the raw map's (the relaxation
+// lowers an estimate, the energy of the target's triangles against their corners' images,
+// blind to the overlay cells inside a triangle); else the raw map, and the report says so.
+// Returns the glued overlay of the map kept.
+std::unique_ptr<map::GluedOverlay> relax_and_overlay(map::SurfaceMap& m, const FeatureMapOptions& options, std::size_t boundaries) {
+  std::optional<map::SurfaceMap> raw;
+  if (options.relax) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (auto relaxed = relax::relax_disk_map(m.source, m.target, options.relaxation, m.relaxation)) {
+      raw = m;
+      m.source = std::move(relaxed->source);
+      m.target = std::move(relaxed->target);
+      m.certificate.source_embedding_injective = m.source.certificate.valid();
+      m.certificate.target_embedding_injective = m.target.certificate.valid();
+    }
+    m.timings.relax = seconds_since(t0);
+  }
+  auto glued = std::make_unique<map::GluedOverlay>();
+  const bool overlaid = map::overlay_and_glue(m, *glued, boundaries);
+  if (raw) {
+    auto raw_glued = std::make_unique<map::GluedOverlay>();
+    const double relaxed_energy = overlaid ? m.distortion.symmetric_dirichlet.mean : std::numeric_limits<double>::infinity();
+    if (map::overlay_and_glue(*raw, *raw_glued, boundaries) && !(relaxed_energy < raw->distortion.symmetric_dirichlet.mean)) {
+      raw->relaxation = m.relaxation;
+      raw->relaxation.relaxed = false;
+      raw->relaxation.status = "not relaxed: the relaxed map's meta-mesh measured a mean symmetric Dirichlet energy of " +
+                               std::to_string(relaxed_energy) + ", the raw map's " + std::to_string(raw->distortion.symmetric_dirichlet.mean);
+      raw->timings.relax = m.timings.relax;
+      m = std::move(*raw);
+      glued = std::move(raw_glued);
+    } else {
+      m.timings.overlay += raw->timings.overlay;
+      m.timings.metamesh += raw->timings.metamesh;
+    }
+  }
+  return glued;
+}
+
+}  // namespace
+
 FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::vector<FeatureCurve>& sc,
                              const std::vector<FeatureCurve>& tc, const FeatureMapOptions& options) {
   return map_with_features(source, target, sc, tc, {}, {}, options);
@@ -297,92 +431,14 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
   fa.doubled_genus_source = doubled_genus(source, sc);
   fa.doubled_genus_target = doubled_genus(target, tc);
   if (sb.size() != tb.size()) throw FeatureError("unequal numbers of boundary markers on the two sides");
-  constexpr std::size_t kDiscStarts = 8;
-  // A disc without features: where its boundary starts on the target is free. Eight starts
-  // spread along the target's boundary are mapped, then halfway to the best's neighbours three
-  // times, and the least distorted map is kept (the source's boundary starts at its first
-  // boundary vertex), then relaxed: the boundary slides from there.
-  if (sc.empty() && fa.boundaries == 1 && sb.empty() && !options.preview) {
-    auto first_rim_vertex = [](const Mesh& m) {
-      for (Vertex v : m.vertices())
-        if (m.is_border(v)) return v;
-      return Mesh::null_vertex();
-    };
-    const topology::Loop rim = boundary_walk(target, first_rim_vertex(target));
-    std::vector<double> run{0};
-    for (Halfedge h : rim) run.push_back(run.back() + std::sqrt(CGAL::squared_distance(target.point(target.source(h)), target.point(target.target(h)))));
-    std::optional<FeatureMap> best;
-    FeatureMapOptions raw = options;  // the starts are compared unrelaxed, the best one relaxed
-    raw.relax = false;
-    std::vector<double> energies;
-    std::vector<Vertex> starts;
-    std::size_t chosen = 0;
-    double chosen_at = 0;
-    // the start at arc-length share t of the target's boundary (its nearest vertex), if not tried yet
-    auto try_start = [&](double t) {
-      t -= std::floor(t);
-      std::size_t i = 0;
-      while (i + 1 < rim.size() && run[i + 1] <= t * run.back()) ++i;
-      if (i + 1 < rim.size() && run[i + 1] - t * run.back() < t * run.back() - run[i]) ++i;
-      const Vertex v = target.source(rim[i]);
-      if (std::find(starts.begin(), starts.end(), v) != starts.end()) return;
-      starts.push_back(v);
-      FeatureMap candidate = map_with_features(source, target, sc, tc, {first_rim_vertex(source)}, {v}, raw);
-      energies.push_back(candidate.map.certificate.valid() ? candidate.map.distortion.symmetric_dirichlet.mean : std::numeric_limits<double>::infinity());
-      if (!best || energies.back() < energies[chosen]) {
-        best = std::move(candidate);
-        chosen = energies.size() - 1;
-        chosen_at = t;
-      }
-    };
-    for (std::size_t k = 0; k < kDiscStarts; ++k) try_start(static_cast<double>(k) / kDiscStarts);
-    for (double step = 0.5 / kDiscStarts; step > 1.0 / (16 * kDiscStarts); step /= 2) {
-      const double around = chosen_at;
-      try_start(around - step);
-      try_start(around + step);
-    }
-    if (!best) throw FeatureError("the target's boundary has no vertex to start from");
-    if (options.relax) {
-      FeatureMap relaxed = map_with_features(source, target, sc, tc, {first_rim_vertex(source)}, {starts[chosen]}, options);
-      if (relaxed.map.certificate.valid() || !best->map.certificate.valid()) best = std::move(relaxed);
-    }
-    best->features.start_energies = energies;
-    best->features.boundary_start = starts[chosen];
-    return std::move(*best);
-  }
+  if (sc.empty() && fa.boundaries == 1 && sb.empty() && !options.preview) return map_disc_searching_start(source, target, sc, tc, options);
   // Closed genus 0 with only point features: mapped on the sphere with the points pinned
   // (relax/sphere_map.h), relaxed; the cut tree only where that is asked for (--no-relax with
   // two or more points, the paper's construction) or the sphere fails.
   const bool only_points = std::all_of(sc.begin(), sc.end(), [](const FeatureCurve& c) { return c.is_point(); });
-  if (rs.genus == 0 && fa.boundaries == 0 && only_points && !sc.empty() && (options.relax || sc.size() == 1)) {
-    map::MapOptions mo;
-    mo.embed = options.embed;
-    mo.preview = options.preview;
-    mo.relax = options.relax ? map::MapOptions::Relax::Always : map::MapOptions::Relax::Never;
-    for (std::size_t i = 0; i < sc.size(); ++i) mo.pins.emplace_back(sc[i].vertices.front(), tc[i].vertices.front());
-    const double resolving = seconds_since(t_start);
-    try {
-      out.map = map::map_surfaces(source, target, mo);
-      out.map.timings.features = resolving;
-    } catch (const std::runtime_error& e) {
-      if (sc.size() == 1) throw;
-      out.sphere_status = e.what();  // the cut tree instead
-    }
-    if (out.sphere_status.empty()) {
-      map::SurfaceMap& m = out.map;
-      m.certificate.features_requested = true;
-      if (options.preview) return out;
-      bool all = m.certificate.metamesh_manifold;
-      for (std::size_t i = 0; i < sc.size(); ++i) {
-        const bool ok = all && m.meta.source_vertex_at[sc[i].vertices.front().idx()] == m.meta.target_vertex_at[tc[i].vertices.front().idx()];
-        fa.aligned.push_back(ok);
-        all = all && ok;
-      }
-      m.certificate.features_aligned = all;
-      if (!all && m.certificate.problem.empty()) m.certificate.problem = "a point feature is not mapped onto its partner";
-      return out;
-    }
-  }
+  if (rs.genus == 0 && fa.boundaries == 0 && only_points && !sc.empty() && (options.relax || sc.size() == 1) &&
+      map_points_on_sphere(source, target, sc, tc, options, seconds_since(t_start), out))
+    return out;
   const CutTree ts = cut_tree(source, sc, sb), tt = cut_tree(target, tc, tb, ts.disc_corners);
   if (ts.role != tt.role) throw std::logic_error("map_with_features: the two cut trees differ in shape");
   for (int r : ts.role) fa.tethers += r < 0 ? 1 : 0;
@@ -457,43 +513,7 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
   m.certificate.target_embedding_injective = m.target.certificate.valid();
   m.timings.embeddings = seconds_since(t0);
   if (options.preview) return out;
-  // Everything but the features moves: both disks evened out, then the target over the source,
-  // side vertices sliding along their sides (relax/disk_relax.h), certified again. The relaxed
-  // map is kept only if its meta-mesh is less distorted than the raw map's (the relaxation
-  // lowers an estimate, the energy of the target's triangles against their corners' images,
-  // which does not see the band along the cut where the two surfaces' edge paths zigzag
-  // differently); else the raw map, and the report says so.
-  std::optional<map::SurfaceMap> raw;
-  if (options.relax) {
-    t0 = std::chrono::steady_clock::now();
-    if (auto relaxed = relax::relax_disk_map(m.source, m.target, options.relaxation, m.relaxation)) {
-      raw = m;
-      m.source = std::move(relaxed->source);
-      m.target = std::move(relaxed->target);
-      m.certificate.source_embedding_injective = m.source.certificate.valid();
-      m.certificate.target_embedding_injective = m.target.certificate.valid();
-    }
-    m.timings.relax = seconds_since(t0);
-  }
-  auto glued = std::make_unique<map::GluedOverlay>();
-  const bool overlaid = map::overlay_and_glue(m, *glued, fa.boundaries);
-  if (raw) {
-    auto raw_glued = std::make_unique<map::GluedOverlay>();
-    const double relaxed_energy = overlaid ? m.distortion.symmetric_dirichlet.mean : std::numeric_limits<double>::infinity();
-    if (map::overlay_and_glue(*raw, *raw_glued, fa.boundaries) && !(relaxed_energy < raw->distortion.symmetric_dirichlet.mean)) {
-      raw->relaxation = m.relaxation;
-      raw->relaxation.relaxed = false;
-      raw->relaxation.status = "not relaxed: the relaxed map's meta-mesh measured a mean symmetric Dirichlet energy of " +
-                               std::to_string(relaxed_energy) + ", the raw map's " + std::to_string(raw->distortion.symmetric_dirichlet.mean);
-      raw->timings.relax = m.timings.relax;
-      m = std::move(*raw);
-      glued = std::move(raw_glued);
-    } else {
-      m.timings.overlay += raw->timings.overlay;
-      m.timings.metamesh += raw->timings.metamesh;
-    }
-    raw.reset();
-  }
+  const std::unique_ptr<map::GluedOverlay> glued = relax_and_overlay(m, options, fa.boundaries);
   if (!m.certificate.overlay_valid || !m.certificate.metamesh_manifold || !m.certificate.contains_every_vertex) return out;
 
   if (rs.genus == 0) {
