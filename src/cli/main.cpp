@@ -56,7 +56,8 @@ const std::vector<Command>& commands() {
         "Writes report.json, metamesh.ply, source_colored.ply, target_colored.ply, transfer.ply\n"
         "and morph_T.ply. Closed genus 0 is mapped on the sphere, relaxed. With --features\n"
         "(genus 0 closed or with boundaries, or closed genus >= 1) every feature curve and point\n"
-        "is sent exactly onto its partner (points alone on closed genus 0: pinned on the sphere).\n"
+        "is sent exactly onto its partner (points alone on closed genus 0: pinned on the sphere;\n"
+        "otherwise the map is relaxed in its cut disk, vertices sliding along curves and boundaries).\n"
         "Surfaces with one boundary loop each need no file; with more, a file's \"boundaries\" list.",
         {"SOURCE", "TARGET"},
         {{"-o", "DIR", "output directory (created if needed)"},
@@ -70,8 +71,8 @@ const std::vector<Command>& commands() {
          {"--features", "FILE", "feature curves, points and boundary pairs to align exactly (JSON, see the README): genus 0 closed or with boundaries, or closed genus >= 1"},
          {"--preview", "", "quick look: vertex correspondence (correspondence.csv) and colours, no meta-mesh"},
          {"--homotopy", "auto", "choose the homotopy class: the least distorted relaxed map among the likely classes"},
-         {"--relax", "", "relax the map in its class over the glued polygon (the default; kept for scripts)"},
-         {"--no-relax", "", "keep the paper's construction: no relaxation over the glued polygon (genus 0 without features: the two evened sphere embeddings, turned into place, the map not relaxed; two or more point features: the paper's cut tree)"}}},
+         {"--relax", "", "relax the map in its class: over the glued polygon, on the sphere, or a feature map in its cut disk (the default; kept for scripts)"},
+         {"--no-relax", "", "keep the paper's construction: no relaxation (genus 0 without features: the two evened sphere embeddings, turned into place, the map not relaxed; feature maps: the paper's cut tree as is, two or more point features included)"}}},
        run_map},
       {{"verify",
         "Re-check what `topomap map` wrote, independently of the code that wrote it.\n"
