@@ -120,7 +120,6 @@ class DiskMotion {
   }
 
   std::size_t vertices() const { return kind_.size(); }
-  std::size_t sliding() const { return static_cast<std::size_t>(std::count(kind_.begin(), kind_.end(), Kind::Sliding)); }
   const std::vector<std::array<Vertex, 3>>& corners() const { return corner_vertex_; }
   std::uint32_t home(std::size_t v) const { return home_[v]; }
 
@@ -245,8 +244,8 @@ class DiskRelaxation {
     if (std::string why = motion_.initialize(); !why.empty()) return why;
     const Mesh& surface = target_.sliced.surface;
     const double area = surface_area(surface);
-    polygon_area_ = target_.domain.twice_area().get_d() / 2;
-    rest_self_ = rest_shapes(surface, motion_.corners(), std::sqrt(polygon_area_ / area));
+    const double polygon = target_.domain.twice_area().get_d() / 2;
+    rest_self_ = rest_shapes(surface, motion_.corners(), std::sqrt(polygon / area));
     rest_onto_ = rest_shapes(surface, motion_.corners(), std::sqrt(1 / area));
     images_.resize(image_ ? motion_.vertices() : 0);
     if (!images_at(nullptr, 0, images_)) return "a target vertex lies outside the source's polygon";
@@ -339,7 +338,7 @@ class DiskRelaxation {
   const DiskImage* image_;  // null: the parameterization's own energy
   DiskMotion motion_;
   const param::DiskEmbedding& target_;
-  double polygon_area_ = 0, energy_ = 0;
+  double energy_ = 0;
   RestShapes rest_self_, rest_onto_;
   std::vector<Vec3> images_;
   LocalGlobalStep step_;

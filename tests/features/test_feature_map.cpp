@@ -96,8 +96,8 @@ void check_curves_geometrically(const Mapped& m) {
 // The default map is relaxed in its cut disk (relax/disk_relax.h) and less distorted, measured
 // on the meta-mesh, than the paper's construction of the same pair (--no-relax), which must
 // pass every check too.
-// (p95_improves: false where the 95th percentile lies in the band along the cut tree that
-// sliding does not reach; see check_map's callers.)
+// (p95_improves: false where the relaxation does not lower the 95th percentile; see check_map's
+// callers.)
 void check_map(const Pair& p, bool p95_improves = true) {
   const Mapped m = map_pair(p);
   const relax::RelaxReport& rr = m.map.map.relaxation;
@@ -161,8 +161,9 @@ void check_map(const Pair& p, bool p95_improves = true) {
 // Cases labelled "quick" (seconds each) also run under the sanitizers as test_feature_map_quick.
 BOOST_AUTO_TEST_SUITE(feature_map_suite)
 
-// Cow -> bull: mean 754 -> 18; the 95th percentile stays about 35, in a band along the cut tree
-// (tethers and curves fixed as sets on both sides) where sliding does not reach.
+// Cow -> bull: mean 754 -> 18; the 95th percentile stays about 35 (raw 34): the relaxation's
+// energy, taken at the target's vertices, does not see the overlay cells where the true map is
+// most distorted (README, "Relaxed in the cut disk").
 BOOST_AUTO_TEST_CASE(closed_genus_0_animals_with_six_features) { check_map(kCowBull, false); }
 
 BOOST_AUTO_TEST_CASE(open_faces_with_one_boundary_and_four_features) { check_map(kDevilNefertiti); }
