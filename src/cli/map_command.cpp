@@ -1,15 +1,12 @@
 #include "cli/closed_input.h"
 #include "cli/commands.h"
-#include "cli/distortion_json.h"
 #include "cli/homology_option.h"
-#include "cli/sha256.h"
+#include "cli/map_outputs.h"
 #include "features/feature_map.h"
-#include "exact/point_locator.h"
 #include "map/surface_map.h"
 #include "mesh/load_mesh.h"
 #include "mesh/memory_budget.h"
 #include "mesh/topology_report.h"
-#include "mesh/triangle_indices.h"
 
 #include <nlohmann/json.hpp>
 
@@ -17,9 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -32,60 +27,6 @@ namespace {
 // measured 9.6 KB for the hyperbolic relaxation of two 4k-vertex genus-2 meshes, 4.3 KB on the
 // sphere (cow -> bull), 2.6 KB for feature maps, 2.9 KB for map_bench's 80k-vertex pair unrelaxed.
 constexpr std::uint64_t kMapBytesPerFace = 12 * 1024;
-
-using Rgb = std::array<int, 3>;
-
-// The correspondence colour coding: a smooth colour of the position on the source surface
-// (normalized to the source's bounding box), so corresponding regions share a colour.
-struct Coding {
-  std::array<double, 3> lo{}, hi{};
-  explicit Coding(const mesh::Mesh& m) {
-    lo = {1e300, 1e300, 1e300};
-    hi = {-1e300, -1e300, -1e300};
-    for (auto v : m.vertices())
-      for (int i = 0; i < 3; ++i) {
-        lo[i] = std::min(lo[i], m.point(v)[i]);
-        hi[i] = std::max(hi[i], m.point(v)[i]);
-      }
-  }
-  Rgb smooth(const mesh::Point3& p) const {
-    Rgb c{};
-    for (int i = 0; i < 3; ++i) c[i] = static_cast<int>(std::lround(30 + 225 * (p[i] - lo[i]) / std::max(hi[i] - lo[i], 1e-300)));
-    return c;
-  }
-  // A checkerboard texture on the source (8 cells across the largest extent): what `transfer`
-  // carries to the target.
-  Rgb checker(const mesh::Point3& p) const {
-    double extent = 0;
-    for (int i = 0; i < 3; ++i) extent = std::max(extent, hi[i] - lo[i]);
-    long parity = 0;
-    for (int i = 0; i < 3; ++i) parity += static_cast<long>(std::floor(8 * (p[i] - lo[i]) / extent));
-    return parity % 2 == 0 ? Rgb{240, 240, 240} : Rgb{200, 40, 40};
-  }
-};
-
-struct PlyVertex {
-  mesh::Point3 p;
-  const mesh::Point3* second = nullptr;
-  Rgb rgb{};
-};
-
-bool write_ply(const fs::path& path, const std::vector<PlyVertex>& v, const std::vector<std::array<std::uint32_t, 3>>& faces, bool second) {
-  std::ofstream o(path);
-  o.precision(std::numeric_limits<double>::max_digits10);
-  o << "ply\nformat ascii 1.0\ncomment topomap map\nelement vertex " << v.size()
-    << "\nproperty double x\nproperty double y\nproperty double z\n";
-  if (second) o << "property double x2\nproperty double y2\nproperty double z2\n";
-  o << "property uchar red\nproperty uchar green\nproperty uchar blue\nelement face " << faces.size()
-    << "\nproperty list uchar int vertex_indices\nend_header\n";
-  for (const PlyVertex& x : v) {
-    o << x.p.x() << ' ' << x.p.y() << ' ' << x.p.z();
-    if (second) o << ' ' << x.second->x() << ' ' << x.second->y() << ' ' << x.second->z();
-    o << ' ' << x.rgb[0] << ' ' << x.rgb[1] << ' ' << x.rgb[2] << '\n';
-  }
-  for (const auto& f : faces) o << "3 " << f[0] << ' ' << f[1] << ' ' << f[2] << '\n';
-  return static_cast<bool>(o);
-}
 
 std::vector<double> parse_times(const std::string& s) {
   std::vector<double> t;
@@ -102,12 +43,6 @@ std::vector<double> parse_times(const std::string& s) {
     t.push_back(x);
   }
   return t;
-}
-
-std::string morph_name(double t) {
-  std::ostringstream s;
-  s << "morph_" << t << ".ply";
-  return s.str();
 }
 
 }  // namespace
@@ -217,10 +152,7 @@ int run_map(const Arguments& args) {
   }
   const fs::path dir = *out_dir;
   if (!make_output_dir(dir)) return kExitInvalidInput;
-  std::vector<std::string> outputs = {"report.json", "metamesh.ply", "source_colored.ply", "target_colored.ply", "transfer.ply",
-                                      "correspondence.csv"};
-  for (double t : morphs) outputs.push_back(morph_name(t));
-  for (const std::string& name : outputs)
+  for (const std::string& name : map_output_names(morphs))
     for (const std::string& f : files)
       if (same_file(dir / name, f)) {
         report_input_error(f, "writing " + (dir / name).string() + " would overwrite the input");
@@ -281,213 +213,20 @@ int run_map(const Arguments& args) {
   }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  using nlohmann::json;
-  json j;
-  auto describe = [&](int i, const mesh::Mesh& surface) {
-    return json{{"path", files[i]}, {"absolute_path", fs::absolute(files[i]).string()}, {"sha256", sha256_file(files[i])}, {"vertices", meshes[i].mesh.number_of_vertices()},
-                {"faces", meshes[i].mesh.number_of_faces()}, {"genus", i == 0 ? g0 : g1}, {"surface_vertices", surface.number_of_vertices()}};
-  };
-  j["source"] = describe(0, m.source.sliced.surface);
-  j["target"] = describe(1, m.target.sliced.surface);
-  j["genus"] = m.genus;
-  j["rotate"] = m.rotate;
-  j["source_basis"] = m.source_basis;
-  j["target_basis"] = m.target_basis;
-  j["homology_matrix"] = m.predicted;
-  j["homology_matrix_measured"] = m.computed;
-  if (wanted) j["homology_requested"] = *wanted;
-  j["preview"] = options.preview;
+  MapRun run;
+  run.files[0] = files[0];
+  run.files[1] = files[1];
+  run.meshes[0] = &meshes[0];
+  run.meshes[1] = &meshes[1];
+  run.genus = g0;
+  run.boundaries = boundaries[0];
+  run.options = &options;
+  run.wanted = &wanted;
+  run.map = &m;
+  run.features = fm ? &*fm : nullptr;
+  run.seconds = total;
+  if (!write_map_outputs(dir, run, morphs)) return kExitInvalidInput;
   const map::MapCertificate& c = m.certificate;
-  const bool closed = boundaries[0] == 0;
-  j["certificate"] = {{"source_embedding_injective", c.source_embedding_injective},
-                      {"target_embedding_injective", c.target_embedding_injective},
-                      {"overlay_valid", c.overlay_valid},
-                      {closed ? "metamesh_closed_manifold" : "metamesh_manifold_with_boundary", c.metamesh_manifold},
-                      {"contains_every_vertex", c.contains_every_vertex},
-                      {"homology_matches_request", c.homology_matches_prediction && (!wanted || m.predicted == *wanted)},
-                      {"valid", c.valid()},
-                      {"problem", c.problem}};
-  j["boundary_loops"] = boundaries[0];
-  {
-    json h;
-    h["mode"] = options.homotopy_auto ? "auto" : wanted ? "requested" : "bases and rotation";
-    // (a vertex of the target as numbered in its file)
-    auto target_vertex_number = [&](std::uint32_t v) { return meshes[1].input_vertex.empty() ? v : static_cast<std::uint32_t>(meshes[1].input_vertex[v]); };
-    if (m.target_base != map::ClassCandidate::kDefaultBase) h["target_base"] = target_vertex_number(m.target_base);
-    json list = json::array();
-    std::size_t chosen = 0;
-    for (std::size_t i = 0; i < m.candidates.size(); ++i) {
-      const map::ClassCandidate& cc = m.candidates[i];
-      json c = {{"homology_matrix", cc.homology}, {"energy", std::isfinite(cc.energy) ? json(cc.energy) : json(nullptr)}, {"relaxed", cc.relaxed}};
-      if (cc.target_base != map::ClassCandidate::kDefaultBase) {
-        c["target_base"] = target_vertex_number(cc.target_base);  // map it again: --target-base V --rotate K
-        c["rotate"] = cc.rotate;
-      }
-      list.push_back(std::move(c));
-      if (cc.homology == m.predicted && cc.target_base == m.target_base) chosen = i;
-    }
-    h["candidates"] = list;
-    if (!m.candidates.empty()) h["chosen"] = chosen;
-    j["homotopy"] = h;
-  }
-  {
-    const relax::RelaxReport& rr = m.relaxation;
-    const bool cut_tree = fm && !fm->on_sphere();  // relaxed in its cut disk (relax/disk_relax.h)
-    std::string status = rr.relaxed ? std::string("relaxed") : rr.status;
-    if (cut_tree && options.relax == map::MapOptions::Relax::Never) status = "not asked (--no-relax): the paper's cut tree";
-    else if (cut_tree && !fm->sphere_status.empty())
-      status += " (the sphere map with the points pinned failed: " + fm->sphere_status + "; the cut tree was used)";
-    j["relaxation"] = {{"requested", options.relax == map::MapOptions::Relax::Always},
-                       {"relaxed", rr.relaxed},
-                       {"status", status},
-                       {"energy_raw", std::isfinite(rr.energy_before) ? json(rr.energy_before) : json(nullptr)},
-                       {"energy_relaxed", rr.relaxed ? json(rr.energy_after) : json(nullptr)},
-                       {"source_evened", rr.source_relaxed},
-                       {"source_status", rr.source_relaxed ? std::string("evened") : rr.source_status},
-                       {"iterations", {{"source", rr.source_iterations}, {"target", rr.target_iterations}, {"map", rr.iterations}}},
-                       {"seam_crossings", {{"source", rr.source_seam_crossings}, {"target", rr.seam_crossings}}},
-                       {"torus_class", rr.torus_class},
-                       {"seconds", rr.seconds}};
-  }
-  if (fm) {
-    const features::FeatureAlignment& fa = fm->features;
-    j["features"] = fa.curves + fa.points;
-    j["feature_curves"] = fa.curves;
-    j["point_features"] = fa.points;
-    j["genus_after_features"] = fa.expected_doubled_genus;
-    j["genus_after_features_measured"] = {{"source", fa.doubled_genus_source ? json(*fa.doubled_genus_source) : json(nullptr)},
-                                          {"target", fa.doubled_genus_target ? json(*fa.doubled_genus_target) : json(nullptr)}};
-    j["tethers"] = {{"count", fa.tethers}, {"source_edges", fa.source_tether_edges}, {"target_edges", fa.target_tether_edges}};
-    j["polygon_sides"] = fa.word.size();
-    json list = json::array();
-    for (std::size_t i = 0; i < fm->source_curves.size(); ++i) {
-      auto file_indices = [&](int side, const features::FeatureCurve& fc) {
-        std::vector<std::size_t> v;
-        for (mesh::Vertex x : fc.vertices) v.push_back(meshes[side].input_vertex.empty() ? x.idx() : meshes[side].input_vertex[x.idx()]);
-        return v;
-      };
-      list.push_back({{"name", fm->source_curves[i].name},
-                      {"source_vertices", file_indices(0, fm->source_curves[i])},
-                      {"target_vertices", file_indices(1, fm->target_curves[i])},
-                      {"aligned", i < fa.aligned.size() ? json(static_cast<bool>(fa.aligned[i])) : json(nullptr)}});
-    }
-    j["feature_curves_list"] = list;
-    json rims = json::array();
-    for (bool a : fa.boundaries_aligned) rims.push_back(a);
-    j["boundaries_aligned"] = rims;  // per boundary loop, in the file's "boundaries" order
-    if (fa.boundary_start) {
-      // a disc without features: the target boundary vertex (as numbered in its file) the map starts from, and each start tried
-      const std::uint32_t v = fa.boundary_start->idx();
-      j["boundary_start"] = {{"target_vertex", meshes[1].input_vertex.empty() ? v : meshes[1].input_vertex[v]}, {"energies", fa.start_energies}};
-    }
-    j["certificate"]["features_aligned"] = c.features_aligned;
-  }
-  j["timings_s"] = {{"features", m.timings.features}, {"bases", m.timings.bases}, {"embeddings", m.timings.embeddings}, {"relax", m.timings.relax},
-                    {"overlay", m.timings.overlay},
-                    {"metamesh", m.timings.metamesh}, {"homology", m.timings.homology}, {"total", total}};
-  const Coding coding(m.source.sliced.surface);
-  bool ok = true;
-  if (!options.preview && c.metamesh_manifold && c.contains_every_vertex) {
-    const mesh::Mesh& mm = m.meta.mesh;
-    const auto faces = mesh::triangle_indices(mm);
-    std::vector<PlyVertex> v;
-    for (auto x : mm.vertices()) v.push_back({mm.point(x), &m.meta.target_position[x.idx()], coding.smooth(mm.point(x))});
-    const mesh::TopologyReport r = mesh::compute_topology_report(mm);
-    j["metamesh"] = {{"vertices", r.vertices}, {"edges", r.edges}, {"faces", r.faces}, {"euler_characteristic", r.euler_characteristic},
-                     {"ratio_to_inputs", static_cast<double>(r.vertices) /
-                                             static_cast<double>(meshes[0].mesh.number_of_vertices() + meshes[1].mesh.number_of_vertices())}};
-    j["distortion"] = distortion_json(m.distortion);
-    ok = ok && write_ply(dir / "metamesh.ply", v, faces, true);
-    for (double t : morphs) {
-      std::vector<PlyVertex> w = v;
-      for (auto x : mm.vertices()) {
-        const mesh::Point3 &a = mm.point(x), &b = m.meta.target_position[x.idx()];
-        w[x.idx()].p = mesh::Point3((1 - t) * a.x() + t * b.x(), (1 - t) * a.y() + t * b.y(), (1 - t) * a.z() + t * b.z());
-      }
-      ok = ok && write_ply(dir / morph_name(t), w, faces, false);
-    }
-    // The inputs coloured by the coding; the target through the map (each target vertex is a
-    // meta-vertex, whose source position gives its colour), and the source's checkerboard
-    // carried to the target.
-    auto coloured = [&](const mesh::Mesh& s, const std::vector<mesh::Vertex>& at, bool target, bool checker) {
-      std::vector<PlyVertex> out;
-      for (auto x : s.vertices()) {
-        const mesh::Point3& on_source = target ? mm.point(at[x.idx()]) : s.point(x);
-        out.push_back({s.point(x), nullptr, checker ? coding.checker(on_source) : coding.smooth(on_source)});
-      }
-      return out;
-    };
-    // The input meshes: their vertices are the first ones of the (subdivided) surfaces.
-    const mesh::Mesh& ss = meshes[0].mesh;
-    const mesh::Mesh& ts = meshes[1].mesh;
-    ok = ok && write_ply(dir / "source_colored.ply", coloured(ss, m.meta.source_vertex_at, false, false), mesh::triangle_indices(ss), false);
-    ok = ok && write_ply(dir / "target_colored.ply", coloured(ts, m.meta.target_vertex_at, true, false), mesh::triangle_indices(ts), false);
-    // transfer.ply: the source file's own vertex colours when it has them, interpolated at each
-    // target vertex's place on the source; else the source's checkerboard.
-    std::vector<PlyVertex> transfer = coloured(ts, m.meta.target_vertex_at, true, true);
-    const std::vector<mesh::Rgb>& colors = meshes[0].vertex_colors;
-    if (!colors.empty()) {
-      for (auto x : ts.vertices()) {
-        double rgb[3] = {0, 0, 0};
-        for (const auto& [input, w] : map::source_input_location(m, m.meta.target_vertex_at[x.idx()]))
-          for (int i = 0; i < 3; ++i) rgb[i] += w * colors[input.idx()][i];
-        for (int i = 0; i < 3; ++i) transfer[x.idx()].rgb[i] = static_cast<int>(std::clamp(std::lround(rgb[i]), 0L, 255L));
-      }
-    }
-    j["transfer"] = colors.empty() ? "source checkerboard (the source file has no vertex colours)" : "source vertex colours";
-    ok = ok && write_ply(dir / "transfer.ply", transfer, mesh::triangle_indices(ts), false);
-  }
-  if (options.preview) {
-    // The quick look (the paper's section 4): each target vertex located in the source's
-    // embedding, its position on the source giving its colour; no meta-mesh.
-    const exact::PlanarTriangulation source_planar = m.source.planar();
-    const exact::PointLocator locator(source_planar);
-    const mesh::Mesh& sd = m.source.sliced.disk.mesh;
-    const mesh::Mesh& ts = meshes[1].mesh;
-    std::vector<std::uint32_t> copy(m.target.sliced.surface.number_of_vertices(), UINT32_MAX);
-    for (std::uint32_t d = 0; d < m.target.uv.size(); ++d) {
-      const std::uint32_t v = m.target.sliced.disk.original_vertex[d].idx();
-      if (copy[v] == UINT32_MAX) copy[v] = d;
-    }
-    std::ofstream csv(dir / "correspondence.csv");
-    csv.precision(std::numeric_limits<double>::max_digits10);
-    csv << "target_vertex,source_surface_face,b0,b1,b2,x,y,z\n";
-    std::vector<PlyVertex> tv;
-    std::size_t located = 0;
-    for (auto x : ts.vertices()) {
-      const auto at = locator.locate(m.target.uv[copy[x.idx()]]);
-      mesh::Point3 on_source = ts.point(x);
-      if (at) {
-        ++located;
-        const auto& tri = source_planar.triangles[at->triangle];
-        double p[3] = {0, 0, 0};
-        for (int k = 0; k < 3; ++k)
-          for (int i = 0; i < 3; ++i) p[i] += at->barycentric[k] * sd.point(mesh::Vertex(tri[k]))[i];
-        on_source = mesh::Point3(p[0], p[1], p[2]);
-        csv << x.idx() << ',' << at->triangle << ',' << at->barycentric[0] << ',' << at->barycentric[1] << ',' << at->barycentric[2] << ','
-            << p[0] << ',' << p[1] << ',' << p[2] << '\n';
-      }
-      tv.push_back({ts.point(x), nullptr, coding.smooth(on_source)});
-    }
-    std::vector<PlyVertex> sv;
-    for (auto x : meshes[0].mesh.vertices()) sv.push_back({meshes[0].mesh.point(x), nullptr, coding.smooth(meshes[0].mesh.point(x))});
-    ok = ok && static_cast<bool>(csv) && write_ply(dir / "target_colored.ply", tv, mesh::triangle_indices(ts), false) &&
-         write_ply(dir / "source_colored.ply", sv, mesh::triangle_indices(meshes[0].mesh), false);
-    j["correspondence"] = {{"target_vertices", ts.number_of_vertices()}, {"located", located}};
-    if (located != ts.number_of_vertices()) {
-      report_input_error(target_file, "preview: " + std::to_string(ts.number_of_vertices() - located) + " target vertices fall outside the source's domain");
-      ok = false;
-    }
-  }
-  {
-    std::ofstream r(dir / "report.json");
-    r << j.dump(1) << '\n';
-    ok = ok && static_cast<bool>(r);
-  }
-  if (!ok) {
-    report_input_error(dir.string(), "cannot write the outputs");
-    return kExitInvalidInput;
-  }
   if (!options.preview && !c.valid()) {
     report_input_error(source_file, "the map failed its certificate: " + c.problem);
     return kExitInvalidInput;
