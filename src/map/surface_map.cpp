@@ -9,6 +9,7 @@
 #include "mesh/topology_report.h"
 #include "mesh/triangle_indices.h"
 #include "topology/homology.h"
+#include "mesh/interrupt.h"
 
 #include <gmpxx.h>
 
@@ -261,7 +262,10 @@ Vertex default_base(const Mesh& m) {
 topology::BasisSet default_bases(const Mesh& m, std::size_t count) {
   topology::BasisOptions o;
   o.count = count;
-  return topology::canonical_bases(m, default_base(m), o);
+  mesh::check_interrupt();
+  topology::BasisSet set = topology::canonical_bases(m, default_base(m), o);
+  mesh::check_interrupt();
+  return set;
 }
 
 Matrix predicted_homology(const topology::BasisSet& ss, const topology::BasisSet& ts, std::size_t i, std::size_t j, int k) {
@@ -318,6 +322,7 @@ std::optional<Choice> realize_homology(const topology::BasisSet& ss, const topol
 bool overlay_and_glue(SurfaceMap& out, GluedOverlay& g, std::size_t boundaries) {
   const int genus = out.genus;
   // 3. Exact overlay of the two embeddings.
+  mesh::check_interrupt();
   auto t0 = std::chrono::steady_clock::now();
   g.pa = out.source.planar();
   g.pb = out.target.planar();
@@ -332,6 +337,7 @@ bool overlay_and_glue(SurfaceMap& out, GluedOverlay& g, std::size_t boundaries) 
   out.timings.overlay = seconds_since(t0);
 
   // 4. Meta-mesh: triangulate, lift, glue the partner sides.
+  mesh::check_interrupt();
   t0 = std::chrono::steady_clock::now();
   const exact::MetaTriangulation tri = exact::triangulate_faces(out.overlay, ta, tb);
   const std::vector<exact::MetaVertexLocation> at = exact::locate_meta_vertices(out.overlay, ta, tb);

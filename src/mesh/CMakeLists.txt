@@ -1,6 +1,7 @@
 # topomap::mesh — reading, validating and summarizing input meshes (pipeline stage 1).
 add_library(topomap_mesh STATIC
   allocator.cpp
+  interrupt.cpp
   memory_budget.cpp
   mesh_status.cpp
   format_prescan.cpp

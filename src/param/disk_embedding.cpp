@@ -1,6 +1,7 @@
 #include "param/disk_embedding.h"
 
 #include "mesh/triangle_indices.h"
+#include "mesh/interrupt.h"
 
 #include <algorithm>
 #include <chrono>
@@ -59,6 +60,7 @@ std::vector<std::uint32_t> vertices_of(const exact::PlanarTriangulation& t, cons
 }  // namespace
 
 DiskEmbedding embed_disk(SlicedSurface s, const EmbedOptions& options) {
+  mesh::check_interrupt();
   DiskEmbedding e;
   const int genus = static_cast<int>(s.loops.size() / 2);
   e.domain = s.word == canonical_letters(genus) ? polygon_domain(genus) : word_domain(s.word);

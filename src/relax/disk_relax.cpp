@@ -3,6 +3,7 @@
 #include "relax/local_global.h"
 
 #include "exact/point_locator.h"
+#include "mesh/interrupt.h"
 
 #include <Eigen/Dense>
 
@@ -360,6 +361,7 @@ std::optional<param::DiskEmbedding> relax_disk(const param::DiskEmbedding& e, co
   auto measured = [&] { return onto ? r.map_energy() : r.energy(); };
   before = measured();
   while (iterations < options.max_iterations) {
+    mesh::check_interrupt();
     const double last = r.energy();
     if (!r.step()) break;
     ++iterations;

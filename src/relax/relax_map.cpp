@@ -6,6 +6,7 @@
 #include "mesh/build_mesh.h"
 #include "mesh/distortion.h"
 #include "topology/cut_mesh.h"
+#include "mesh/interrupt.h"
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
@@ -1056,6 +1057,7 @@ namespace {
 int iterate(Relaxation& r, const RelaxOptions& options) {
   int done = 0;
   while (done < options.max_iterations) {
+    mesh::check_interrupt();
     const double before = r.energy();
     if (!r.step()) break;
     ++done;

@@ -3,6 +3,7 @@
 #include "mesh/build_mesh.h"
 #include "relax/local_global.h"
 #include "topology/cut_mesh.h"
+#include "mesh/interrupt.h"
 
 #include <algorithm>
 #include <chrono>
@@ -804,6 +805,7 @@ class SphereMover {
 int iterate(SphereMover& r, int max_iterations, double tolerance) {
   int done = 0;
   while (done < max_iterations) {
+    mesh::check_interrupt();
     const double before = r.energy();
     if (!r.step()) break;
     ++done;
