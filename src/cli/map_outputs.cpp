@@ -83,6 +83,20 @@ std::string morph_name(double t) {
 
 }  // namespace
 
+nlohmann::json certificate_json(const MapRun& run) {
+  const map::MapCertificate& c = run.map->certificate;
+  nlohmann::json j = {{"source_embedding_injective", c.source_embedding_injective},
+                      {"target_embedding_injective", c.target_embedding_injective},
+                      {"overlay_valid", c.overlay_valid},
+                      {run.boundaries == 0 ? "metamesh_closed_manifold" : "metamesh_manifold_with_boundary", c.metamesh_manifold},
+                      {"contains_every_vertex", c.contains_every_vertex},
+                      {"homology_matches_request", c.homology_matches_prediction && (!*run.wanted || run.map->predicted == **run.wanted)},
+                      {"valid", c.valid()},
+                      {"problem", c.problem}};
+  if (run.features) j["features_aligned"] = c.features_aligned;
+  return j;
+}
+
 std::vector<std::string> map_output_names(const std::vector<double>& morphs) {
   std::vector<std::string> names = {"report.json", "metamesh.ply", "source_colored.ply", "target_colored.ply", "transfer.ply", "correspondence.csv"};
   for (double t : morphs) names.push_back(morph_name(t));
@@ -118,14 +132,7 @@ bool write_map_outputs(const fs::path& dir, const MapRun& run, const std::vector
   j["preview"] = options.preview;
   const map::MapCertificate& c = m.certificate;
   const bool closed = boundaries[0] == 0;
-  j["certificate"] = {{"source_embedding_injective", c.source_embedding_injective},
-                      {"target_embedding_injective", c.target_embedding_injective},
-                      {"overlay_valid", c.overlay_valid},
-                      {closed ? "metamesh_closed_manifold" : "metamesh_manifold_with_boundary", c.metamesh_manifold},
-                      {"contains_every_vertex", c.contains_every_vertex},
-                      {"homology_matches_request", c.homology_matches_prediction && (!wanted || m.predicted == *wanted)},
-                      {"valid", c.valid()},
-                      {"problem", c.problem}};
+  j["certificate"] = certificate_json(run);
   j["boundary_loops"] = boundaries[0];
   {
     json h;
@@ -199,7 +206,6 @@ bool write_map_outputs(const fs::path& dir, const MapRun& run, const std::vector
       const std::uint32_t v = fa.boundary_start->idx();
       j["boundary_start"] = {{"target_vertex", meshes[1]->input_vertex.empty() ? v : meshes[1]->input_vertex[v]}, {"energies", fa.start_energies}};
     }
-    j["certificate"]["features_aligned"] = c.features_aligned;
   }
   j["timings_s"] = {{"features", m.timings.features}, {"bases", m.timings.bases}, {"embeddings", m.timings.embeddings}, {"relax", m.timings.relax},
                     {"overlay", m.timings.overlay},

@@ -7,6 +7,8 @@
 #include "map/surface_map.h"
 #include "mesh/load_mesh.h"
 
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -26,6 +28,9 @@ struct MapRun {
   const features::FeatureMap* features = nullptr;      // a feature map (its `map` moved into *map), or null
   double seconds = 0;                                  // end to end
 };
+
+// report.json's "certificate": each part of the map's certificate, validity and the first problem.
+nlohmann::json certificate_json(const MapRun& run);
 
 // The names of the files write_map_outputs writes for these morph times.
 std::vector<std::string> map_output_names(const std::vector<double>& morphs);

@@ -91,6 +91,9 @@ LoadedMesh load_soup(PolygonSoup soup, const LoadOptions& options) {
   if (!out.ok()) return out;
   out.input_vertex = std::move(v.input_vertex);
   out.mesh = mesh_from_valid_soup(v.soup);
+  out.face_corners.reserve(v.soup.polygons.size());
+  for (const auto& p : v.soup.polygons)
+    out.face_corners.push_back({static_cast<std::uint32_t>(p[0]), static_cast<std::uint32_t>(p[1]), static_cast<std::uint32_t>(p[2])});
   return out;
 }
 

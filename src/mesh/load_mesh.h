@@ -7,7 +7,10 @@
 #include "mesh/mesh_types.h"
 #include "mesh/validate_soup.h"
 
+#include <array>
+#include <cstdint>
 #include <filesystem>
+#include <vector>
 
 namespace topomap::mesh {
 
@@ -24,6 +27,9 @@ struct LoadedMesh {
   std::vector<std::string> warnings;
   std::vector<std::size_t> input_vertex;  // mesh vertex index -> file vertex index
   std::vector<Rgb> vertex_colors;         // per mesh vertex, when the file has vertex colours
+  // Per mesh face, its corners in the order the file lists them (mesh numbering); Surface_mesh
+  // may start a face's cycle at another corner. For triangle files face i is the file's face i.
+  std::vector<std::array<std::uint32_t, 3>> face_corners;
   // What could be counted even when the mesh is invalid (for reports).
   std::size_t soup_vertices = 0, soup_faces = 0, soup_edges = 0, soup_components = 0;
 
