@@ -4,11 +4,14 @@
 // once) or as a file path, and go through the same validation as the command's files: a bad
 // mesh raises ValueError with the command's one-line reason. Results are numpy arrays and plain
 // Python objects; nothing is written unless asked. Long computations release the GIL.
+#include "cli/closed_input.h"
 #include "cli/commands.h"
 #include "cli/distortion_json.h"
 #include "cli/info_report.h"
+#include "cli/map_outputs.h"
 #include "features/feature_map.h"
 #include "map/surface_map.h"
+#include "mesh/interrupt.h"
 #include "mesh/load_mesh.h"
 #include "mesh/topology_report.h"
 #include "mesh/triangle_indices.h"
@@ -18,11 +21,25 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Polygon_mesh_processing/locate.h>
+
 #include <nlohmann/json.hpp>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 namespace py = pybind11;
 using namespace topomap;
@@ -33,16 +50,68 @@ namespace {
 // command writes: numbers, strings, booleans, null, lists, objects).
 py::object to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 
+// Runs `work` on a thread of its own that watches an interrupt flag, while the calling (Python)
+// thread waits without the GIL and looks for signals every 50 ms: Ctrl-C raises the flag, the
+// work stops at its next check (mesh::check_interrupt) and KeyboardInterrupt is raised here.
+// Exceptions of the work are rethrown here.
+template <class Work>
+auto interruptible(Work&& work) -> decltype(work()) {
+  using Result = decltype(work());
+  std::atomic<bool> stop{false};
+  std::optional<Result> result;
+  std::exception_ptr error;
+  std::mutex mutex;
+  std::condition_variable finished;
+  bool done = false;
+  std::thread worker([&] {
+    {
+      const mesh::InterruptWatch watch(&stop);
+      try {
+        result.emplace(work());
+      } catch (...) {
+        error = std::current_exception();
+      }
+    }
+    const std::lock_guard<std::mutex> lock(mutex);
+    done = true;
+    finished.notify_one();
+  });
+  for (;;) {
+    {
+      const py::gil_scoped_release unlocked;
+      std::unique_lock<std::mutex> lock(mutex);
+      if (finished.wait_for(lock, std::chrono::milliseconds(50), [&] { return done; })) break;
+    }
+    if (PyErr_CheckSignals() != 0) {  // the signal's handler raised (KeyboardInterrupt)
+      stop = true;
+      {
+        const py::gil_scoped_release unlocked;
+        worker.join();
+      }
+      throw py::error_already_set();
+    }
+  }
+  {
+    const py::gil_scoped_release unlocked;
+    worker.join();
+  }
+  if (error) std::rethrow_exception(error);
+  return std::move(*result);
+}
+
 struct Input {
   std::string name;  // for messages: the path, or "source" / "target" / "mesh" for arrays
   mesh::LoadedMesh loaded;
+  bool from_file = false;
+  mesh::PolygonSoup soup;  // arrays: what was given, for Map.save to write as the input file
 };
 
 bool is_path(const py::handle& h) { return py::isinstance<py::str>(h) || py::hasattr(h, "__fspath__"); }
 
 // A mesh given as (V, F) arrays or a file path, read and validated (invalid meshes come back
 // with their errors). Raises ValueError for arrays of the wrong shape or kind.
-mesh::LoadedMesh load_any(const py::object& v, const py::object& f, const std::string& role, std::string& name) {
+mesh::LoadedMesh load_any(const py::object& v, const py::object& f, const std::string& role, std::string& name,
+                          mesh::PolygonSoup* kept = nullptr) {
   if (is_path(v)) {
     if (!f.is_none()) throw py::value_error(role + ": give a file path or (V, F) arrays, not both");
     name = py::str(py::module_::import("os").attr("fspath")(v)).cast<std::string>();
@@ -70,13 +139,15 @@ mesh::LoadedMesh load_any(const py::object& v, const py::object& f, const std::s
     }
     soup.polygons.push_back(std::move(face));
   }
+  if (kept) *kept = soup;
   return mesh::load_soup(std::move(soup));
 }
 
 // The same, refused (ValueError with the command's one-line reason) unless valid.
 Input read_input(const py::object& v, const py::object& f, const std::string& role) {
   Input in;
-  in.loaded = load_any(v, f, role, in.name);
+  in.from_file = is_path(v);
+  in.loaded = load_any(v, f, role, in.name, &in.soup);
   if (!in.loaded.ok()) throw py::value_error(in.name + ": " + in.loaded.errors.front().describe());
   return in;
 }
@@ -117,8 +188,7 @@ Input closed_input(const py::object& v, const py::object& f, long& genus) {
 
 topology::BasisSet bases_of(const Input& in, std::size_t count) {
   try {
-    py::gil_scoped_release unlocked;
-    return map::default_bases(in.loaded.mesh, count);
+    return interruptible([&] { return map::default_bases(in.loaded.mesh, count); });
   } catch (const std::runtime_error& e) {
     throw py::value_error(in.name + ": " + e.what());
   } catch (const std::invalid_argument& e) {
@@ -126,15 +196,82 @@ topology::BasisSet bases_of(const Input& in, std::size_t count) {
   }
 }
 
+// Closest-point location on a triangle mesh (CGAL's AABB tree): the face and barycentric weights.
+class Locator {
+ public:
+  explicit Locator(const mesh::Mesh& m) : mesh_(m) { CGAL::Polygon_mesh_processing::build_AABB_tree(m, tree_); }
+  std::pair<mesh::Face, std::array<double, 3>> locate(const mesh::Point3& p) const {
+    const auto at = CGAL::Polygon_mesh_processing::locate_with_AABB_tree(p, tree_, mesh_);
+    return {at.first, {at.second[0], at.second[1], at.second[2]}};
+  }
+
+ private:
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<mesh::Kernel, CGAL::AABB_face_graph_triangle_primitive<mesh::Mesh>>>;
+  const mesh::Mesh& mesh_;
+  Tree tree_;
+};
+
+// A meta-face's corners in the order of its row of Map.faces (mesh::triangle_indices).
+std::array<mesh::Vertex, 3> row_corners(const mesh::Mesh& m, mesh::Face f) {
+  const auto h = m.halfedge(f);
+  return {m.target(h), m.target(m.next(h)), m.source(h)};
+}
+// CGAL's locate gives weights of source(halfedge(f)), target(...), target(next(...)): reordered
+// to row_corners' order.
+std::array<double, 3> row_weights(const std::array<double, 3>& w) { return {w[1], w[2], w[0]}; }
+
+// An input face's corners in the order of its row of F (as the array or file lists them).
+std::array<mesh::Vertex, 3> input_corners(const mesh::LoadedMesh& in, std::size_t f) {
+  const auto& c = in.face_corners[f];
+  return {mesh::Vertex(c[0]), mesh::Vertex(c[1]), mesh::Vertex(c[2])};
+}
+
+// Weights of p in the triangle (a, b, c), p projected onto its plane.
+std::array<double, 3> weights_in(const mesh::Point3& a, const mesh::Point3& b, const mesh::Point3& c, const mesh::Point3& p) {
+  const auto w = CGAL::Polygon_mesh_processing::barycentric_coordinates(a, b, c, p, mesh::Kernel());
+  return {w[0], w[1], w[2]};
+}
+
+// One side's view of the meta-mesh: per meta-face the input face it lies in and its corners'
+// weights there (M, M x 3 x 3), as numpy arrays, computed once.
+struct FaceLocation {
+  py::array_t<std::int64_t> face;
+  py::array_t<double> weights;
+};
+
 // A computed map and what the Python side reads off it.
 struct Map {
   Input source, target;
   map::SurfaceMap m;
-  std::optional<features::FeatureAlignment> features;
+  std::optional<features::FeatureMap> fm;  // a feature map (its `map` moved into m)
+  map::MapOptions options;
+  std::optional<map::Matrix> wanted;
+  long genus = 0;
+  std::size_t boundaries = 0;
+  double seconds = 0;
+  std::optional<py::array_t<std::int64_t>> faces_array;
+  std::optional<FaceLocation> on_source, on_target;
+  std::unique_ptr<Locator> meta_locator;  // on the meta-mesh's source geometry
 
-  py::array_t<double> source_positions() const { return points_array(mesh_points(m.meta.mesh)); }
-  py::array_t<double> target_positions() const { return points_array(m.meta.target_position); }
-  py::array_t<std::int64_t> faces() const { return triangles_array(m.meta.mesh); }
+  // The meta-vertices' positions, viewed in place (read-only, kept alive by the Map).
+  static py::array_t<double> view(const mesh::Point3* p, std::size_t n, py::handle owner) {
+    static_assert(sizeof(mesh::Point3) == 3 * sizeof(double));
+    py::array_t<double> a({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(3)},
+                          {static_cast<py::ssize_t>(sizeof(mesh::Point3)), static_cast<py::ssize_t>(sizeof(double))},
+                          reinterpret_cast<const double*>(p), owner);
+    py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+    return a;
+  }
+  py::array_t<double> source_positions(py::handle self) const {
+    const mesh::Mesh& mm = m.meta.mesh;
+    if (mm.has_garbage()) return points_array(mesh_points(mm));
+    return view(mm.points().data(), mm.number_of_vertices(), self);
+  }
+  py::array_t<double> target_positions(py::handle self) const { return view(m.meta.target_position.data(), m.meta.target_position.size(), self); }
+  py::array_t<std::int64_t> faces() {
+    if (!faces_array) faces_array = triangles_array(m.meta.mesh);
+    return *faces_array;
+  }
   // Per input vertex (as numbered in the array or file), its meta-vertex.
   py::array_t<std::int64_t> vertex_at(bool target) const {
     const Input& in = target ? this->target : source;
@@ -155,48 +292,202 @@ struct Map {
     }
     return points_array(p);
   }
-  // Values per source vertex (n or n x k) carried to the target's vertices: each target vertex
-  // is a meta-vertex inside a source triangle; the values are interpolated there.
-  py::array_t<double> transfer(const py::array_t<double, py::array::c_style | py::array::forcecast>& values) const {
-    const std::size_t n = source.loaded.soup_vertices;
-    if ((values.ndim() != 1 && values.ndim() != 2) || static_cast<std::size_t>(values.shape(0)) != n)
-      throw py::value_error("transfer: expected one value (or row) per source vertex: " + std::to_string(n) + " rows");
-    const py::ssize_t k = values.ndim() == 2 ? values.shape(1) : 1;
-    const double* data = values.data();
-    const mesh::Mesh& tm = target.loaded.mesh;
-    const std::size_t width = static_cast<std::size_t>(k);
-    std::vector<double> out(tm.number_of_vertices() * width, 0.0);
-    for (mesh::Vertex x : tm.vertices())
-      for (const auto& [input, w] : map::source_input_location(m, m.meta.target_vertex_at[x.idx()])) {
-        const std::size_t row = source.loaded.input_vertex[input.idx()];
-        for (std::size_t j = 0; j < width; ++j) out[x.idx() * width + j] += w * data[row * width + j];
+
+  // Per meta-face, the input face of one side it lies in and its corners' weights there: the
+  // face is located at the meta-face's centroid (CGAL's AABB tree on the input), the corners'
+  // weights computed in that face's plane.
+  const FaceLocation& located(bool target_side) {
+    std::optional<FaceLocation>& cache = target_side ? on_target : on_source;
+    if (cache) return *cache;
+    const mesh::Mesh& mm = m.meta.mesh;
+    const mesh::LoadedMesh& side = (target_side ? target : source).loaded;
+    const mesh::Mesh& input = side.mesh;
+    auto position = [&](mesh::Vertex v) -> const mesh::Point3& { return target_side ? m.meta.target_position[v.idx()] : mm.point(v); };
+    const std::size_t n = mm.number_of_faces();
+    std::vector<std::int64_t> face(n);
+    std::vector<double> weights(9 * n);
+    {
+      const py::gil_scoped_release unlocked;
+      const Locator locator(input);
+      for (mesh::Face f : mm.faces()) {
+        const std::array<mesh::Vertex, 3> c = row_corners(mm, f);
+        const mesh::Point3 &p0 = position(c[0]), &p1 = position(c[1]), &p2 = position(c[2]);
+        const mesh::Point3 centroid((p0.x() + p1.x() + p2.x()) / 3, (p0.y() + p1.y() + p2.y()) / 3, (p0.z() + p1.z() + p2.z()) / 3);
+        const mesh::Face in = locator.locate(centroid).first;
+        face[f.idx()] = in.idx();
+        const std::array<mesh::Vertex, 3> t = input_corners(side, in.idx());
+        for (int k = 0; k < 3; ++k) {
+          const std::array<double, 3> w = weights_in(input.point(t[0]), input.point(t[1]), input.point(t[2]), position(c[k]));
+          for (int j = 0; j < 3; ++j) weights[9 * f.idx() + 3 * k + j] = w[j];
+        }
       }
-    // rows in the target's numbering (isolated vertices get NaN)
-    const std::size_t rows = target.loaded.soup_vertices;
+    }
+    FaceLocation out;
+    out.face = py::array_t<std::int64_t>(static_cast<py::ssize_t>(n), face.data());
+    out.weights = py::array_t<double>({static_cast<py::ssize_t>(n), py::ssize_t{3}, py::ssize_t{3}}, weights.data());
+    cache = std::move(out);
+    return *cache;
+  }
+  py::tuple face_location(bool target_side) {
+    const FaceLocation& l = located(target_side);
+    return py::make_tuple(l.face, l.weights);
+  }
+
+  // Points on the source, given as positions (n x 3, each taken to its closest point of the
+  // source) or as (faces, weights) of the source's triangles: their images on the target as
+  // (faces, weights) of the target's triangles. The meta-face a point falls in carries it
+  // affinely (the map is linear on each meta-face).
+  py::tuple locate_on_target(const py::object& points, const py::object& weights) {
+    const mesh::Mesh& sm = source.loaded.mesh;
+    std::vector<mesh::Point3> p;
+    if (weights.is_none()) {
+      const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(points);
+      if (!a || a.ndim() != 2 || a.shape(1) != 3) throw py::value_error("locate_on_target: expected points as an (n, 3) array, or faces and weights");
+      const auto r = a.unchecked<2>();
+      for (py::ssize_t i = 0; i < r.shape(0); ++i) p.emplace_back(r(i, 0), r(i, 1), r(i, 2));
+    } else {
+      const auto fa = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(points);
+      const auto wa = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(weights);
+      if (!fa || !wa || fa.ndim() != 1 || wa.ndim() != 2 || wa.shape(1) != 3 || wa.shape(0) != fa.shape(0))
+        throw py::value_error("locate_on_target: expected faces (n,) and weights (n, 3) of the source's triangles");
+      const auto fr = fa.unchecked<1>();
+      const auto wr = wa.unchecked<2>();
+      for (py::ssize_t i = 0; i < fr.shape(0); ++i) {
+        if (fr(i) < 0 || static_cast<std::size_t>(fr(i)) >= sm.number_of_faces())
+          throw py::value_error("locate_on_target: face " + std::to_string(fr(i)) + " is not a face of the source (" + std::to_string(sm.number_of_faces()) + " faces)");
+        const std::array<mesh::Vertex, 3> c = input_corners(source.loaded, static_cast<std::size_t>(fr(i)));
+        double x[3] = {0, 0, 0};
+        for (int k = 0; k < 3; ++k)
+          for (int j = 0; j < 3; ++j) x[j] += wr(i, k) * sm.point(c[k])[j];
+        p.emplace_back(x[0], x[1], x[2]);
+      }
+    }
+    const FaceLocation& t = located(true);
+    const auto tf = t.face.unchecked<1>();
+    const auto tw = t.weights.unchecked<3>();
+    py::array_t<std::int64_t> faces(static_cast<py::ssize_t>(p.size()));
+    py::array_t<double> out({static_cast<py::ssize_t>(p.size()), py::ssize_t{3}});
+    auto fo = faces.mutable_unchecked<1>();
+    auto wo = out.mutable_unchecked<2>();
+    {
+      const py::gil_scoped_release unlocked;
+      if (!meta_locator) meta_locator = std::make_unique<Locator>(m.meta.mesh);
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const auto [mf, cgal_weights] = meta_locator->locate(p[i]);
+        const std::array<double, 3> w = row_weights(cgal_weights);
+        const auto k = static_cast<py::ssize_t>(i);
+        fo(k) = tf(mf.idx());
+        for (int j = 0; j < 3; ++j) wo(k, j) = w[0] * tw(mf.idx(), 0, j) + w[1] * tw(mf.idx(), 1, j) + w[2] * tw(mf.idx(), 2, j);
+      }
+    }
+    return py::make_tuple(faces, out);
+  }
+
+  // Values per vertex of one side (n or n x k) carried to the other side's vertices: each vertex
+  // there is a meta-vertex inside a triangle of this side; the values are interpolated there.
+  py::array_t<double> transfer(const py::array_t<double, py::array::c_style | py::array::forcecast>& values, bool backwards) {
+    const Input& from = backwards ? target : source;
+    const Input& to = backwards ? source : target;
+    const std::size_t n = from.loaded.soup_vertices;
+    if ((values.ndim() != 1 && values.ndim() != 2) || static_cast<std::size_t>(values.shape(0)) != n)
+      throw py::value_error(std::string(backwards ? "transfer_back" : "transfer") + ": expected one value (or row) per " +
+                            (backwards ? "target" : "source") + " vertex: " + std::to_string(n) + " rows");
+    const std::size_t width = values.ndim() == 2 ? static_cast<std::size_t>(values.shape(1)) : 1;
+    const double* data = values.data();
+    const mesh::Mesh& tm = to.loaded.mesh;
+    std::vector<double> out(tm.number_of_vertices() * width, 0.0);
+    if (!backwards) {
+      for (mesh::Vertex x : tm.vertices())
+        for (const auto& [input, w] : map::source_input_location(m, m.meta.target_vertex_at[x.idx()])) {
+          const std::size_t row = source.loaded.input_vertex[input.idx()];
+          for (std::size_t j = 0; j < width; ++j) out[x.idx() * width + j] += w * data[row * width + j];
+        }
+    } else {
+      // each source vertex in a meta-face around it, that meta-face in a target triangle
+      const FaceLocation& t = located(true);
+      const auto tf = t.face.unchecked<1>();
+      const auto tw = t.weights.unchecked<3>();
+      const mesh::Mesh& mm = m.meta.mesh;
+      for (mesh::Vertex x : tm.vertices()) {
+        const mesh::Vertex v = m.meta.source_vertex_at[x.idx()];
+        const auto h = mm.halfedge(v);  // points to v
+        const mesh::Face f = mm.face(h) != mesh::Mesh::null_face() ? mm.face(h) : mm.face(mm.opposite(h));
+        const std::array<mesh::Vertex, 3> c = row_corners(mm, f);
+        const int k = c[0] == v ? 0 : c[1] == v ? 1 : 2;
+        const std::array<mesh::Vertex, 3> b = input_corners(target.loaded, static_cast<std::size_t>(tf(f.idx())));
+        for (int i = 0; i < 3; ++i) {
+          const std::size_t row = target.loaded.input_vertex[b[static_cast<std::size_t>(i)].idx()];
+          const double w = tw(f.idx(), k, i);
+          for (std::size_t j = 0; j < width; ++j) out[x.idx() * width + j] += w * data[row * width + j];
+        }
+      }
+    }
+    // rows in the receiving side's numbering (isolated vertices get NaN)
+    const std::size_t rows = to.loaded.soup_vertices;
     std::vector<py::ssize_t> shape{static_cast<py::ssize_t>(rows)};
-    if (values.ndim() == 2) shape.push_back(k);
+    if (values.ndim() == 2) shape.push_back(static_cast<py::ssize_t>(width));
     py::array_t<double> a(shape);
     double* o = a.mutable_data();
-    std::fill(o, o + rows * static_cast<std::size_t>(k), std::nan(""));
+    std::fill(o, o + rows * width, std::nan(""));
     for (std::size_t v = 0; v < tm.number_of_vertices(); ++v)
-      for (py::ssize_t j = 0; j < k; ++j)
-        o[target.loaded.input_vertex[v] * static_cast<std::size_t>(k) + static_cast<std::size_t>(j)] = out[v * static_cast<std::size_t>(k) + static_cast<std::size_t>(j)];
+      for (std::size_t j = 0; j < width; ++j) o[to.loaded.input_vertex[v] * width + j] = out[v * width + j];
     return a;
   }
-  py::dict certificate() const {
-    const map::MapCertificate& c = m.certificate;
-    py::dict d;
-    d["source_embedding_injective"] = c.source_embedding_injective;
-    d["target_embedding_injective"] = c.target_embedding_injective;
-    d["overlay_valid"] = c.overlay_valid;
-    d["metamesh_manifold"] = c.metamesh_manifold;
-    d["contains_every_vertex"] = c.contains_every_vertex;
-    d["homology_matches_prediction"] = c.homology_matches_prediction;
-    if (c.features_requested) d["features_aligned"] = c.features_aligned;
-    d["valid"] = c.valid();
-    d["problem"] = c.problem;
-    return d;
+
+  // The command's files in `dir` (created if needed). Inputs given as arrays are written there
+  // first, as source.off and target.off, so that report.json names real files and
+  // `topomap verify DIR` can check the map against them.
+  void save(const std::string& dir_name, const std::vector<double>& morphs) {
+    for (double t : morphs)
+      if (!(t >= 0 && t <= 1)) throw py::value_error("save: morph times must be in [0, 1]");
+    const std::filesystem::path dir = dir_name;
+    if (!cli::make_output_dir(dir)) throw py::value_error(dir_name + ": cannot create the output directory");
+    const Input* in[2] = {&source, &target};
+    std::string files[2];
+    for (int i = 0; i < 2; ++i) files[i] = in[i]->from_file ? in[i]->name : (dir / (i == 0 ? "source.off" : "target.off")).string();
+    std::vector<std::string> written = cli::map_output_names(morphs);
+    for (int i = 0; i < 2; ++i)
+      if (!in[i]->from_file) written.push_back(std::filesystem::path(files[i]).filename().string());
+    for (int i = 0; i < 2; ++i)
+      for (const std::string& name : written)
+        if (in[i]->from_file && cli::same_file(dir / name, in[i]->name))
+          throw py::value_error(in[i]->name + ": writing " + (dir / name).string() + " would overwrite the input");
+    for (int i = 0; i < 2; ++i) {
+      if (in[i]->from_file) continue;
+      std::ofstream o(files[i]);
+      o.precision(std::numeric_limits<double>::max_digits10);
+      o << "OFF\n" << in[i]->soup.points.size() << ' ' << in[i]->soup.polygons.size() << " 0\n";
+      for (const auto& p : in[i]->soup.points) o << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
+      for (const auto& f : in[i]->soup.polygons) o << "3 " << f[0] << ' ' << f[1] << ' ' << f[2] << '\n';
+      if (!o) throw py::value_error(files[i] + ": cannot write the input mesh");
+    }
+    const cli::MapRun r = run(files[0], files[1]);
+    bool ok = false;
+    {
+      const py::gil_scoped_release unlocked;
+      ok = cli::write_map_outputs(dir, r, morphs);
+    }
+    if (!ok) throw py::value_error(dir_name + ": cannot write the outputs");
   }
+
+  // What write_map_outputs and certificate_json read, inputs named by `files`.
+  cli::MapRun run(const std::string& source_file, const std::string& target_file) const {
+    cli::MapRun r;
+    r.files[0] = source_file;
+    r.files[1] = target_file;
+    r.meshes[0] = &source.loaded;
+    r.meshes[1] = &target.loaded;
+    r.genus = genus;
+    r.boundaries = boundaries;
+    r.options = &options;
+    r.wanted = &wanted;
+    r.map = &m;
+    r.features = fm ? &*fm : nullptr;
+    r.seconds = seconds;
+    return r;
+  }
+  // report.json's certificate, with the same keys
+  py::object certificate() const { return to_python(cli::certificate_json(run(source.name, target.name))); }
   py::dict timings() const {
     const map::MapTimings& t = m.timings;
     py::dict d;
@@ -207,6 +498,7 @@ struct Map {
     d["overlay"] = t.overlay;
     d["metamesh"] = t.metamesh;
     d["homology"] = t.homology;
+    d["total"] = seconds;  // the whole computation, end to end (inputs read and outputs built excepted)
     return d;
   }
 };
@@ -229,12 +521,19 @@ std::optional<map::Matrix> homology_matrix(const py::object& h, long genus) {
 
 Map compute_map(const py::object& va, const py::object& fa, const py::object& vb, const py::object& fb, int rotate, const py::object& homology,
                 const py::object& features, bool relax, bool homotopy_auto) {
-  Map out{read_input(va, fa, "source"), read_input(vb, fb, "target"), {}, std::nullopt};
+  Map out;
+  out.source = read_input(va, fa, "source");
+  out.target = read_input(vb, fb, "target");
   const mesh::TopologyReport rs = mesh::compute_topology_report(out.source.loaded.mesh), rt = mesh::compute_topology_report(out.target.loaded.mesh);
   if (rs.genus != rt.genus)
     throw py::value_error(out.target.name + ": genus " + std::to_string(rt.genus) + " differs from the source's genus " + std::to_string(rs.genus));
-  const std::optional<map::Matrix> wanted = homology_matrix(homology, rs.genus);
-  const bool open = !rs.boundary_loops.empty() || !rt.boundary_loops.empty();
+  if (rs.boundary_loops.size() != rt.boundary_loops.size())
+    throw py::value_error(out.target.name + ": " + std::to_string(rt.boundary_loops.size()) + " boundary loops differ from the source's " +
+                          std::to_string(rs.boundary_loops.size()));
+  out.genus = rs.genus;
+  out.boundaries = rs.boundary_loops.size();
+  out.wanted = homology_matrix(homology, rs.genus);
+  const bool open = !rs.boundary_loops.empty();
   std::vector<features::FeatureSpec> specs;
   if (!features.is_none()) {
     const std::string text = py::str(py::module_::import("json").attr("dumps")(features)).cast<std::string>();
@@ -244,32 +543,35 @@ Map compute_map(const py::object& va, const py::object& fa, const py::object& vb
       throw py::value_error(e.what());
     }
   }
-  if ((!features.is_none() || open) && (rotate != 0 || wanted || homotopy_auto))
+  if ((!features.is_none() || open) && (rotate != 0 || out.wanted || homotopy_auto))
     throw py::value_error("features (and surfaces with boundary) map with rotation 0 and basis 0: rotate, homology and homotopy='auto' do not combine with them yet");
-  map::MapOptions options;
+  map::MapOptions& options = out.options;
   options.rotate = rotate;
   options.relax = relax ? map::MapOptions::Relax::Always : map::MapOptions::Relax::Never;
   options.homotopy_auto = homotopy_auto;
+  const auto t0 = std::chrono::steady_clock::now();
   try {
-    py::gil_scoped_release unlocked;  // nothing below touches Python
-    if (!features.is_none() || open) {
-      std::vector<features::FeatureCurve> curves[2];
-      std::vector<mesh::Vertex> markers[2];
-      const Input* in[2] = {&out.source, &out.target};
-      for (int i = 0; i < 2; ++i) {
-        curves[i] = features::resolve_curves(in[i]->loaded.mesh, specs, i == 0, in[i]->loaded.input_vertex);
-        markers[i] = features::resolve_boundaries(in[i]->loaded.mesh, specs, i == 0, in[i]->loaded.input_vertex);
+    // nothing in the work touches Python
+    interruptible([&] {
+      if (!features.is_none() || open) {
+        std::vector<features::FeatureCurve> curves[2];
+        std::vector<mesh::Vertex> markers[2];
+        const Input* in[2] = {&out.source, &out.target};
+        for (int i = 0; i < 2; ++i) {
+          curves[i] = features::resolve_curves(in[i]->loaded.mesh, specs, i == 0, in[i]->loaded.input_vertex);
+          markers[i] = features::resolve_boundaries(in[i]->loaded.mesh, specs, i == 0, in[i]->loaded.input_vertex);
+        }
+        features::FeatureMapOptions fo;
+        fo.relax = relax;
+        out.fm = features::map_with_features(out.source.loaded.mesh, out.target.loaded.mesh, curves[0], curves[1], markers[0], markers[1], fo);
+        out.m = std::move(out.fm->map);
+      } else if (out.wanted) {
+        out.m = map::map_in_class(out.source.loaded.mesh, out.target.loaded.mesh, options, *out.wanted);
+      } else {
+        out.m = map::map_surfaces(out.source.loaded.mesh, out.target.loaded.mesh, options);
       }
-      features::FeatureMapOptions fo;
-      fo.relax = relax;
-      features::FeatureMap fm = features::map_with_features(out.source.loaded.mesh, out.target.loaded.mesh, curves[0], curves[1], markers[0], markers[1], fo);
-      out.m = std::move(fm.map);
-      out.features = std::move(fm.features);
-    } else if (wanted) {
-      out.m = map::map_in_class(out.source.loaded.mesh, out.target.loaded.mesh, options, *wanted);
-    } else {
-      out.m = map::map_surfaces(out.source.loaded.mesh, out.target.loaded.mesh, options);
-    }
+      return true;
+    });
   } catch (const features::FeatureError& e) {
     throw py::value_error(e.what());
   } catch (const std::runtime_error& e) {
@@ -277,6 +579,7 @@ Map compute_map(const py::object& va, const py::object& fa, const py::object& vb
   } catch (const std::invalid_argument& e) {
     throw py::value_error(out.source.name + ": " + e.what());
   }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!out.m.certificate.valid()) throw py::value_error(out.source.name + ": the map failed its certificate: " + out.m.certificate.problem);
   return out;
 }
@@ -325,8 +628,9 @@ PYBIND11_MODULE(topomap, module) {
           throw py::value_error(in.name + ": basis " + std::to_string(basis) + " not found (" + std::to_string(set.bases.size()) + " bases)");
         param::DiskEmbedding e;
         try {
-          py::gil_scoped_release unlocked;
-          e = param::embed_disk(param::slice_along_basis(set, basis));
+          e = interruptible([&] { return param::embed_disk(param::slice_along_basis(set, basis)); });
+        } catch (const py::error_already_set&) {
+          throw;
         } catch (const std::exception& x) {
           throw py::value_error(in.name + ": " + x.what());
         }
@@ -361,9 +665,15 @@ PYBIND11_MODULE(topomap, module) {
       "certificate (the embedding is refused unless certified injective).");
 
   py::class_<Map>(module, "Map", "A certified map from the source surface onto the target (its meta-mesh carries both geometries).")
-      .def_property_readonly("source_positions", &Map::source_positions, "meta-vertices on the source surface (N x 3)")
-      .def_property_readonly("target_positions", &Map::target_positions, "the same meta-vertices on the target surface (N x 3)")
+      .def_property_readonly("source_positions", [](py::object self) { return self.cast<const Map&>().source_positions(self); },
+                             "meta-vertices on the source surface (N x 3; a read-only view of the map's own storage)")
+      .def_property_readonly("target_positions", [](py::object self) { return self.cast<const Map&>().target_positions(self); },
+                             "the same meta-vertices on the target surface (N x 3; read-only view)")
       .def_property_readonly("faces", &Map::faces, "meta-mesh triangles (M x 3)")
+      .def_property_readonly("source_faces", [](Map& m) { return m.face_location(false); },
+                             "per meta-face, the source triangle (a row of the source's F) it lies in and its corners' barycentric weights there: (faces (M,), weights (M, 3, 3))")
+      .def_property_readonly("target_faces", [](Map& m) { return m.face_location(true); },
+                             "per meta-face, the target triangle it lies in and its corners' weights there: (faces (M,), weights (M, 3, 3))")
       .def_property_readonly("source_vertex", [](const Map& m) { return m.vertex_at(false); }, "per source vertex, its meta-vertex (-1: dropped as isolated)")
       .def_property_readonly("target_vertex", [](const Map& m) { return m.vertex_at(true); }, "per target vertex, its meta-vertex (-1: dropped as isolated)")
       .def_property_readonly("genus", [](const Map& m) { return m.m.genus; })
@@ -375,8 +685,16 @@ PYBIND11_MODULE(topomap, module) {
       .def_property_readonly("relaxed", [](const Map& m) { return m.m.relaxation.relaxed; })
       .def_property_readonly("timings", &Map::timings, "seconds per stage")
       .def("morph", &Map::morph, py::arg("t"), "meta-vertex positions at (1 - t) source + t target")
-      .def("transfer", &Map::transfer, py::arg("values"),
-           "values per source vertex (n or n x k) carried to the target's vertices through the map (interpolated)");
+      .def("transfer", [](Map& m, const py::array_t<double, py::array::c_style | py::array::forcecast>& v) { return m.transfer(v, false); }, py::arg("values"),
+           "values per source vertex (n or n x k) carried to the target's vertices through the map (interpolated)")
+      .def("transfer_back", [](Map& m, const py::array_t<double, py::array::c_style | py::array::forcecast>& v) { return m.transfer(v, true); }, py::arg("values"),
+           "values per target vertex (n or n x k) carried back to the source's vertices through the inverse map (interpolated)")
+      .def("locate_on_target", &Map::locate_on_target, py::arg("points"), py::arg("weights") = py::none(),
+           "images on the target of points on the source, given as positions (n x 3, each taken to its closest point of the source) "
+           "or as source faces (n,) with barycentric weights (n x 3): (target faces (n,), weights (n x 3))")
+      .def("save", &Map::save, py::arg("dir"), py::kw_only(), py::arg("morph") = std::vector<double>{0.25, 0.5, 0.75},
+           "write the command's files (report.json, metamesh.ply, morphs, coloured inputs, transfer.ply) into dir; inputs given as "
+           "arrays are written there too (source.off, target.off), so `topomap verify dir` checks the map");
 
   module.def(
       "map",

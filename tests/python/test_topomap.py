@@ -207,3 +207,127 @@ def test_basis_and_param_agree_with_the_commands(tmp_path):
     assert p["to_surface"].max() < len(p["surface_V"])
     with pytest.raises(ValueError, match="genus >= 1"):
         topomap.basis(TETRA_V, TETRA_F)
+
+
+def test_meta_faces_located_on_both_inputs_exactly():
+    # source and target given as arrays and as a file; face rows as listed (Surface_mesh starts
+    # some faces at another corner: the weights must follow F's rows, not its cycles)
+    v, f = read_off(os.path.join(DATA, "bumpy_torus.off"))
+    vt, ft = read_off(os.path.join(DATA, "torus.off"))
+    m = topomap.map(v, f, os.path.join(DATA, "torus.off"), None)
+    scale = np.ptp(v, axis=0).max()
+    for (faces, weights), (V, F), positions in ((m.source_faces, (v, f), m.source_positions),
+                                                (m.target_faces, (vt, ft), m.target_positions)):
+        assert faces.shape == (m.faces.shape[0],) and weights.shape == (m.faces.shape[0], 3, 3)
+        assert np.allclose(weights.sum(axis=2), 1) and weights.min() > -1e-9
+        rebuilt = np.einsum("mkj,mjd->mkd", weights, V[F[faces]])
+        assert np.abs(rebuilt - positions[m.faces]).max() <= 1e-9 * scale
+    # every source vertex lands where its meta-vertex is on the target, as positions or as (face, weights)
+    tf, tw = m.locate_on_target(v)
+    assert np.abs(np.einsum("nj,njd->nd", tw, vt[ft[tf]]) - m.target_positions[m.source_vertex]).max() <= 1e-9 * scale
+    rows = np.arange(len(f))
+    centroid = np.full((len(f), 3), 1 / 3)
+    tf, tw = m.locate_on_target(rows, centroid)
+    by_position = m.locate_on_target(v[f].mean(axis=1))
+    assert np.abs(np.einsum("nj,njd->nd", tw, vt[ft[tf]]) - np.einsum("nj,njd->nd", by_position[1], vt[ft[by_position[0]]])).max() <= 1e-9 * scale
+    with pytest.raises(ValueError, match="not a face of the source"):
+        m.locate_on_target(np.array([len(f)]), centroid[:1])
+    with pytest.raises(ValueError, match=r"\(n, 3\)"):
+        m.locate_on_target(v[:, :2])
+
+
+def test_transfer_back_of_a_linear_function_is_exact():
+    v, f = read_off(os.path.join(DATA, "bumpy_torus.off"))
+    vt, ft = read_off(os.path.join(DATA, "torus.off"))
+    m = topomap.map(v, f, vt, ft)
+    back = m.transfer_back(vt)  # the target's coordinates, read at each source vertex's image
+    assert np.abs(back - m.target_positions[m.source_vertex]).max() <= 1e-9 * np.ptp(vt, axis=0).max()
+    assert m.transfer_back(vt[:, 2]).shape == (v.shape[0],)
+    with pytest.raises(ValueError, match="per target vertex"):
+        m.transfer_back(v[:5])
+
+
+def test_positions_are_views_of_the_map_not_copies():
+    m = topomap.map(os.path.join(DATA, "torus.off"), None, os.path.join(DATA, "torus.off"), None)
+    a, b = m.source_positions, m.source_positions
+    assert np.shares_memory(a, b) and np.shares_memory(m.target_positions, m.target_positions)
+    assert not a.flags.writeable
+    with pytest.raises(ValueError):
+        a[0, 0] = 1.0
+    del m  # the arrays keep the map alive
+    assert np.isfinite(a).all() and np.isfinite(b).all()
+
+
+def test_save_writes_the_command_files_and_verify_accepts_them(tmp_path):
+    v, f = read_off(os.path.join(DATA, "bumpy_torus.off"))
+    torus = os.path.join(DATA, "torus.off")
+    m = topomap.map(v, f, torus, None, rotate=1)
+    m.save(str(tmp_path / "arrays"), morph=[0.5])
+    for name in ("report.json", "metamesh.ply", "source_colored.ply", "target_colored.ply", "transfer.ply", "morph_0.5.ply", "source.off"):
+        assert (tmp_path / "arrays" / name).exists(), name
+    assert not (tmp_path / "arrays" / "target.off").exists()  # the target was a file: named, not copied
+    report = json.load(open(tmp_path / "arrays" / "report.json"))
+    assert report["source"]["path"].endswith("source.off") and report["target"]["path"] == torus
+    assert report["metamesh"]["vertices"] == m.source_positions.shape[0] and report["homology_matrix_measured"] == m.f_star
+    out = subprocess.run([BINARY, "verify", str(tmp_path / "arrays")], capture_output=True, text=True)
+    assert out.returncode == 0 and out.stdout.strip().endswith("verified"), out.stdout + out.stderr
+    # nothing the user passed in is overwritten
+    (tmp_path / "in").mkdir()
+    theirs = tmp_path / "in" / "source.off"  # the target, where save would write the array source
+    theirs.write_text(open(torus).read())
+    with pytest.raises(ValueError, match="would overwrite the input"):
+        topomap.map(v, f, str(theirs), None).save(str(tmp_path / "in"))
+    assert theirs.read_text() == open(torus).read()
+    with pytest.raises(ValueError, match="morph times"):
+        m.save(str(tmp_path / "x"), morph=[2.0])
+
+
+def test_ctrl_c_interrupts_a_map_between_stages(tmp_path):
+    # a real SIGINT, in a child interpreter: KeyboardInterrupt within a second, and the
+    # interpreter goes on working
+    script = tmp_path / "interrupt.py"
+    script.write_text(f"""
+import os, signal, threading, time
+import topomap
+mesh = {os.path.join(DATA, "bumpy_double_torus.off")!r}
+start = time.monotonic()
+threading.Timer(0.4, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+try:
+    topomap.map(mesh, None, mesh, None)
+    print("finished", time.monotonic() - start)
+except KeyboardInterrupt:
+    print("interrupted", time.monotonic() - start)
+print("genus", topomap.info(mesh)["genus"])
+""")
+    out = subprocess.run([os.environ.get("TOPOMAP_PYTHON", "/usr/bin/python3"), str(script)], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    words = out.stdout.split()
+    assert words[0] == "interrupted", out.stdout
+    assert float(words[1]) < 1.5, out.stdout  # the full map takes about 3 s
+    assert words[2:] == ["genus", "2"]
+
+
+@pytest.mark.parametrize("source, target, options", [
+    ("torus.off", "bumpy_torus.off", {"rotate": 2}),
+    ("double_torus.off", "bumpy_double_torus.off", {"relax": False}),
+    ("external/sphere966.off", "external/sphere966.off",
+     {"features": {"features": [{"name": "pole", "source": {"vertices": [0]}, "target": {"vertices": [10]}}]}}),
+])
+def test_round_trip_against_the_command(tmp_path, source, target, options):
+    where = lambda name: os.path.join(EXTERNAL, name[len("external/"):]) if name.startswith("external/") else os.path.join(DATA, name)
+    a, b = where(source), where(target)
+    args = [BINARY, "map", a, b, "-o", str(tmp_path)]
+    if "rotate" in options:
+        args += ["--rotate", str(options["rotate"])]
+    if options.get("relax") is False:
+        args += ["--no-relax"]
+    if "features" in options:
+        (tmp_path / "f.json").write_text(json.dumps(options["features"]))
+        args += ["--features", str(tmp_path / "f.json")]
+    subprocess.run(args, check=True, capture_output=True)
+    report = json.load(open(tmp_path / "report.json"))
+    m = topomap.map(a, None, b, None, **options)
+    assert m.faces.shape[0] == report["metamesh"]["faces"] and m.source_positions.shape[0] == report["metamesh"]["vertices"]
+    assert m.f_star == report["homology_matrix_measured"]
+    assert m.certificate == report["certificate"] and m.certificate["valid"]
+    assert m.distortion == report["distortion"]
