@@ -3,31 +3,40 @@
 # not redistributable, so each row names the stand-in pair of the same kind (genus, features,
 # boundaries). Every row is a real `topomap map` run: the meta-mesh size, g' and the certificate
 # are read back from its report.json, never typed in.
-# Usage: paper_repro/table1.sh [BUILD_DIR]   (writes paper_repro/table1.csv; maps under out/table1/)
+# Usage: paper_repro/table1.sh [BUILD_DIR [OUT_DIR]]   (writes OUT_DIR/table1.csv and table1.md;
+# maps under OUT_DIR/runs/table1/; OUT_DIR defaults to paper_repro/out)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 topomap=${1:-build}/topomap
 ext=data/external
 feat=data/features
-# paper row | source mesh | target mesh | feature file (or -)
+outdir=${2:-paper_repro/out}
+mkdir -p "$outdir"
+# paper row | source mesh | target mesh | feature file (or -) | the paper's V1 V2 M^ g g'
 rows=(
-  "Lizard-Horse (8 features)|$ext/cow.off|$ext/bull.off|$feat/cow_bull.json"
-  "Face1-Face2 (4 features)|$ext/mannequin-devil.off|$ext/nefertiti.off|$feat/devil_nefertiti.json"
-  "2H-Torus-Vase|data/double_torus.off|$ext/eight.off|-"
-  "Teapot-Torus|$ext/knot1.off|data/torus.off|-"
-  "Lock-Torus|$ext/elk.off|data/torus.off|-"
-  "(genus 1, 2 features)|data/torus.off|$ext/elk.off|$feat/torus_elk.json"
+  "Lizard-Horse (8 features)|$ext/cow.off|$ext/bull.off|$feat/cow_bull.json|25002 19859 216821 0 7"
+  "Face1-Face2 (4 features)|$ext/mannequin-devil.off|$ext/nefertiti.off|$feat/devil_nefertiti.json|76365 59700 N/A 0 4"
+  "2H-Torus-Vase|data/double_torus.off|$ext/eight.off|-|770 1476 10955 2 2"
+  "Teapot-Torus|$ext/knot1.off|data/torus.off|-|4256 2500 37569 1 1"
+  "Lock-Torus|$ext/elk.off|data/torus.off|-|1120 2500 16999 1 1"
+  "(genus 1, 2 features)|data/torus.off|$ext/elk.off|$feat/torus_elk.json|- - - - -"
 )
 # A top-level number or boolean of a report.json (written one key per line).
 top() { sed -n "s/^ \"$1\": \\([-0-9a-z.e]*\\),\\{0,1\\}$/\\1/p" "$2"; }
 # A key inside a top-level object.
 inner() { sed -n "/^ \"$1\": {/,/^ }/p" "$3" | sed -n "s/^  \"$2\": \\([-0-9a-z.e]*\\),\\{0,1\\}$/\\1/p"; }
-out=paper_repro/table1.csv
-echo "row,M1,M2,V1,V2,metamesh_V,g,g_prime,features,boundaries,certified,seconds" > "$out"
+out=$outdir/table1.csv
+md=$outdir/table1.md
+echo "row,M1,M2,V1,V2,metamesh_V,g,g_prime,features,boundaries,certified,seconds,sd_mean,paper_V1,paper_V2,paper_metamesh_V,paper_g,paper_g_prime" > "$out"
+{
+  echo "| row | M1 | M2 | V1 (paper) | V2 (paper) | M̂ V (paper) | g (paper) | g' (paper) | features | boundaries | certified | s | SD mean |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+} > "$md"
 printf '%-26s %-20s %-14s %7s %7s %9s %3s %3s %5s %4s %10s %7s\n' row M1 M2 V1 V2 "M^ V" g "g'" feat bnd certified s
 for row in "${rows[@]}"; do
-  IFS='|' read -r name m1 m2 ff <<< "$row"
-  dir="out/table1/$(basename "$m1" .off)_$(basename "$m2" .off)"
+  IFS='|' read -r name m1 m2 ff paper <<< "$row"
+  read -r p1 p2 pm pg pgp <<< "$paper"
+  dir="$outdir/runs/table1/$(basename "$m1" .off)_$(basename "$m2" .off)"
   args=("$m1" "$m2" -o "$dir" --morph 0.5)
   [[ $ff == - ]] || args+=(--features "$ff")
   "$topomap" map "${args[@]}" > /dev/null
@@ -40,6 +49,8 @@ for row in "${rows[@]}"; do
   ok=$(inner certificate valid "$r") secs=$(inner timings_s total "$r")
   printf '%-26s %-20s %-14s %7s %7s %9s %3s %3s %5s %4s %10s %7.2f\n' "$name" "$(basename "$m1")" "$(basename "$m2")" "$v1" "$v2" \
     "$mv" "$g" "$gp" "${n:-0}" "${b:-0}" "$ok" "$secs"
-  echo "$name,$(basename "$m1"),$(basename "$m2"),$v1,$v2,$mv,$g,$gp,${n:-0},${b:-0},$ok,$secs" >> "$out"
+  sd=$(sed -n '/"symmetric_dirichlet": {/,/}/p' "$r" | sed -n 's/^ *"mean": \([-0-9.e]*\),\{0,1\}$/\1/p' | head -1)
+  echo "\"$name\",$(basename "$m1"),$(basename "$m2"),$v1,$v2,$mv,$g,$gp,${n:-0},${b:-0},$ok,$secs,$sd,$p1,$p2,$pm,$pg,$pgp" >> "$out"
+  echo "| $name | $(basename "$m1") | $(basename "$m2") | $v1 ($p1) | $v2 ($p2) | $mv ($pm) | $g ($pg) | $gp ($pgp) | ${n:-0} | ${b:-0} | $ok | $secs | $sd |" >> "$md"
 done
-echo "wrote $out"
+echo "wrote $out and $md"

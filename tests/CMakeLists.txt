@@ -63,6 +63,14 @@ if(TARGET topomap_python)
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;TOPOMAP_DATA_DIR=${PROJECT_SOURCE_DIR}/data;TOPOMAP_EXTERNAL_DATA_DIR=${TOPOMAP_EXTERNAL_DATA_DIR};TOPOMAP_BINARY=$<TARGET_FILE:topomap>;TOPOMAP_PYTHON=${TOPOMAP_PYTHON_EXECUTABLE}")
 endif()
 
+# paper_repro/run.sh --quick end to end (POV-Ray, from setup.sh): figures, Table 1, the index,
+# the missing-renderer refusal. Release only: it runs the command a dozen times.
+if(NOT TOPOMAP_SANITIZE)
+  add_test(NAME test_paper_repro COMMAND ${TOPOMAP_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/paper_repro/test_paper_repro.py
+           ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paper_repro_work)
+  set_tests_properties(test_paper_repro PROPERTIES LABELS "paper_repro;real-data;slow")
+endif()
+
 # Under the sanitizers (about ten times slower) the suites that take most of a minute or more in
 # Release are labelled `slow` and left out of .ci/run's sanitized pass (the three CGAL-heavy ones
 # are not even built by default there: `cmake --build build-sanitize --target test_relax_map`; likewise test_point_features);

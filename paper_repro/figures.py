@@ -1,0 +1,248 @@
+#!/usr/bin/python3
+"""The paper's figures, remade with topomap's own runs and rendered by POV-Ray.
+
+Every panel is read back from files the real `topomap` command wrote (basis, param, map); nothing
+is drawn by hand. Stand-in meshes replace the paper's (which are not redistributable); each
+figure's note says which. Usage (run.sh calls it):
+  figures.py --topomap BIN --out DIR [--quick]
+Writes DIR/figN.png per figure and DIR/figures.json (file, caption, stand-ins, size, seconds).
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import render as R  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DATA = os.path.join(ROOT, "data")
+EXT = os.path.join(DATA, "external")
+FEAT = os.path.join(DATA, "features")
+EIGHT_VIEW = (0, -90, 90)  # libcgal-demo's eight: seen from above its holes, rolled to lie like the double torus
+DEVIL_VIEW = (0, -90)  # mannequin-devil faces -y
+LOOP_COLOURS = [(0.85, 0.1, 0.1), (0.1, 0.3, 0.9), (0.1, 0.65, 0.2), (0.95, 0.6, 0.05), (0.6, 0.1, 0.7), (0.05, 0.7, 0.75)]
+RED = (0.85, 0.05, 0.05)
+
+
+class Runner:
+    def __init__(self, topomap, work):
+        self.topomap, self.work = topomap, work
+
+    def run(self, name, *args):
+        """topomap ARGS -o WORK/NAME (once per name); returns the directory."""
+        out = os.path.join(self.work, name)
+        if not os.path.exists(os.path.join(out, ".done")):
+            r = subprocess.run([self.topomap, *args, "-o", out], capture_output=True, text=True)
+            if r.returncode != 0:
+                raise RuntimeError("topomap %s failed: %s" % (" ".join(args), r.stderr.strip()))
+            open(os.path.join(out, ".done"), "w").close()
+        return out
+
+
+def coding(V, ref=None):
+    """The command's correspondence colour coding: position normalized to the (reference) box."""
+    ref = V if ref is None else ref
+    lo, hi = ref.min(0), ref.max(0)
+    return (30 + 225 * (V - lo) / np.maximum(hi - lo, 1e-300)) / 255
+
+
+def checker(V):
+    """The command's checkerboard (8 cells across the largest extent) on the source."""
+    lo = V.min(0)
+    extent = np.ptp(V, axis=0).max()
+    parity = np.floor(8 * (V - lo) / extent).astype(int).sum(1) % 2
+    return np.where(parity[:, None] == 0, [240 / 255, 240 / 255, 240 / 255], [200 / 255, 40 / 255, 40 / 255])
+
+
+def ply(d, name):
+    return R.read_ply(os.path.join(d, name))
+
+
+def curves(d, side, mesh, colour=RED, radius=0.006):
+    """Feature curves of a map's report as tubes on its source or target mesh."""
+    report = json.load(open(os.path.join(d, "report.json")))
+    out = []
+    for c in report.get("feature_curves_list", []):
+        idx = c[side + "_vertices"]
+        if len(idx) > 1:
+            out.append((mesh["V"][idx], colour, radius))
+        elif len(idx) == 1:  # a point feature: a short blob
+            p = mesh["V"][idx[0]]
+            out.append((np.array([p, p + 1e-6]), colour, 3 * radius))
+    return out
+
+
+def fig1(run):
+    d = run.run("cow_bull", "map", f"{EXT}/cow.off", f"{EXT}/bull.off", "--features", f"{FEAT}/cow_bull.json")
+    s, t = ply(d, "source_colored.ply"), ply(d, "target_colored.ply")
+    m = ply(d, "morph_0.5.ply")
+    return [R.Panel(s["V"], s["F"], s["rgb"], tubes=curves(d, "source", s)),
+            R.Panel(t["V"], t["F"], t["rgb"], tubes=curves(d, "target", t)),
+            R.Panel(m["V"], m["F"], m["rgb"])], \
+        "Lizard-Horse stand-in: cow onto bull (libcgal-demo), eight feature curves (red) aligned exactly; colour coding of corresponding " \
+        "regions and the 50% morph. The paper's second class (rotating the polygon by pi) is not offered for feature maps yet (--rotate with --features)."
+
+
+def two_classes(run, fig):
+    a, b = f"{DATA}/double_torus.off", f"{EXT}/eight.off"
+    d0 = run.run("dt_eight_r0", "map", a, b)
+    d1 = run.run("dt_eight_r1", "map", a, b, "--rotate", "1")
+    s = ply(d0, "source_colored.ply")
+    panels = [R.Panel(s["V"], s["F"], s["rgb"], view=(0, -30))]
+    for d in (d0, d1):
+        t = ply(d, "target_colored.ply")
+        panels.append(R.Panel(t["V"], t["F"], t["rgb"], view=EIGHT_VIEW))
+        if fig == 2:
+            m = ply(d, "morph_0.25.ply")
+            panels.append(R.Panel(m["V"], m["F"], m["rgb"], view=(0, -30)))
+    what = "with 25% morphs after each" if fig == 2 else ""
+    return panels, ("2H-Torus-Vase stand-in: the double torus onto libcgal-demo's eight (a genus-2 vase-like solid), two homotopy classes by "
+                    "colour coding %s: bases 0/0 (handles right to right) and --rotate 1 (right to left, left to right)." % what)
+
+
+def fig3(run):
+    d = run.run("dt_bases", "basis", f"{DATA}/double_torus.off", "--count", "4")
+    mesh = R.read_off(os.path.join(d, "mesh.off"))
+    panels = []
+    for k in range(4):
+        loops = R.read_obj_lines(os.path.join(d, "basis_%d.obj" % k))
+        tubes = [(p, LOOP_COLOURS[i % len(LOOP_COLOURS)], 0.008) for i, p in enumerate(loops)]
+        panels.append(R.Panel(mesh["V"], mesh["F"], colour=(0.85, 0.85, 0.8), tubes=tubes, view=(0, -35)))
+    return panels, ("Four canonical homology bases of the double torus through one base vertex (topomap basis --count 4): "
+                    "a1, b1, a2, b2 in red, blue, green, orange. All four are canonical (the paper's (a), (b)); "
+                    "topomap computes no non-canonical sets (its (c), (d)).")
+
+
+def disk_panels(d):
+    """A param run: its surface, the cut disk in 3D (disk.obj) and on the plane (disk_uv.off), and
+    per disk vertex the colour of its point on the surface."""
+    surf = R.read_off(os.path.join(d, "surface.off"))
+    verts, faces = [], []
+    with open(os.path.join(d, "disk.obj")) as f:
+        for line in f:
+            w = line.split()
+            if w[:1] == ["v"]:
+                verts.append([float(x) for x in w[1:4]])
+            elif w[:1] == ["f"]:
+                faces.append([int(x.split("/")[0]) - 1 for x in w[1:4]])
+    verts, faces = np.array(verts), np.array(faces)
+    uv = R.read_off(os.path.join(d, "disk_uv.off"))
+    colours = coding(verts, surf["V"])
+    return surf, verts, faces, uv, colours
+
+
+def fig4(run):
+    d = run.run("dt_param", "param", f"{DATA}/double_torus.off")
+    b = run.run("dt_bases1", "basis", f"{DATA}/double_torus.off")
+    surf, verts, faces, uv, colours = disk_panels(d)
+    mesh = R.read_off(os.path.join(b, "mesh.off"))
+    loops = R.read_obj_lines(os.path.join(b, "basis_0.obj"))
+    tubes = [(p, LOOP_COLOURS[i], 0.008) for i, p in enumerate(loops)]
+    return [R.Panel(mesh["V"], mesh["F"], colour=(0.85, 0.85, 0.8), tubes=tubes, view=(0, -35)),
+            R.Panel(surf["V"], surf["F"], coding(surf["V"]), view=(0, -35)),
+            R.Panel(uv["V"], uv["F"], colours)], \
+        ("The canonical fundamental domain of the double torus: the surface with its canonical basis a1 b1 a2 b2 (steps 1-4: topomap basis), "
+         "the surface coloured by position, and the sliced disk's harmonic map onto the regular octagon (step 5: topomap param), "
+         "each disk vertex coloured as its surface point.")
+
+
+def fig5(run):
+    d = run.run("torus_param", "param", f"{DATA}/torus.off")
+    surf, verts, faces, uv, colours = disk_panels(d)
+    V, F = uv["V"], uv["F"]
+    lo, hi = V.min(0), V.max(0)
+    step = hi - lo
+    tiles_v, tiles_f, tiles_c = [], [], []
+    for i in range(-1, 2):
+        for j in range(-1, 2):
+            tiles_f.append(F + len(tiles_v) * len(V))
+            tiles_v.append(V + np.array([i * step[0], j * step[1], 0]))
+            tiles_c.append(colours * (0.8 if (i + j) % 2 else 1.0))
+    return [R.Panel(surf["V"], surf["F"], coding(surf["V"]), view=(0, -40)),
+            R.Panel(np.vstack(tiles_v), np.vstack(tiles_f), np.vstack(tiles_c))], \
+        ("The universal cover of the torus tiled from nine copies of its canonical fundamental domain (topomap param on data/torus.off: "
+         "the unit square), each vertex coloured by its point on the torus (left); alternate tiles are darkened. The coding repeats "
+         "with the deck translations a and b.")
+
+
+def fig8(run):
+    a, b = f"{DATA}/torus.off", f"{DATA}/bumpy_torus.off"
+    d0 = run.run("torus_bumpy_r0", "map", a, b)
+    d1 = run.run("torus_bumpy_r1", "map", a, b, "--rotate", "1")
+    s = ply(d0, "source_colored.ply")
+    k = run.run("knot_torus", "map", f"{EXT}/knot1.off", a, "--morph", "0.9")
+    morph = ply(k, "morph_0.9.ply")
+    panels = [R.Panel(s["V"], s["F"], checker(s["V"]), view=(0, -50))]
+    for d in (d0, d1):
+        t = ply(d, "transfer.ply")
+        panels.append(R.Panel(t["V"], t["F"], t["rgb"], view=(0, -50)))
+    panels.append(R.Panel(morph["V"], morph["F"], morph["rgb"], view=(0, -30)))
+    return panels, ("Torus onto a bumpy torus with the source's checkerboard carried over: the texture (left), a to a and b to b (bases 0/0), "
+                    "a to b and b to -a (--rotate 1, a quarter turn of the square); right: libcgal-demo's knot1 (genus 1, the teapot's stand-in) "
+                    "onto the torus, 90% of the way in the morph.")
+
+
+def fig10(run):
+    d = run.run("devil_nefertiti", "map", f"{EXT}/mannequin-devil.off", f"{EXT}/nefertiti.off", "--features", f"{FEAT}/devil_nefertiti.json")
+    s, t = ply(d, "source_colored.ply"), ply(d, "target_colored.ply")
+    m, x = ply(d, "morph_0.5.ply"), ply(d, "transfer.ply")
+    blue = (0.1, 0.25, 0.9)
+    return [R.Panel(s["V"], s["F"], s["rgb"], tubes=curves(d, "source", s, blue), view=DEVIL_VIEW),
+            R.Panel(t["V"], t["F"], t["rgb"], tubes=curves(d, "target", t, blue)),
+            R.Panel(m["V"], m["F"], m["rgb"], view=(0, -45)),
+            R.Panel(x["V"], x["F"], x["rgb"])], \
+        ("Face1-Face2 stand-in: libcgal-demo's mannequin-devil onto nefertiti, two discs with one boundary each and four feature curves "
+         "(blue): colour coding on both, the 50% morph, and the source's checkerboard transferred to the target.")
+
+
+FIGURES = {
+    "fig1": (fig1, "Figure 1: Surface mapping between horse and lizard, guided by eight user-specified feature curves; mappings of different homotopy type."),
+    "fig2": (lambda run: two_classes(run, 2), "Figure 2: Two homotopy classes of mappings between the vase and the two-hole torus by color coding; (a) and (c) are 25% morphs."),
+    "fig3": (fig3, "Figure 3: Several homology basis curve sets for the two-hole torus."),
+    "fig4": (fig4, "Figure 4: Procedure for computing a canonical fundamental domain M*."),
+    "fig5": (fig5, "Figure 5: The universal covering space formed by copies of the canonical fundamental domain of a torus."),
+    "fig8": (fig8, "Figure 8: a+b matched with a and b with b; texture used; a to a, b to b; a to b and b to a; torus and teapot morph (10% torus, 90% teapot)."),
+    "fig9": (lambda run: two_classes(run, 9), "Figure 9: Two different homotopy classes of mappings between the vase and the two-hole torus."),
+    "fig10": (fig10, "Figure 10: Two face meshes with one boundary each, four features (blue); 50% morph; color transfer."),
+}
+NOT_YET = {
+    "fig6": "Figure 6: An overview of the surface mapping process.",
+    "fig7": "Figure 7: The skull model mapped to Dirk's head, features mapped.",
+    "fig11": "Figure 11: Mapping between Stanford bunny and a gargoyle, eight features.",
+}
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("--topomap", required=True)
+    p.add_argument("--out", required=True)
+    p.add_argument("--quick", action="store_true")
+    p.add_argument("--only", nargs="*")
+    args = p.parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    run = Runner(os.path.abspath(args.topomap), os.path.join(args.out, "runs"))
+    height = 240 if args.quick else 720
+    listing = []
+    for name, (make, caption) in FIGURES.items():
+        if args.only and name not in args.only:
+            continue
+        t0 = time.monotonic()
+        panels, note = make(run)
+        width = int(height * 1.05 * len(panels))
+        png = R.render(panels, os.path.join(args.out, name + ".png"), width, height)
+        listing.append({"figure": name, "file": os.path.basename(png), "paper_caption": caption, "ours": note,
+                        "width": width, "height": height, "seconds": round(time.monotonic() - t0, 2)})
+        print("%-6s %4dx%-4d %6.1f s  %s" % (name, width, height, time.monotonic() - t0, png), flush=True)
+    for name, caption in NOT_YET.items():
+        listing.append({"figure": name, "file": None, "paper_caption": caption, "ours": "not made yet (see the README's paper_repro section)"})
+    with open(os.path.join(args.out, "figures.json"), "w") as f:
+        json.dump(listing, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()
