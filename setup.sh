@@ -18,8 +18,8 @@ done
 
 packages=(cmake g++ make libcgal-dev libcgal-demo libgmp-dev libmpfr-dev libeigen3-dev
           libsuitesparse-dev libopenblas0-pthread libboost-test-dev nlohmann-json3-dev
-          python3-dev pybind11-dev python3-numpy python3-pytest povray)
-# (POV-Ray renders paper_repro's figures)
+          python3-dev pybind11-dev python3-numpy python3-pytest povray time)
+# (POV-Ray renders paper_repro's figures; GNU time measures its peak memory)
 # (the Python module and its tests are for Debian's /usr/bin/python3)
 # (OpenBLAS replaces the reference BLAS under CHOLMOD through Debian's alternatives.)
 ((sanitize)) && packages+=(clang-16 libfuzzer-16-dev libclang-rt-16-dev)

@@ -20,9 +20,10 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import render as R  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-DATA = os.path.join(ROOT, "data")
-EXT = os.path.join(DATA, "external")
-FEAT = os.path.join(DATA, "features")
+DATA = "data"  # paths as table1.sh spells them (main() works from the repository's root)
+EXT = "data/external"
+FEAT = "data/features"
+MORPHS = "0.25,0.5,0.75,0.9"  # every map run writes these (table1.sh too)
 EIGHT_VIEW = (0, -90, 90)  # libcgal-demo's eight: seen from above its holes, rolled to lie like the double torus
 DEVIL_VIEW = (0, -90)  # mannequin-devil faces -y
 LOOP_COLOURS = [(0.85, 0.1, 0.1), (0.1, 0.3, 0.9), (0.1, 0.65, 0.2), (0.95, 0.6, 0.05), (0.6, 0.1, 0.7), (0.05, 0.7, 0.75)]
@@ -34,13 +35,18 @@ class Runner:
         self.topomap, self.work = topomap, work
 
     def run(self, name, *args):
-        """topomap ARGS -o WORK/NAME (once per name); returns the directory."""
+        """topomap ARGS -o WORK/NAME, once: a directory whose .done file holds the same command
+        line is reused (table1.sh leaves its map runs so, under the same names)."""
         out = os.path.join(self.work, name)
-        if not os.path.exists(os.path.join(out, ".done")):
-            r = subprocess.run([self.topomap, *args, "-o", out], capture_output=True, text=True)
+        line = " ".join(args)
+        done = os.path.join(out, ".done")
+        if not (os.path.exists(done) and open(done).read().strip() == line):
+            extra = ["--morph", MORPHS] if args[0] == "map" else []
+            r = subprocess.run([self.topomap, *args, "-o", out, *extra], capture_output=True, text=True)
             if r.returncode != 0:
-                raise RuntimeError("topomap %s failed: %s" % (" ".join(args), r.stderr.strip()))
-            open(os.path.join(out, ".done"), "w").close()
+                raise RuntimeError("topomap %s failed: %s" % (line, r.stderr.strip()))
+            with open(done, "w") as f:
+                f.write(line + "\n")
         return out
 
 
@@ -90,7 +96,7 @@ def fig1(run):
 
 def two_classes(run, fig):
     a, b = f"{DATA}/double_torus.off", f"{EXT}/eight.off"
-    d0 = run.run("dt_eight_r0", "map", a, b)
+    d0 = run.run("double_torus_eight", "map", a, b)
     d1 = run.run("dt_eight_r1", "map", a, b, "--rotate", "1")
     s = ply(d0, "source_colored.ply")
     panels = [R.Panel(s["V"], s["F"], s["rgb"], view=(0, -30))]
@@ -138,7 +144,7 @@ def disk_panels(d):
 
 def fig4(run):
     d = run.run("dt_param", "param", f"{DATA}/double_torus.off")
-    b = run.run("dt_bases1", "basis", f"{DATA}/double_torus.off")
+    b = run.run("dt_bases", "basis", f"{DATA}/double_torus.off", "--count", "4")  # (basis 0 of fig3)
     surf, verts, faces, uv, colours = disk_panels(d)
     mesh = R.read_off(os.path.join(b, "mesh.off"))
     loops = R.read_obj_lines(os.path.join(b, "basis_0.obj"))
@@ -175,7 +181,7 @@ def fig8(run):
     d0 = run.run("torus_bumpy_r0", "map", a, b)
     d1 = run.run("torus_bumpy_r1", "map", a, b, "--rotate", "1")
     s = ply(d0, "source_colored.ply")
-    k = run.run("knot_torus", "map", f"{EXT}/knot1.off", a, "--morph", "0.9")
+    k = run.run("knot1_torus", "map", f"{EXT}/knot1.off", a)
     morph = ply(k, "morph_0.9.ply")
     panels = [R.Panel(s["V"], s["F"], checker(s["V"]), view=(0, -50))]
     for d in (d0, d1):
@@ -188,7 +194,7 @@ def fig8(run):
 
 
 def fig10(run):
-    d = run.run("devil_nefertiti", "map", f"{EXT}/mannequin-devil.off", f"{EXT}/nefertiti.off", "--features", f"{FEAT}/devil_nefertiti.json")
+    d = run.run("mannequin-devil_nefertiti", "map", f"{EXT}/mannequin-devil.off", f"{EXT}/nefertiti.off", "--features", f"{FEAT}/devil_nefertiti.json")
     s, t = ply(d, "source_colored.ply"), ply(d, "target_colored.ply")
     m, x = ply(d, "morph_0.5.ply"), ply(d, "transfer.ply")
     blue = (0.1, 0.25, 0.9)
@@ -200,20 +206,42 @@ def fig10(run):
          "(blue): colour coding on both, the 50% morph, and the source's checkerboard transferred to the target.")
 
 
+def feature_pair(run, name, a, b, file, views, colour=RED):
+    d = run.run(name, "map", f"{EXT}/{a}.off", f"{EXT}/{b}.off", "--features", f"{FEAT}/{file}")
+    s, t, m = ply(d, "source_colored.ply"), ply(d, "target_colored.ply"), ply(d, "morph_0.5.ply")
+    return [R.Panel(s["V"], s["F"], s["rgb"], tubes=curves(d, "source", s, colour), view=views[0]),
+            R.Panel(t["V"], t["F"], t["rgb"], tubes=curves(d, "target", t, colour), view=views[1]),
+            R.Panel(m["V"], m["F"], m["rgb"], view=views[2])]
+
+
+def fig7(run):
+    return feature_pair(run, "homer_dino", "homer", "dino", "homer_dino.json", [(0, 0), (0, -90), (0, -45)]), \
+        ("Dirk-Skull stand-in: libcgal-demo's homer onto its dino (4,930 and 3,916 vertices against the paper's 4,322 and 5,002), six feature "
+         "curves placed on hands, feet, crown and nose (data/features/homer_dino.json, paper_repro/place_features.py): colour coding on both "
+         "and the 50% morph; g' = 5 as in the paper.")
+
+
+def fig11(run):
+    return feature_pair(run, "bear_camel", "bear", "camel", "bear_camel.json", [(0, 0), (90, 0), (45, 0)]), \
+        ("Bunny-Gargoyle stand-in: libcgal-demo's bear onto its camel (13,826 and 9,770 vertices against the paper's 12,502 and 10,002), "
+         "eight feature curves (four legs, ears, snout, tail; data/features/bear_camel.json): colour coding of corresponding regions and "
+         "the 50% morph; g' = 7 as in the paper.")
+
+
 FIGURES = {
     "fig1": (fig1, "Figure 1: Surface mapping between horse and lizard, guided by eight user-specified feature curves; mappings of different homotopy type."),
     "fig2": (lambda run: two_classes(run, 2), "Figure 2: Two homotopy classes of mappings between the vase and the two-hole torus by color coding; (a) and (c) are 25% morphs."),
     "fig3": (fig3, "Figure 3: Several homology basis curve sets for the two-hole torus."),
     "fig4": (fig4, "Figure 4: Procedure for computing a canonical fundamental domain M*."),
     "fig5": (fig5, "Figure 5: The universal covering space formed by copies of the canonical fundamental domain of a torus."),
+    "fig7": (fig7, "Figure 7: The skull model mapped to Dirk's head; features are mapped."),
     "fig8": (fig8, "Figure 8: a+b matched with a and b with b; texture used; a to a, b to b; a to b and b to a; torus and teapot morph (10% torus, 90% teapot)."),
     "fig9": (lambda run: two_classes(run, 9), "Figure 9: Two different homotopy classes of mappings between the vase and the two-hole torus."),
     "fig10": (fig10, "Figure 10: Two face meshes with one boundary each, four features (blue); 50% morph; color transfer."),
+    "fig11": (fig11, "Figure 11: Mapping between Stanford bunny and a gargoyle, guided by eight user-specified features (red curves); 50% morph."),
 }
 NOT_YET = {
     "fig6": "Figure 6: An overview of the surface mapping process.",
-    "fig7": "Figure 7: The skull model mapped to Dirk's head, features mapped.",
-    "fig11": "Figure 11: Mapping between Stanford bunny and a gargoyle, eight features.",
 }
 
 
@@ -225,7 +253,10 @@ def main():
     p.add_argument("--only", nargs="*")
     args = p.parse_args()
     os.makedirs(args.out, exist_ok=True)
-    run = Runner(os.path.abspath(args.topomap), os.path.join(args.out, "runs"))
+    topomap, out = os.path.abspath(args.topomap), os.path.abspath(args.out)
+    os.chdir(ROOT)
+    args.out = out
+    run = Runner(topomap, os.path.join(out, "runs"))
     height = 240 if args.quick else 720
     listing = []
     for name, (make, caption) in FIGURES.items():

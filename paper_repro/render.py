@@ -47,17 +47,18 @@ def read_ply(path):
 
 
 def read_off(path):
-    tokens = []
+    """OFF or COFF, one vertex or face per line (counts on the OFF line or the next), triangles."""
+    lines = []
     with open(path) as f:
         for line in f:
-            tokens += line.split("#", 1)[0].split()
-    nv, nf = int(tokens[1]), int(tokens[2])
-    v = np.array(tokens[4:4 + 3 * nv], dtype=float).reshape(nv, 3)
-    at, faces = 4 + 3 * nv, []
-    for _ in range(nf):
-        n = int(tokens[at])
-        faces.append([int(x) for x in tokens[at + 1:at + 4]])
-        at += 1 + n
+            line = line.split("#", 1)[0].split()
+            if line:
+                lines.append(line)
+    head = lines[0][1:] if len(lines[0]) > 1 else lines[1]
+    body = lines[1:] if len(lines[0]) > 1 else lines[2:]
+    nv, nf = int(head[0]), int(head[1])
+    v = np.array([line[:3] for line in body[:nv]], dtype=float).reshape(nv, 3)  # (COFF: colours follow)
+    faces = [[int(x) for x in line[1:4]] for line in body[nv:nv + nf]]
     return {"V": v, "F": np.array(faces, dtype=np.int64)}
 
 

@@ -22,7 +22,8 @@ work=$out.partial
 rm -rf "$work"
 mkdir -p "$work"
 start=$SECONDS
-paper_repro/table1.sh "$build" "$work"
+if ((${#quick[@]})); then raw=0; else raw=1; fi
+TABLE1_RAW=$raw paper_repro/table1.sh "$build" "$work"
 /usr/bin/python3 paper_repro/figures.py --topomap "$build/topomap" --out "$work" "${quick[@]}"
 /usr/bin/python3 paper_repro/index.py "$work"
 rm -rf "$out"

@@ -72,7 +72,7 @@ def main(build, work):
 
     figures = json.load(open(os.path.join(out, "figures.json")))
     made = [f for f in figures if f["file"]]
-    assert len(made) >= 8, [f["figure"] for f in made]
+    assert len(made) >= 10, [f["figure"] for f in made]
     for f in made:
         img = read_png(os.path.join(out, f["file"]))
         assert img.shape[:2] == (f["height"], f["width"]), (f["file"], img.shape)
@@ -84,10 +84,14 @@ def main(build, work):
         assert len(colours) > 20, (f["file"], len(colours))  # shaded, coloured: many colours
 
     rows = list(csv.DictReader(open(os.path.join(out, "table1.csv"))))
-    assert len(rows) >= 6, len(rows)
+    paper_rows = ["Lizard-Horse", "Bunny-Gargoyle", "Dirk-Skull", "2H-Torus-Vase", "Teapot-Torus", "Lock-Torus", "Face1-Face2"]
+    assert all(any(r["row"].startswith(p) for r in rows) for p in paper_rows), [r["row"] for r in rows]
     for row in rows:
         assert row["certified"] == "true", row
         assert int(row["metamesh_V"]) >= int(row["V1"]) + int(row["V2"]) - 2, row  # every input vertex is a meta-vertex
+        assert float(row["sd_mean"]) >= 1 and float(row["peak_MB"]) > 0, row
+        if row["paper_g_prime"] != "-" and row["row"] != "Face1-Face2 (4 features)":
+            assert row["g_prime"] == row["paper_g_prime"], row  # the same handles added by the features
 
     page = open(os.path.join(out, "index.html")).read()
     links = re.findall(r"(?:src|href)='([^']+)'", page)
