@@ -31,8 +31,8 @@ RED = (0.85, 0.05, 0.05)
 
 
 class Runner:
-    def __init__(self, topomap, work):
-        self.topomap, self.work = topomap, work
+    def __init__(self, topomap, work, gallery):
+        self.topomap, self.work, self.gallery = topomap, work, gallery
 
     def run(self, name, *args):
         """topomap ARGS -o WORK/NAME, once: a directory whose .done file holds the same command
@@ -176,6 +176,29 @@ def fig5(run):
          "with the deck translations a and b.")
 
 
+def fig6(run):
+    a, b = f"{DATA}/double_torus.off", f"{EXT}/eight.off"
+    panels = []
+    for mesh, view in ((a, (0, -35)), (b, EIGHT_VIEW)):
+        name = os.path.basename(mesh)[:-4]
+        bd = run.run(name + "_basis", "basis", mesh)
+        pd = run.run(name + "_param", "param", mesh)
+        m = R.read_off(os.path.join(bd, "mesh.off"))
+        loops = R.read_obj_lines(os.path.join(bd, "basis_0.obj"))
+        surf, verts, faces, uv, colours = disk_panels(pd)
+        panels.append((R.Panel(m["V"], m["F"], colour=(0.85, 0.85, 0.8), tubes=[(p, LOOP_COLOURS[i], 0.008) for i, p in enumerate(loops)], view=view),
+                       R.Panel(uv["V"], uv["F"], colours)))
+    d = run.run("double_torus_eight", "map", a, b)
+    meta = ply(d, "metamesh.ply")
+    t = ply(d, "target_colored.ply")
+    return [panels[0][0], panels[0][1], panels[1][1], panels[1][0],
+            R.Panel(t["V"], t["F"], t["rgb"], view=EIGHT_VIEW), R.Panel(meta["V2"], meta["F"], meta["rgb"], view=EIGHT_VIEW)], \
+        ("The pipeline on the double torus and libcgal-demo's eight: each surface with its canonical basis (topomap basis), each cut open "
+         "and mapped harmonically onto the regular octagon (topomap param; colours: position on the own surface), and the map's result "
+         "(topomap map): the eight coloured through the map by the double torus's coding, and the meta-mesh, the overlay of both "
+         "connectivities, placed on the eight. The map itself starts from relaxed octagon embeddings, not from these harmonic ones.")
+
+
 def fig8(run):
     a, b = f"{DATA}/torus.off", f"{DATA}/bumpy_torus.off"
     d0 = run.run("torus_bumpy_r0", "map", a, b)
@@ -228,21 +251,54 @@ def fig11(run):
          "the 50% morph; g' = 7 as in the paper.")
 
 
+def gallery(run):
+    """The overlay stress cases (overlay_gallery), each a flat picture: A's edges blue, B's red,
+    pieces of both purple, on a grey backdrop of A's triangles."""
+    data = os.path.join(run.work, "overlay_gallery.json")
+    r = subprocess.run([run.gallery, data], capture_output=True, text=True)
+    if r.returncode != 0:
+        raise RuntimeError("overlay_gallery failed: " + r.stderr.strip())
+    cases = json.load(open(data))
+    colour = {"a": (0.1, 0.3, 0.95), "b": (0.9, 0.1, 0.1), "both": (0.55, 0.1, 0.65)}
+    panels, rows = [], []
+    for c in cases:
+        V = np.array([p + [0.0] for p in c["meta_vertices"]])
+        A = np.array([p + [0.0] for p in c["a"]["points"]])
+        size = np.ptp(A, axis=0).max()
+        frame = (0.5 * (A.min(0) + A.max(0)), size)
+        tubes = [(V[[e[0], e[1]]], colour[e[2]], 0.006) for e in c["meta_edges"] if e[2] in colour]  # (radius: of the panel)
+        grey = np.array([[0.96, 0.96, 0.96]] * len(A))
+        panels.append(R.Panel(A - [0, 0, 0.02 * size], c["a"]["triangles"], grey, tubes=tubes, frame=frame))
+        k = c["kinds"]
+        rows.append({"case": c["name"], "what": c["what"], "meta_vertices": len(V), "meta_edges": len(c["meta_edges"]), "faces": c["faces"],
+                     "crossings": k.get("crossing", 0), "shared": k.get("both", 0),
+                     "on_edges": k.get("a_vertex_on_b_edge", 0) + k.get("b_vertex_on_a_edge", 0),
+                     "in_faces": k.get("a_vertex_in_b_face", 0) + k.get("b_vertex_in_a_face", 0),
+                     "euler": c["certificate"]["euler_characteristic"], "certified": c["certificate"]["valid"]})
+    with open(os.path.join(os.path.dirname(run.work), "gallery.csv"), "w") as o:
+        o.write(",".join(rows[0].keys()) + "\n")
+        for row in rows:
+            o.write(",".join('"%s"' % v if isinstance(v, str) else str(v).lower() if isinstance(v, bool) else str(v) for v in row.values()) + "\n")
+    return panels, ("The exact overlay on its stress cases (paper_repro/overlay_gallery, the overlay tests' fixtures): " +
+                    "; ".join("%s: %s" % (c["name"], c["what"]) for c in cases) +
+                    ". Blue: pieces of A's edges, red: of B's, purple: of both; the certificate of each is in gallery.csv.")
+
+
 FIGURES = {
     "fig1": (fig1, "Figure 1: Surface mapping between horse and lizard, guided by eight user-specified feature curves; mappings of different homotopy type."),
     "fig2": (lambda run: two_classes(run, 2), "Figure 2: Two homotopy classes of mappings between the vase and the two-hole torus by color coding; (a) and (c) are 25% morphs."),
     "fig3": (fig3, "Figure 3: Several homology basis curve sets for the two-hole torus."),
     "fig4": (fig4, "Figure 4: Procedure for computing a canonical fundamental domain M*."),
     "fig5": (fig5, "Figure 5: The universal covering space formed by copies of the canonical fundamental domain of a torus."),
+    "fig6": (fig6, "Figure 6: An overview of the surface mapping process: cut open along a common set of curves, parameterized over M*, the mapping extracted from the overlaid meshes."),
     "fig7": (fig7, "Figure 7: The skull model mapped to Dirk's head; features are mapped."),
     "fig8": (fig8, "Figure 8: a+b matched with a and b with b; texture used; a to a, b to b; a to b and b to a; torus and teapot morph (10% torus, 90% teapot)."),
     "fig9": (lambda run: two_classes(run, 9), "Figure 9: Two different homotopy classes of mappings between the vase and the two-hole torus."),
     "fig10": (fig10, "Figure 10: Two face meshes with one boundary each, four features (blue); 50% morph; color transfer."),
+    "gallery": (gallery, "(Not in the paper.) The degenerate-overlay stress gallery: planar overlays with shared vertices, collinear runs, shifted grids, extreme scales."),
     "fig11": (fig11, "Figure 11: Mapping between Stanford bunny and a gargoyle, guided by eight user-specified features (red curves); 50% morph."),
 }
-NOT_YET = {
-    "fig6": "Figure 6: An overview of the surface mapping process.",
-}
+NOT_YET = {}  # figure -> paper caption, for figures not made
 
 
 def main():
@@ -256,7 +312,8 @@ def main():
     topomap, out = os.path.abspath(args.topomap), os.path.abspath(args.out)
     os.chdir(ROOT)
     args.out = out
-    run = Runner(topomap, os.path.join(out, "runs"))
+    os.makedirs(os.path.join(out, "runs"), exist_ok=True)
+    run = Runner(topomap, os.path.join(out, "runs"), os.path.join(os.path.dirname(topomap), "paper_repro", "overlay_gallery"))
     height = 240 if args.quick else 720
     listing = []
     for name, (make, caption) in FIGURES.items():

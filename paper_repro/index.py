@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """Writes DIR/index.html and DIR/index.md: each figure beside the paper's caption, then Table 1.
 
-Reads DIR/figures.json (figures.py) and DIR/table1.csv, DIR/table1.md (table1.sh); links only
-files that exist.
+Reads DIR/figures.json and DIR/gallery.csv (figures.py) and DIR/table1.csv, DIR/table1.md
+(table1.sh); links only files that exist.
 """
 import csv
 import html
@@ -29,8 +29,18 @@ def main(out):
     h.append("<h2>Table 1</h2><table><tr>%s</tr>" % "".join("<th>%s</th>" % html.escape(k) for k in rows[0].keys()))
     for r in rows:
         h.append("<tr>%s</tr>" % "".join("<td>%s</td>" % html.escape(v) for v in r.values()))
-    h.append("</table></body></html>")
+    h.append("</table>")
     md += ["## Table 1", "", open(os.path.join(out, "table1.md")).read()]
+    gallery = os.path.join(out, "gallery.csv")
+    if os.path.exists(gallery):
+        g = list(csv.DictReader(open(gallery)))
+        h.append("<h2>Overlay stress gallery: certificates</h2><table><tr>%s</tr>" % "".join("<th>%s</th>" % html.escape(k) for k in g[0].keys()))
+        for r in g:
+            h.append("<tr>%s</tr>" % "".join("<td>%s</td>" % html.escape(v) for v in r.values()))
+        h.append("</table>")
+        md += ["## Overlay stress gallery: certificates", "", "| " + " | ".join(g[0].keys()) + " |", "|" + "---|" * len(g[0])]
+        md += ["| " + " | ".join(r.values()) + " |" for r in g]
+    h.append("</body></html>")
     open(os.path.join(out, "index.html"), "w").write("\n".join(h) + "\n")
     open(os.path.join(out, "index.md"), "w").write("\n".join(md) + "\n")
 

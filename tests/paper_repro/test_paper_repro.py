@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """paper_repro/run.sh --quick end to end: every figure exists at its stated size and is not blank,
-Table 1's rows are all certified, the HTML index links only files that exist, and a missing
+Table 1's seven rows are certified with the paper's g', the overlay gallery's cases certified, the HTML index links only files that exist, and a missing
 renderer is one line naming the package, exit 1, no output folder.
 Usage: test_paper_repro.py BUILD_DIR WORK_DIR"""
 import csv
@@ -72,7 +72,7 @@ def main(build, work):
 
     figures = json.load(open(os.path.join(out, "figures.json")))
     made = [f for f in figures if f["file"]]
-    assert len(made) >= 10, [f["figure"] for f in made]
+    assert len(made) >= 12, [f["figure"] for f in made]  # figures 1-11 and the gallery
     for f in made:
         img = read_png(os.path.join(out, f["file"]))
         assert img.shape[:2] == (f["height"], f["width"]), (f["file"], img.shape)
@@ -92,6 +92,10 @@ def main(build, work):
         assert float(row["sd_mean"]) >= 1 and float(row["peak_MB"]) > 0, row
         if row["paper_g_prime"] != "-" and row["row"] != "Face1-Face2 (4 features)":
             assert row["g_prime"] == row["paper_g_prime"], row  # the same handles added by the features
+
+    gallery = list(csv.DictReader(open(os.path.join(out, "gallery.csv"))))
+    assert len(gallery) >= 9 and all(g["certified"] == "true" and g["euler"] == "1" for g in gallery), gallery
+    assert sum(int(g["crossings"]) for g in gallery) > 0 and any(int(g["shared"]) == int(g["meta_vertices"]) for g in gallery)
 
     page = open(os.path.join(out, "index.html")).read()
     links = re.findall(r"(?:src|href)='([^']+)'", page)
