@@ -203,15 +203,17 @@ def fig8(run):
     a, b = f"{DATA}/torus.off", f"{DATA}/bumpy_torus.off"
     d0 = run.run("torus_bumpy_r0", "map", a, b)
     d1 = run.run("torus_bumpy_r1", "map", a, b, "--rotate", "1")
+    dh = run.run("torus_bumpy_shear", "map", a, b, "--homology", "[[1,-1],[0,1]]")  # f*(a + b) = a, f*(b) = b
     s = ply(d0, "source_colored.ply")
     k = run.run("knot1_torus", "map", f"{EXT}/knot1.off", a)
     morph = ply(k, "morph_0.9.ply")
     panels = [R.Panel(s["V"], s["F"], checker(s["V"]), view=(0, -50))]
-    for d in (d0, d1):
+    for d in (dh, d0, d1):
         t = ply(d, "transfer.ply")
         panels.append(R.Panel(t["V"], t["F"], t["rgb"], view=(0, -50)))
     panels.append(R.Panel(morph["V"], morph["F"], morph["rgb"], view=(0, -30)))
-    return panels, ("Torus onto a bumpy torus with the source's checkerboard carried over: the texture (left), a to a and b to b (bases 0/0), "
+    return panels, ("Torus onto a bumpy torus with the source's checkerboard carried over: the texture (left); a + b to a and b to b "
+                    "(--homology [[1,-1],[0,1]]: the paper's (a), (b)); a to a and b to b (bases 0/0); "
                     "a to b and b to -a (--rotate 1, a quarter turn of the square); right: libcgal-demo's knot1 (genus 1, the teapot's stand-in) "
                     "onto the torus, 90% of the way in the morph.")
 
@@ -284,6 +286,18 @@ def gallery(run):
                     ". Blue: pieces of A's edges, red: of B's, purple: of both; the certificate of each is in gallery.csv.")
 
 
+def morph_strip(run):
+    d = run.run("cow_bull", "map", f"{EXT}/cow.off", f"{EXT}/bull.off", "--features", f"{FEAT}/cow_bull.json")
+    meta = ply(d, "metamesh.ply")
+    frames = [meta["V"]] + [ply(d, "morph_%s.ply" % t)["V"] for t in ("0.25", "0.5", "0.75")] + [meta["V2"]]
+    # one framing for every frame: the box around source and target together
+    both = np.vstack([meta["V"], meta["V2"]])
+    frame = (0.5 * (both.min(0) + both.max(0)), np.ptp(both, axis=0).max())
+    return [R.Panel(V, meta["F"], meta["rgb"], frame=frame) for V in frames], \
+        ("A morph sequence (not a figure of the paper): the cow -> bull meta-mesh at t = 0, 0.25, 0.5, 0.75, 1 (metamesh.ply and the "
+         "command's morph_T.ply), coloured by the cow's coding, all frames under one framing.")
+
+
 FIGURES = {
     "fig1": (fig1, "Figure 1: Surface mapping between horse and lizard, guided by eight user-specified feature curves; mappings of different homotopy type."),
     "fig2": (lambda run: two_classes(run, 2), "Figure 2: Two homotopy classes of mappings between the vase and the two-hole torus by color coding; (a) and (c) are 25% morphs."),
@@ -295,6 +309,7 @@ FIGURES = {
     "fig8": (fig8, "Figure 8: a+b matched with a and b with b; texture used; a to a, b to b; a to b and b to a; torus and teapot morph (10% torus, 90% teapot)."),
     "fig9": (lambda run: two_classes(run, 9), "Figure 9: Two different homotopy classes of mappings between the vase and the two-hole torus."),
     "fig10": (fig10, "Figure 10: Two face meshes with one boundary each, four features (blue); 50% morph; color transfer."),
+    "morph": (morph_strip, "(Not in the paper.) A morph sequence as an image strip."),
     "gallery": (gallery, "(Not in the paper.) The degenerate-overlay stress gallery: planar overlays with shared vertices, collinear runs, shifted grids, extreme scales."),
     "fig11": (fig11, "Figure 11: Mapping between Stanford bunny and a gargoyle, guided by eight user-specified features (red curves); 50% morph."),
 }

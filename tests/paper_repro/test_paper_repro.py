@@ -72,7 +72,7 @@ def main(build, work):
 
     figures = json.load(open(os.path.join(out, "figures.json")))
     made = [f for f in figures if f["file"]]
-    assert len(made) >= 12, [f["figure"] for f in made]  # figures 1-11 and the gallery
+    assert len(made) >= 13, [f["figure"] for f in made]  # figures 1-11, the morph strip and the gallery
     for f in made:
         img = read_png(os.path.join(out, f["file"]))
         assert img.shape[:2] == (f["height"], f["width"]), (f["file"], img.shape)
