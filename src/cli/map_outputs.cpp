@@ -97,6 +97,11 @@ nlohmann::json certificate_json(const MapRun& run) {
   return j;
 }
 
+nlohmann::json timings_json(const map::MapTimings& t, double total) {
+  return {{"features", t.features}, {"bases", t.bases}, {"embeddings", t.embeddings}, {"relax", t.relax},
+          {"overlay", t.overlay}, {"metamesh", t.metamesh}, {"homology", t.homology}, {"total", total}};
+}
+
 std::vector<std::string> map_output_names(const std::vector<double>& morphs) {
   std::vector<std::string> names = {"report.json", "metamesh.ply", "source_colored.ply", "target_colored.ply", "transfer.ply", "correspondence.csv"};
   for (double t : morphs) names.push_back(morph_name(t));
@@ -131,7 +136,6 @@ bool write_map_outputs(const fs::path& dir, const MapRun& run, const std::vector
   if (wanted) j["homology_requested"] = *wanted;
   j["preview"] = options.preview;
   const map::MapCertificate& c = m.certificate;
-  const bool closed = boundaries[0] == 0;
   j["certificate"] = certificate_json(run);
   j["boundary_loops"] = boundaries[0];
   {
@@ -207,9 +211,7 @@ bool write_map_outputs(const fs::path& dir, const MapRun& run, const std::vector
       j["boundary_start"] = {{"target_vertex", meshes[1]->input_vertex.empty() ? v : meshes[1]->input_vertex[v]}, {"energies", fa.start_energies}};
     }
   }
-  j["timings_s"] = {{"features", m.timings.features}, {"bases", m.timings.bases}, {"embeddings", m.timings.embeddings}, {"relax", m.timings.relax},
-                    {"overlay", m.timings.overlay},
-                    {"metamesh", m.timings.metamesh}, {"homology", m.timings.homology}, {"total", total}};
+  j["timings_s"] = timings_json(m.timings, total);
   const Coding coding(m.source.sliced.surface);
   bool ok = true;
   if (!options.preview && c.metamesh_manifold && c.contains_every_vertex) {

@@ -32,6 +32,9 @@ struct MapRun {
 // report.json's "certificate": each part of the map's certificate, validity and the first problem.
 nlohmann::json certificate_json(const MapRun& run);
 
+// report.json's "timings_s": seconds per stage and `total`, end to end.
+nlohmann::json timings_json(const map::MapTimings& t, double total);
+
 // The names of the files write_map_outputs writes for these morph times.
 std::vector<std::string> map_output_names(const std::vector<double>& morphs);
 

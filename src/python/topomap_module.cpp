@@ -488,19 +488,8 @@ struct Map {
   }
   // report.json's certificate, with the same keys
   py::object certificate() const { return to_python(cli::certificate_json(run(source.name, target.name))); }
-  py::dict timings() const {
-    const map::MapTimings& t = m.timings;
-    py::dict d;
-    d["features"] = t.features;
-    d["bases"] = t.bases;
-    d["embeddings"] = t.embeddings;
-    d["relax"] = t.relax;
-    d["overlay"] = t.overlay;
-    d["metamesh"] = t.metamesh;
-    d["homology"] = t.homology;
-    d["total"] = seconds;  // the whole computation, end to end (inputs read and outputs built excepted)
-    return d;
-  }
+  // seconds per stage and the total, as report.json's timings_s
+  py::object timings() const { return to_python(cli::timings_json(m.timings, seconds)); }
 };
 
 std::optional<map::Matrix> homology_matrix(const py::object& h, long genus) {
