@@ -259,9 +259,11 @@ struct Map {
     py::array_t<double> a({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(3)},
                           {static_cast<py::ssize_t>(sizeof(mesh::Point3)), static_cast<py::ssize_t>(sizeof(double))},
                           reinterpret_cast<const double*>(p), owner);
-    py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+    read_only(a);
     return a;
   }
+  // Arrays the Map hands out more than once (and reads itself) cannot be changed from Python.
+  static void read_only(const py::array& a) { a.attr("setflags")(py::arg("write") = false); }
   py::array_t<double> source_positions(py::handle self) const {
     const mesh::Mesh& mm = m.meta.mesh;
     if (mm.has_garbage()) return points_array(mesh_points(mm));
@@ -269,7 +271,10 @@ struct Map {
   }
   py::array_t<double> target_positions(py::handle self) const { return view(m.meta.target_position.data(), m.meta.target_position.size(), self); }
   py::array_t<std::int64_t> faces() {
-    if (!faces_array) faces_array = triangles_array(m.meta.mesh);
+    if (!faces_array) {
+      faces_array = triangles_array(m.meta.mesh);
+      read_only(*faces_array);
+    }
     return *faces_array;
   }
   // Per input vertex (as numbered in the array or file), its meta-vertex.
@@ -325,6 +330,8 @@ struct Map {
     FaceLocation out;
     out.face = py::array_t<std::int64_t>(static_cast<py::ssize_t>(n), face.data());
     out.weights = py::array_t<double>({static_cast<py::ssize_t>(n), py::ssize_t{3}, py::ssize_t{3}}, weights.data());
+    read_only(out.face);
+    read_only(out.weights);
     cache = std::move(out);
     return *cache;
   }

@@ -254,6 +254,11 @@ def test_positions_are_views_of_the_map_not_copies():
     assert not a.flags.writeable
     with pytest.raises(ValueError):
         a[0, 0] = 1.0
+    # what the Map reads itself (the meta-face locations, the faces) cannot be changed either
+    faces, weights = m.target_faces
+    for x in (faces, weights, m.faces, m.target_positions):
+        with pytest.raises(ValueError):
+            x[0] = 0
     del m  # the arrays keep the map alive
     assert np.isfinite(a).all() and np.isfinite(b).all()
 
