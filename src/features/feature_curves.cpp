@@ -96,7 +96,7 @@ std::vector<FeatureSpec> parse_features(const std::string& text, const std::stri
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // a syntax error, or a number beyond double's range (out_of_range 406)
     throw FeatureError(file + ": not valid JSON (" + std::string(e.what()) + ")");
   }
   if (!j.is_object() || !j.contains("features") || !j["features"].is_array())
