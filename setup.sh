@@ -18,10 +18,12 @@ done
 
 packages=(cmake g++ make libcgal-dev libcgal-demo libgmp-dev libmpfr-dev libeigen3-dev
           libsuitesparse-dev libopenblas0-pthread libboost-test-dev nlohmann-json3-dev
-          python3-dev pybind11-dev python3-numpy python3-pytest povray time)
+          python3-dev pybind11-dev python3-numpy python3-pytest povray time libcpp-httplib-dev chromium)
+# (cpp-httplib serves `topomap view`; Chromium runs its browser tests, headless)
 # (POV-Ray renders paper_repro's figures; GNU time measures its peak memory)
 # (the Python module and its tests are for Debian's /usr/bin/python3)
 # (OpenBLAS replaces the reference BLAS under CHOLMOD through Debian's alternatives.)
+command -v npm >/dev/null || packages+=(nodejs npm)
 ((sanitize)) && packages+=(clang-16 libfuzzer-16-dev libclang-rt-16-dev)
 
 missing=()
@@ -46,6 +48,18 @@ if [[ ! -f data/external/.unpacked ]]; then
 fi
 
 build=${BUILD_DIR:-build}
+# The viewer's page loads three.js from the build tree; its browser tests drive Chromium with
+# playwright-core. Both from the npm registry, at the versions package-lock.json pins.
+install_web_packages() {
+  local web=$1/web
+  mkdir -p "$web"
+  if ! cmp -s src/view/web/package-lock.json "$web/package-lock.json" || [[ ! -d $web/node_modules/three ]]; then
+    cp src/view/web/package.json src/view/web/package-lock.json "$web/"
+    (cd "$web" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+    echo "setup: installed three.js and playwright-core into $web/node_modules"
+  fi
+}
+install_web_packages "$build"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" -j2
 
@@ -54,5 +68,6 @@ if ((sanitize)); then
   CC=clang-16 CXX=clang++-16 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" -DTOPOMAP_SANITIZE=ON -DTOPOMAP_FUZZ=ON \
     -DTOPOMAP_BUILD_BENCHMARKS=OFF >/dev/null
+  install_web_packages build-sanitize
   cmake --build build-sanitize -j2
 fi

@@ -56,6 +56,23 @@ topomap_add_test(test_feature_curves SOURCES features/test_feature_curves.cpp LI
 topomap_add_test(test_feature_map SOURCES features/test_feature_map.cpp LIBS topomap::features CGAL::CGAL LABELS "features;real-data")
 topomap_add_test(test_point_features SOURCES features/test_point_features.cpp LIBS topomap::features CGAL::CGAL LABELS "features;real-data")
 
+# `topomap view`: the server over the loopback (C++), the page in headless Chromium (node +
+# playwright-core from BUILD/web/node_modules, Debian's chromium; skipped, saying so, without it).
+topomap_add_test(test_view_server SOURCES view/test_view_server.cpp LIBS topomap_view LABELS view)
+target_compile_definitions(test_view_server PRIVATE TOPOMAP_VIEW_ASSETS="${PROJECT_SOURCE_DIR}/src/view/web"
+                                                    TOPOMAP_VIEW_MODULES="${PROJECT_BINARY_DIR}/web/node_modules")
+find_program(TOPOMAP_NODE node)
+if(TOPOMAP_NODE)
+  add_test(NAME test_view_browser COMMAND ${TOPOMAP_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/view/test_view_browser.mjs $<TARGET_FILE:topomap>
+           ${PROJECT_SOURCE_DIR}/data ${TOPOMAP_EXTERNAL_DATA_DIR} ${PROJECT_BINARY_DIR}/web/node_modules ${CMAKE_CURRENT_BINARY_DIR}/view_browser_work)
+  set_tests_properties(test_view_browser PROPERTIES LABELS "view;browser;real-data" SKIP_RETURN_CODE 77)
+  if(TOPOMAP_SANITIZE)
+    set_property(TEST test_view_browser APPEND PROPERTY LABELS slow)
+  endif()
+else()
+  message(WARNING "node not found: test_view_browser is not registered (setup.sh installs nodejs)")
+endif()
+
 # The Python module's tests: pytest under Debian's interpreter, the module from build/python.
 if(TARGET topomap_python)
   add_test(NAME test_python COMMAND ${TOPOMAP_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)

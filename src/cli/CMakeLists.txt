@@ -6,5 +6,5 @@ target_compile_definitions(topomap_cli_lib PRIVATE TOPOMAP_DATA_DIR="${PROJECT_S
 
 add_executable(topomap main.cpp)
 set_target_properties(topomap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_link_libraries(topomap PRIVATE topomap_cli_lib topomap_warnings)
+target_link_libraries(topomap PRIVATE topomap_cli_lib topomap_view topomap_warnings)
 target_compile_definitions(topomap PRIVATE TOPOMAP_VERSION="${PROJECT_VERSION}")

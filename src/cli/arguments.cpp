@@ -8,7 +8,8 @@ namespace topomap::cli {
 std::string CommandSpec::usage() const {
   std::ostringstream out;
   out << "usage: topomap " << name;
-  for (const auto& p : positionals) out << ' ' << p;
+  for (std::size_t i = 0; i < positionals.size(); ++i)
+    out << ' ' << (i + optional_positionals >= positionals.size() ? "[" + positionals[i] + "]" : positionals[i]);
   if (!options.empty()) out << " [options]";
   out << "\n\n" << summary << "\n\noptions:\n";
   auto line = [&](const std::string& left, const std::string& help) {
@@ -50,7 +51,8 @@ Arguments::Arguments(const CommandSpec& spec, const std::vector<std::string>& ar
     }
     positionals_.push_back(a);
   }
-  if (positionals_.size() != spec.positionals.size()) {
+  const std::size_t most = spec.positionals.size(), least = most - std::min(most, spec.optional_positionals);
+  if (positionals_.size() < least || positionals_.size() > most) {
     std::string want;
     for (const auto& p : spec.positionals) want += (want.empty() ? "" : " ") + p;
     throw UsageError("'topomap " + spec.name + "' expects " +

@@ -24,6 +24,7 @@ struct CommandSpec {
   std::string summary;                  // one line
   std::vector<std::string> positionals; // e.g. {"MESH"}
   std::vector<OptionSpec> options;
+  std::size_t optional_positionals = 0;  // how many of the last positionals may be left out
 
   std::string usage() const;  // the full --help text
 };
@@ -37,6 +38,7 @@ class Arguments {
   bool flag(const std::string& name) const { return flags_.count(name) > 0; }
   std::optional<std::string> value(const std::string& name) const;
   const std::string& positional(std::size_t i) const { return positionals_.at(i); }
+  std::size_t positionals() const { return positionals_.size(); }
 
  private:
   bool help_ = false;

@@ -1,6 +1,7 @@
 // The topomap command: dispatches to the subcommands in commands.h.
 #include "cli/commands.h"
 #include "mesh/allocator.h"
+#include "view/view_command.h"
 
 #include <exception>
 #include <iostream>
@@ -11,6 +12,26 @@
 #endif
 
 namespace topomap::cli {
+
+namespace {
+
+// `topomap view` computes maps through the map command, in this process.
+int run_view_command(const Arguments& args) {
+  return view::run_view(args, [](const std::vector<std::string>& map_args) {
+    for (const auto& c : commands())
+      if (c.spec.name == "map") {
+        try {
+          return c.run(Arguments(c.spec, map_args));
+        } catch (const UsageError& e) {
+          std::cerr << "topomap: usage error: " << e.what() << '\n';
+          return kExitUsage;
+        }
+      }
+    return kExitInternal;
+  });
+}
+
+}  // namespace
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> all = {
@@ -83,6 +104,7 @@ const std::vector<Command>& commands() {
         {"DIR"},
         {}},
        run_verify},
+      {view::view_spec(), run_view_command},
       {{"demo", "Run the pipeline on the bundled example meshes and say what it produced.", {},
         {{"--data", "DIR", "folder holding the bundled meshes (default: the source tree's data/)"},
          {"--out", "DIR", "where to write the outputs (default: out/demo)"}}},

@@ -81,6 +81,66 @@ std::string morph_name(double t) {
   return s.str();
 }
 
+// cuts.json: the polygon, each side's cut graph as 3-D polylines on its surface and its cut disk
+// in the polygon; metamesh_domain.bin: per meta-vertex (metamesh.ply's order) its place in the
+// polygon, little-endian float32 pairs (one copy for vertices on the cut). What `topomap view`
+// draws in its fundamental-domain panel. Nothing for maps made on the sphere (no polygon).
+bool write_domain(const fs::path& dir, const map::SurfaceMap& m) {
+  using nlohmann::json;
+  const param::PolygonDomain& d = m.source.domain;
+  if (d.corners.empty() || m.source.uv.empty() || m.target.uv.empty()) return true;
+  json corners = json::array();
+  for (const exact::Point2& c : d.corners) corners.push_back({c.x, c.y});
+  auto side = [&](const param::DiskEmbedding& e, bool basis) {
+    const mesh::Mesh& s = e.sliced.surface;
+    json cuts = json::array();
+    for (std::size_t k = 0; k < e.sliced.loops.size(); ++k) {
+      const topology::Loop& loop = e.sliced.loops[k];
+      if (loop.empty()) continue;
+      std::vector<double> points;
+      auto add = [&](mesh::Vertex v) {
+        for (int i = 0; i < 3; ++i) points.push_back(s.point(v)[i]);
+      };
+      add(s.source(loop.front()));
+      for (mesh::Halfedge h : loop) add(s.target(h));
+      const std::string label = basis ? std::string(k % 2 == 0 ? "a" : "b") + std::to_string(k / 2 + 1) : "cut " + std::to_string(k + 1);
+      cuts.push_back({{"label", label}, {"points", points}});
+    }
+    std::vector<double> uv;
+    for (const exact::Point2& p : e.uv) {
+      uv.push_back(p.x);
+      uv.push_back(p.y);
+    }
+    std::vector<std::uint32_t> triangles;
+    for (const auto& t : mesh::triangle_indices(e.sliced.disk.mesh)) triangles.insert(triangles.end(), t.begin(), t.end());
+    return json{{"cuts", cuts}, {"uv", uv}, {"triangles", triangles}};
+  };
+  const bool basis = m.genus >= 1 && d.boundaries == 0 && d.sides() == static_cast<std::size_t>(4 * m.genus);
+  const json j = {{"genus", m.genus}, {"corners", corners}, {"letters", d.letters}, {"source", side(m.source, basis)}, {"target", side(m.target, basis)}};
+  std::ofstream out(dir / "cuts.json");
+  out << j.dump() << '\n';
+  bool ok = static_cast<bool>(out);
+  if (!m.meta.source_face.empty()) {
+    const mesh::Mesh& sd = m.source.sliced.disk.mesh;
+    std::vector<float> place;
+    place.reserve(2 * m.meta.source_face.size());
+    for (std::size_t v = 0; v < m.meta.source_face.size(); ++v) {
+      double u = 0, w = 0;
+      std::size_t k = 0;
+      for (mesh::Vertex c : sd.vertices_around_face(sd.halfedge(mesh::Face(m.meta.source_face[v])))) {
+        u += m.meta.source_bary[v][k] * m.source.uv[c.idx()].x;
+        w += m.meta.source_bary[v][k++] * m.source.uv[c.idx()].y;
+      }
+      place.push_back(static_cast<float>(u));
+      place.push_back(static_cast<float>(w));
+    }
+    std::ofstream bin(dir / "metamesh_domain.bin", std::ios::binary);
+    bin.write(reinterpret_cast<const char*>(place.data()), static_cast<std::streamsize>(place.size() * sizeof(float)));
+    ok = ok && static_cast<bool>(bin);
+  }
+  return ok;
+}
+
 }  // namespace
 
 nlohmann::json certificate_json(const MapRun& run) {
@@ -103,7 +163,7 @@ nlohmann::json timings_json(const map::MapTimings& t, double total) {
 }
 
 std::vector<std::string> map_output_names(const std::vector<double>& morphs) {
-  std::vector<std::string> names = {"report.json", "metamesh.ply", "source_colored.ply", "target_colored.ply", "transfer.ply", "correspondence.csv"};
+  std::vector<std::string> names = {"report.json", "metamesh.ply", "source_colored.ply", "target_colored.ply", "transfer.ply", "correspondence.csv", "cuts.json", "metamesh_domain.bin"};
   for (double t : morphs) names.push_back(morph_name(t));
   return names;
 }
@@ -263,6 +323,7 @@ bool write_map_outputs(const fs::path& dir, const MapRun& run, const std::vector
     }
     j["transfer"] = colors.empty() ? "source checkerboard (the source file has no vertex colours)" : "source vertex colours";
     ok = ok && write_ply(dir / "transfer.ply", transfer, mesh::triangle_indices(ts), false);
+    ok = ok && write_domain(dir, m);
   }
   if (options.preview) {
     // The quick look (the paper's section 4): each target vertex located in the source's
