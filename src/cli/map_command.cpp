@@ -87,8 +87,8 @@ int run_map(const Arguments& args) {
 
   const std::optional<std::string> feature_file = args.value("--features");
   if (feature_file) {
-    if (args.value("--rotate") || args.value("--source-basis") || args.value("--target-basis") || args.value("--homology"))
-      throw UsageError("--features maps with rotation 0 and basis 0 (the feature tree fixes the corner it hangs from); --rotate, --source-basis, --target-basis and --homology do not combine with it yet");
+    if (args.value("--source-basis") || args.value("--target-basis") || args.value("--homology"))
+      throw UsageError("--features maps with each surface's basis routed clear of the features; --source-basis, --target-basis and --homology do not combine with it yet (--rotate does)");
   }
 
   mesh::LoadedMesh meshes[2];
@@ -194,6 +194,7 @@ int run_map(const Arguments& args) {
       fo.embed = options.embed;
       fo.preview = options.preview;
       fo.relax = options.relax != map::MapOptions::Relax::Never;
+      fo.rotate = options.rotate;
       fm = features::map_with_features(meshes[0].mesh, meshes[1].mesh, curves[0], curves[1], markers[0], markers[1], fo);
       m = std::move(fm->map);
     } else if (wanted) {

@@ -136,14 +136,15 @@ BasisCut basis_clear_of(const Mesh& m, const CutTree& tree, const std::vector<Fe
 }
 
 // T0 from the base, leaving it inside `corner`, to the start of the first feature; false if the
-// loops and features wall that corner off.
-bool attach_tree(BasisCut& c, std::size_t corner, Vertex first_feature) {
+// loops and features wall that corner off. The cut graph's loops are the basis' own, or `loops`
+// (the same curves relabelled by a rotation tau).
+bool attach_tree(BasisCut& c, std::size_t corner, Vertex first_feature, const std::vector<topology::Loop>* loops = nullptr) {
   const Mesh& s = c.set.mesh;
   const std::optional<topology::Loop> rest = shortest_path(s, c.first_steps.at(corner), first_feature, c.blocked);
   if (!rest || rest->empty()) return false;
   topology::Loop t0{s.halfedge(c.set.base, s.source(rest->front()))};
   t0.insert(t0.end(), rest->begin(), rest->end());
-  c.paths = c.set.bases.at(0).loops;
+  c.paths = loops ? *loops : c.set.bases.at(0).loops;
   c.paths.push_back(t0);
   c.paths.insert(c.paths.end(), c.tree_paths.begin(), c.tree_paths.end());
   return true;
@@ -407,6 +408,7 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
   const mesh::TopologyReport rs = mesh::compute_topology_report(source), rt = mesh::compute_topology_report(target);
   if (rs.genus != rt.genus)
     throw FeatureError("genus differs: source " + std::to_string(rs.genus) + ", target " + std::to_string(rt.genus));
+  if (options.rotate != 0 && rs.genus == 0) throw FeatureError("a rotation tau needs genus >= 1 (genus-0 feature maps have no polygon to rotate)");
   if (rs.genus != 0 && !rs.boundary_loops.empty())
     throw FeatureError("feature maps of genus-" + std::to_string(rs.genus) +
                        " surfaces with boundary are not supported yet (genus 0 with one boundary, and closed surfaces, are)");
@@ -474,10 +476,21 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
         why = e.what();
       }
       // The tree hangs from the same corner of both polygons: the first one from which T0
-      // reaches the first feature on both surfaces.
+      // reaches the first feature on both surfaces. tau relabels the target's loops, which
+      // renumbers its corners: the rotated polygon's corner c is the basis' corner c + shift
+      // (a1 of the rotation starts where b1 did for a quarter turn of the torus, where a_{1+K}
+      // did for g >= 2).
+      std::vector<topology::Loop> rotated;
+      std::size_t shift = 0;
+      if (bs && bt) {
+        rotated = map::rotate_loops(bt->set.mesh, bt->set.bases.at(0).loops, options.rotate);
+        shift = static_cast<std::size_t>(rs.genus == 1 ? options.rotate : 4 * options.rotate);
+      }
       for (std::size_t corner = 0; bs && bt && corner < bs->first_steps.size() && !attached; ++corner) {
-        if (bs->first_steps[corner].empty() || bt->first_steps[corner].empty()) continue;
-        attached = attach_tree(*bs, corner, align_s.front().vertices.front()) && attach_tree(*bt, corner, align_t.front().vertices.front());
+        const std::size_t target_corner = (corner + shift) % bt->first_steps.size();
+        if (bs->first_steps[corner].empty() || bt->first_steps[target_corner].empty()) continue;
+        attached = attach_tree(*bs, corner, align_s.front().vertices.front()) &&
+                   attach_tree(*bt, target_corner, align_t.front().vertices.front(), &rotated);
       }
       if (attached) {
         fa.source_tether_edges = tree_s.tether_edges + bs->paths[2 * rs.genus].size();
@@ -502,7 +515,8 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
     compose(m.source.sliced.input_location, loc[0]);
     compose(m.target.sliced.input_location, loc[1]);
     fa.tethers += 1;
-    m.predicted = map::predicted_homology(bs->set, bt->set, 0, 0, 0);
+    m.predicted = map::predicted_homology(bs->set, bt->set, 0, 0, options.rotate);
+    m.rotate = options.rotate;
   }
   if (m.source.sliced.word != m.target.sliced.word)
     throw FeatureError("the feature tree meets the two polygons at different corners; not supported for this pair yet");

@@ -45,6 +45,10 @@ struct FeatureMapOptions {
   // goes on the sphere, unrelaxed: a cut tree needs two features).
   bool relax = true;
   relax::RelaxOptions relaxation;  // every other feature map: the target relaxed over the source in the cut disk (relax/disk_relax.h)
+  // Closed genus >= 1: tau, the rotation of the target's polygon (map::rotate_loops; 0..3 for the
+  // torus, 0..g-1 otherwise): the feature tree hangs from corresponding corners of the two
+  // polygons, so the map's homotopy class is the one of that rotation of the clear bases.
+  int rotate = 0;
 };
 
 struct FeatureAlignment {

@@ -539,8 +539,9 @@ Map compute_map(const py::object& va, const py::object& fa, const py::object& vb
       throw py::value_error(e.what());
     }
   }
-  if ((!features.is_none() || open) && (rotate != 0 || out.wanted || homotopy_auto))
-    throw py::value_error("features (and surfaces with boundary) map with rotation 0 and basis 0: rotate, homology and homotopy='auto' do not combine with them yet");
+  if (open && rotate != 0) throw py::value_error("surfaces with boundary are mapped through the feature construction: rotate does not apply");
+  if (!features.is_none() && (out.wanted || homotopy_auto))
+    throw py::value_error("features map with each surface's basis routed clear of them: homology and homotopy='auto' do not combine with them yet (rotate does)");
   map::MapOptions& options = out.options;
   options.rotate = rotate;
   options.relax = relax ? map::MapOptions::Relax::Always : map::MapOptions::Relax::Never;
@@ -559,6 +560,7 @@ Map compute_map(const py::object& va, const py::object& fa, const py::object& vb
         }
         features::FeatureMapOptions fo;
         fo.relax = relax;
+        fo.rotate = rotate;
         out.fm = features::map_with_features(out.source.loaded.mesh, out.target.loaded.mesh, curves[0], curves[1], markers[0], markers[1], fo);
         out.m = std::move(out.fm->map);
       } else if (out.wanted) {

@@ -48,6 +48,7 @@ int run_view(const cli::Arguments& args, const MapRunner& run_map) {
   cli::input_options().largest_component = args.flag("--largest-component");
   ViewConfig config;
   config.run_map = run_map;
+  config.largest_component = args.flag("--largest-component");
   config.interrupt = &stop_requested;
   if (auto p = args.value("--port")) {
     std::size_t port = 0;

@@ -143,6 +143,7 @@ struct ViewServer::State {
   std::vector<std::string> map_arguments(const json& body, const fs::path& out) {
     if (!body.is_object()) throw std::invalid_argument("the body is not a JSON object");
     std::vector<std::string> args = {config.source, config.target, "-o", out.string()};
+    if (config.largest_component) args.push_back("--largest-component");
     for (const auto& [key, value] : body.items()) {
       if (key == "rotate" || key == "source_basis" || key == "target_basis") {
         if (!value.is_number_unsigned()) throw std::invalid_argument("'" + key + "' must be a non-negative integer");

@@ -41,6 +41,7 @@ struct ViewConfig {
   std::filesystem::path folder;            // served and written into (created if needed)
   std::string source, target;              // the input meshes
   std::optional<std::filesystem::path> map;  // a folder with a map of them (report.json, metamesh.ply), inside `folder`
+  bool largest_component = false;          // the inputs are read keeping their largest component (and so are maps made)
   std::filesystem::path assets;            // the page (index.html, viewer.js, viewer.css)
   std::filesystem::path modules;           // node_modules holding three/
   int port = 0;                            // 0: any free port

@@ -697,6 +697,27 @@ BOOST_AUTO_TEST_CASE(map_with_features_aligns_them_and_verifies) {
   BOOST_TEST(jt["metamesh"]["euler_characteristic"].get<int>() == 0);
   BOOST_TEST(jt["certificate"]["valid"].get<bool>());
   BOOST_TEST(topomap("verify '" + torus_dir.string() + "'").code == 0);
+  // tau with the features: a quarter turn of the target's polygon, another class, still every
+  // feature aligned and verified; basis choices are refused as usage errors, a turn of a genus-0
+  // pair in one line.
+  const fs::path turned_dir = dir / "turned";
+  const Run turned = topomap("map " + data("torus.off") + " " + external("elk.off") + " --features " + data("features/torus_elk.json") +
+                             " --rotate 1 -o '" + turned_dir.string() + "'");
+  BOOST_TEST_REQUIRE(turned.code == 0, turned.err);
+  const auto jr = nlohmann::json::parse(slurp(turned_dir / "report.json"));
+  BOOST_TEST(jr["rotate"].get<int>() == 1);
+  BOOST_TEST((jr["homology_matrix_measured"] == jr["homology_matrix"]));
+  BOOST_TEST((jr["homology_matrix"] != jt["homology_matrix"]));
+  BOOST_TEST(jr["certificate"]["valid"].get<bool>());
+  BOOST_TEST(topomap("verify '" + turned_dir.string() + "'").code == 0);
+  const Run basis = topomap("map " + data("torus.off") + " " + external("elk.off") + " --features " + data("features/torus_elk.json") +
+                            " --target-basis 1 -o '" + (dir / "b").string() + "'");
+  BOOST_TEST(basis.code == 2);
+  BOOST_TEST(basis.err.find("--rotate does") != std::string::npos, basis.err);
+  const Run zero = topomap("map " + external("cow.off") + " " + external("bull.off") + " --features " + data("features/cow_bull.json") +
+                           " --rotate 1 -o '" + (dir / "z").string() + "'");
+  BOOST_TEST(zero.code == 1);
+  BOOST_TEST(lines(zero.err) == 1u, zero.err);
   // The quick look works with features too: every target vertex located, no meta-mesh.
   const fs::path preview = dir / "preview";
   const Run p = topomap("map " + external("cow.off") + " " + external("bull.off") + " --features " + data("features/cow_bull.json") +

@@ -170,6 +170,35 @@ BOOST_AUTO_TEST_CASE(open_faces_with_one_boundary_and_four_features) { check_map
 
 BOOST_AUTO_TEST_CASE(a_genus_1_pair_with_two_features, *boost::unit_test::label("quick")) { check_map(kTorusElk); }
 
+// tau with features: the target's polygon turned by K quarter turns, the feature tree hung from
+// the corresponding corner; every class certified with the features aligned, f* measured equal
+// to the rotation's, four different classes, the half turn negating the unturned one.
+BOOST_AUTO_TEST_CASE(rotations_combine_with_features) {
+  std::vector<map::Matrix> classes;
+  for (int k = 0; k < 4; ++k) {
+    FeatureMapOptions o;
+    o.rotate = k;
+    const Mapped m = map_pair(kTorusElk, o);
+    const map::MapCertificate& c = m.map.map.certificate;
+    BOOST_TEST(c.valid(), "rotate " << k << ": " << c.problem);
+    BOOST_TEST(c.features_aligned);
+    BOOST_TEST(m.map.map.rotate == k);
+    BOOST_TEST((m.map.map.computed == m.map.map.predicted), "rotate " << k);
+    check_curves_geometrically(m);
+    classes.push_back(m.map.map.computed);
+  }
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) BOOST_TEST((classes[i] != classes[j]), "rotations " << i << " and " << j << " gave one class");
+  map::Matrix negated = classes[0];
+  for (auto& row : negated)
+    for (long& x : row) x = -x;
+  BOOST_TEST((classes[2] == negated));
+  // Genus 0 has no polygon to turn.
+  FeatureMapOptions turned;
+  turned.rotate = 1;
+  BOOST_CHECK_THROW(map_pair(kCowBull, turned), FeatureError);
+}
+
 BOOST_AUTO_TEST_CASE(reversed_curves_are_mapped_reversed) {
   // Reversing one target curve changes which end goes where; the map must follow.
   Mapped m;
