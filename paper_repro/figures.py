@@ -87,11 +87,19 @@ def fig1(run):
     d = run.run("cow_bull", "map", f"{EXT}/cow.off", f"{EXT}/bull.off", "--features", f"{FEAT}/cow_bull.json")
     s, t = ply(d, "source_colored.ply"), ply(d, "target_colored.ply")
     m = ply(d, "morph_0.5.ply")
-    return [R.Panel(s["V"], s["F"], s["rgb"], tubes=curves(d, "source", s)),
-            R.Panel(t["V"], t["F"], t["rgb"], tubes=curves(d, "target", t)),
-            R.Panel(m["V"], m["F"], m["rgb"])], \
+    panels = [R.Panel(s["V"], s["F"], s["rgb"], tubes=curves(d, "source", s)),
+              R.Panel(t["V"], t["F"], t["rgb"], tubes=curves(d, "target", t)),
+              R.Panel(m["V"], m["F"], m["rgb"])]
+    # Two homotopy classes with the features aligned in both: tau = 0 and tau = a half turn.
+    for k in ("0", "2"):
+        e = run.run("torus_elk_features_r" + k, "map", f"{DATA}/torus.off", f"{EXT}/elk.off", "--features", f"{FEAT}/torus_elk.json", "--rotate", k)
+        te = ply(e, "target_colored.ply")
+        panels.append(R.Panel(te["V"], te["F"], te["rgb"], tubes=curves(e, "target", te)))
+    return panels, \
         "Lizard-Horse stand-in: cow onto bull (libcgal-demo), eight feature curves (red) aligned exactly; colour coding of corresponding " \
-        "regions and the 50% morph. The paper's second class (rotating the polygon by pi) is not offered for feature maps yet (--rotate with --features)."
+        "regions and the 50% morph. Different homotopy types with features: genus-0 feature maps have no polygon rotation here, so the " \
+        "last two panels show the torus onto libcgal-demo's elk with its two features (red), coloured through the map, with the " \
+        "polygon unturned (--rotate 0) and turned by pi (--rotate 2: f* = -I); both certified with the features aligned."
 
 
 def two_classes(run, fig):
@@ -125,27 +133,23 @@ def fig3(run):
 
 
 def disk_panels(d):
-    """A param run: its surface, the cut disk in 3D (disk.obj) and on the plane (disk_uv.off), and
-    per disk vertex the colour of its point on the surface."""
+    """A param run: its surface, the cut disk on the plane (disk_uv.off), and per disk vertex the
+    colour of its point on the surface (the disk's 3-D positions, disk.obj, coded like the surface)."""
     surf = R.read_off(os.path.join(d, "surface.off"))
-    verts, faces = [], []
+    verts = []
     with open(os.path.join(d, "disk.obj")) as f:
         for line in f:
             w = line.split()
             if w[:1] == ["v"]:
                 verts.append([float(x) for x in w[1:4]])
-            elif w[:1] == ["f"]:
-                faces.append([int(x.split("/")[0]) - 1 for x in w[1:4]])
-    verts, faces = np.array(verts), np.array(faces)
     uv = R.read_off(os.path.join(d, "disk_uv.off"))
-    colours = coding(verts, surf["V"])
-    return surf, verts, faces, uv, colours
+    return surf, uv, coding(np.array(verts), surf["V"])
 
 
 def fig4(run):
     d = run.run("dt_param", "param", f"{DATA}/double_torus.off")
     b = run.run("dt_bases", "basis", f"{DATA}/double_torus.off", "--count", "4")  # (basis 0 of fig3)
-    surf, verts, faces, uv, colours = disk_panels(d)
+    surf, uv, colours = disk_panels(d)
     mesh = R.read_off(os.path.join(b, "mesh.off"))
     loops = R.read_obj_lines(os.path.join(b, "basis_0.obj"))
     tubes = [(p, LOOP_COLOURS[i], 0.008) for i, p in enumerate(loops)]
@@ -159,7 +163,7 @@ def fig4(run):
 
 def fig5(run):
     d = run.run("torus_param", "param", f"{DATA}/torus.off")
-    surf, verts, faces, uv, colours = disk_panels(d)
+    surf, uv, colours = disk_panels(d)
     V, F = uv["V"], uv["F"]
     lo, hi = V.min(0), V.max(0)
     step = hi - lo
@@ -185,7 +189,7 @@ def fig6(run):
         pd = run.run(name + "_param", "param", mesh)
         m = R.read_off(os.path.join(bd, "mesh.off"))
         loops = R.read_obj_lines(os.path.join(bd, "basis_0.obj"))
-        surf, verts, faces, uv, colours = disk_panels(pd)
+        surf, uv, colours = disk_panels(pd)
         panels.append((R.Panel(m["V"], m["F"], colour=(0.85, 0.85, 0.8), tubes=[(p, LOOP_COLOURS[i], 0.008) for i, p in enumerate(loops)], view=view),
                        R.Panel(uv["V"], uv["F"], colours)))
     d = run.run("double_torus_eight", "map", a, b)
@@ -313,9 +317,6 @@ FIGURES = {
     "gallery": (gallery, "(Not in the paper.) The degenerate-overlay stress gallery: planar overlays with shared vertices, collinear runs, shifted grids, extreme scales."),
     "fig11": (fig11, "Figure 11: Mapping between Stanford bunny and a gargoyle, guided by eight user-specified features (red curves); 50% morph."),
 }
-NOT_YET = {}  # figure -> paper caption, for figures not made
-
-
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("--topomap", required=True)
@@ -341,8 +342,6 @@ def main():
         listing.append({"figure": name, "file": os.path.basename(png), "paper_caption": caption, "ours": note,
                         "width": width, "height": height, "seconds": round(time.monotonic() - t0, 2)})
         print("%-6s %4dx%-4d %6.1f s  %s" % (name, width, height, time.monotonic() - t0, png), flush=True)
-    for name, caption in NOT_YET.items():
-        listing.append({"figure": name, "file": None, "paper_caption": caption, "ours": "not made yet (see the README's paper_repro section)"})
     with open(os.path.join(args.out, "figures.json"), "w") as f:
         json.dump(listing, f, indent=1)
 
