@@ -89,6 +89,7 @@ struct ViewServer::State {
   mesh::LoadedMesh inputs[2];
   std::string input_blobs[2];
   httplib::Server http;
+  std::atomic<bool> stop_requested{false}, in_run{false};
 
   std::mutex mutex;  // guards everything below
   std::optional<fs::path> map_dir;  // the current map (inside folder)
@@ -244,11 +245,21 @@ ViewServer::~ViewServer() {
 int ViewServer::bind() { return state_->config.port == 0 ? state_->http.bind_to_any_port("127.0.0.1") : (state_->http.bind_to_port("127.0.0.1", state_->config.port) ? state_->config.port : -1); }
 
 void ViewServer::run() {
-  state_->http.listen_after_bind();
+  state_->in_run = true;
+  if (!state_->stop_requested) state_->http.listen_after_bind();
+  state_->in_run = false;
   if (state_->worker.joinable()) state_->worker.join();
 }
 
-void ViewServer::stop() { state_->http.stop(); }
+// (cpp-httplib's stop() does nothing before its listen loop runs, so a stop that comes between
+// run() starting and the loop starting would be lost: it is repeated until run() returns.)
+void ViewServer::stop() {
+  state_->stop_requested = true;
+  while (state_->in_run) {
+    if (state_->http.is_running()) state_->http.stop();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
 
 void ViewServer::State::routes() {
   http.set_payload_max_length(config.max_body);
@@ -296,7 +307,10 @@ void ViewServer::State::routes() {
     }
     std::lock_guard<std::mutex> lock(mutex);
     if (busy) return refuse(res, 409, "busy: map " + std::to_string(run_number) + " is still being computed");
-    const fs::path out = folder / "view_runs" / ("run_" + std::to_string(run_number + 1));
+    // The next run number whose folder does not exist yet (an earlier session's runs are kept).
+    std::size_t next = run_number + 1;
+    while (fs::exists(folder / "view_runs" / ("run_" + std::to_string(next)))) ++next;
+    const fs::path out = folder / "view_runs" / ("run_" + std::to_string(next));
     std::vector<std::string> args;
     try {
       args = map_arguments(body, out);
@@ -304,12 +318,10 @@ void ViewServer::State::routes() {
       return refuse(res, 400, e.what());
     }
     if (worker.joinable()) worker.join();
-    std::error_code ec;
-    fs::remove_all(out, ec);  // a leftover of an earlier session's run of this number (ours only: view_runs/)
     busy = true;
     status = "running";
     error.clear();
-    ++run_number;
+    run_number = next;
     started = std::chrono::steady_clock::now();
     worker = std::thread([this, args, out] { compute(args, out); });
     res.status = 202;

@@ -698,8 +698,7 @@ BOOST_AUTO_TEST_CASE(map_with_features_aligns_them_and_verifies) {
   BOOST_TEST(jt["certificate"]["valid"].get<bool>());
   BOOST_TEST(topomap("verify '" + torus_dir.string() + "'").code == 0);
   // tau with the features: a quarter turn of the target's polygon, another class, still every
-  // feature aligned and verified; basis choices are refused as usage errors, a turn of a genus-0
-  // pair in one line.
+  // feature aligned and verified; basis choices are refused as usage errors.
   const fs::path turned_dir = dir / "turned";
   const Run turned = topomap("map " + data("torus.off") + " " + external("elk.off") + " --features " + data("features/torus_elk.json") +
                              " --rotate 1 -o '" + turned_dir.string() + "'");
@@ -714,10 +713,6 @@ BOOST_AUTO_TEST_CASE(map_with_features_aligns_them_and_verifies) {
                             " --target-basis 1 -o '" + (dir / "b").string() + "'");
   BOOST_TEST(basis.code == 2);
   BOOST_TEST(basis.err.find("--rotate does") != std::string::npos, basis.err);
-  const Run zero = topomap("map " + external("cow.off") + " " + external("bull.off") + " --features " + data("features/cow_bull.json") +
-                           " --rotate 1 -o '" + (dir / "z").string() + "'");
-  BOOST_TEST(zero.code == 1);
-  BOOST_TEST(lines(zero.err) == 1u, zero.err);
   // The quick look works with features too: every target vertex located, no meta-mesh.
   const fs::path preview = dir / "preview";
   const Run p = topomap("map " + external("cow.off") + " " + external("bull.off") + " --features " + data("features/cow_bull.json") +
@@ -835,7 +830,9 @@ BOOST_AUTO_TEST_CASE(bad_feature_files_exit_1_naming_the_curve, *boost::unit_tes
   BOOST_TEST(lines(g1.err) == 1u, g1.err);
   const Run rot = topomap("map " + external("cow.off") + " " + external("bull.off") + " --features " + data("features/cow_bull.json") +
                           " --rotate 1 -o '" + (dir / "out").string() + "'");
-  BOOST_TEST(rot.code == 2);
+  BOOST_TEST(rot.code == 1);  // genus 0 has no polygon to turn: out of range, in one line
+  BOOST_TEST(lines(rot.err) == 1u, rot.err);
+  BOOST_TEST(rot.err.find("--rotate 1 is out of range") != std::string::npos, rot.err);
   fs::remove_all(dir);
 }
 

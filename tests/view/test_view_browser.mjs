@@ -163,6 +163,11 @@ const report = {};
   assert.equal(await page.textContent('#target-label'), 'morph t = 0.50');
   const half = await canvasStats(page, '#panel-target');
   assert.ok(half.variance > 50 && half.hash !== plain.hash, 'the morph did not redraw');
+  await page.locator('#morph').fill('0.25');  // (moved in place, not rebuilt)
+  await page.waitForTimeout(200);
+  assert.equal(await page.textContent('#target-label'), 'morph t = 0.25');
+  const quarter = await canvasStats(page, '#panel-target');
+  assert.ok(quarter.variance > 50 && quarter.hash !== half.hash, 'the morph did not move in place');
   await page.locator('#morph').fill('1');
   await page.locator('#layer-distortion').check();
   await page.waitForTimeout(200);

@@ -291,9 +291,12 @@ BOOST_AUTO_TEST_CASE(features_are_checked_and_saved_without_overwriting) {
 BOOST_AUTO_TEST_CASE(recompute_in_another_class_one_at_a_time) {
   const std::string before_source = slurp(source), before_target = slurp(target);
   const json first = get_json("/api/state")["report"];
+  // A run folder left by an earlier session is kept: the next free number is used.
+  fs::create_directories(folder / "view_runs" / "run_1");
+  std::ofstream(folder / "view_runs" / "run_1" / "keep.txt") << "earlier\n";
   auto r = post("/api/map", R"({"rotate": 1})");
   BOOST_REQUIRE_EQUAL(r->status, 202);
-  BOOST_CHECK_EQUAL(json::parse(r->body)["run"], 1);
+  BOOST_CHECK_EQUAL(json::parse(r->body)["run"], 2);
   // A second request while the first runs is answered "busy", not queued and not a crash.
   auto busy = post("/api/map", R"({"rotate": 2})");
   BOOST_CHECK_EQUAL(busy->status, 409);
@@ -302,7 +305,8 @@ BOOST_AUTO_TEST_CASE(recompute_in_another_class_one_at_a_time) {
   const json done = wait_done();
   BOOST_REQUIRE_EQUAL(done["status"], "done");
   const json state = get_json("/api/state");
-  BOOST_CHECK_EQUAL(state["map"], "view_runs/run_1");
+  BOOST_CHECK_EQUAL(state["map"], "view_runs/run_2");
+  BOOST_CHECK_EQUAL(slurp(folder / "view_runs" / "run_1" / "keep.txt"), "earlier\n");
   const json& report = state["report"];
   BOOST_CHECK_EQUAL(report["rotate"], 1);
   BOOST_CHECK_EQUAL(report["certificate"]["valid"], true);
@@ -315,7 +319,7 @@ BOOST_AUTO_TEST_CASE(recompute_in_another_class_one_at_a_time) {
   const json failed = wait_done();
   BOOST_CHECK_EQUAL(failed["status"], "failed");
   BOOST_CHECK_NE(failed["error"].get<std::string>().find("out of range"), std::string::npos);
-  BOOST_CHECK_EQUAL(get_json("/api/state")["map"], "view_runs/run_1");
+  BOOST_CHECK_EQUAL(get_json("/api/state")["map"], "view_runs/run_2");
   // The inputs and the first map are untouched.
   BOOST_CHECK(slurp(source) == before_source);
   BOOST_CHECK(slurp(target) == before_target);

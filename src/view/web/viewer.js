@@ -235,7 +235,9 @@ function surfaceMesh(positions, faces, colors) {
   g.setIndex(new THREE.BufferAttribute(faces, 1));
   if (colors) g.setAttribute('color', new THREE.BufferAttribute(colors, 3, colors instanceof Uint8Array));
   const m = new THREE.MeshLambertMaterial({ vertexColors: !!colors, color: colors ? 0xffffff : 0xd8d4cc, flatShading: true, side: THREE.DoubleSide });
-  return new THREE.Mesh(g, m);
+  const mesh = new THREE.Mesh(g, m);
+  mesh.frustumCulled = false;  // (the morph moves its vertices in place)
+  return mesh;
 }
 
 // Polylines as tubes (WebGL lines are one pixel wide), single points as balls.
@@ -306,9 +308,18 @@ function scaled(positions, v, fit) {
   return [0, 1, 2].map((k) => (positions[3 * v + k] - fit.centre[k]) * fit.scale);
 }
 
+// Frees what a panel's group holds on the GPU (the id pass shares the surface's geometry).
+function dispose(group) {
+  group.traverse((o) => {
+    if (o.geometry) o.geometry.dispose();
+    if (o.material && o.material !== pickMaterial) o.material.dispose();
+  });
+  group.clear();
+}
+
 function rebuild() {
   for (const p of panels) {
-    p.group.clear();
+    dispose(p.group);
     p.pickScene.clear();
     p.shown = null;
   }
@@ -672,7 +683,7 @@ async function refreshState() {
   $('files').textContent = `${state.source} → ${state.target}`;
   const select = $('features-file');
   const chosen = select.value;
-  select.innerHTML = '<option value="">none</option>' + state.feature_files.map((f) => `<option>${f}</option>`).join('');
+  select.replaceChildren(new Option('none', ''), ...state.feature_files.map((f) => new Option(f, f)));
   select.value = state.feature_files.includes(chosen) ? chosen : '';
   showReport();
 }
@@ -731,10 +742,20 @@ for (const id of ['show-map', 'show-inputs'])
     rebuild();
   });
 for (const id of ['layer-cuts', 'layer-features', 'layer-distortion']) $(id).addEventListener('change', rebuild);
+// Moving the slider rewrites the target panel's positions in place; the overlays (drawn on the
+// target only at t = 1) are rebuilt when t reaches or leaves 1.
 $('morph').addEventListener('input', () => {
+  const before = morph;
   morph = Number($('morph').value);
   $('morph-value').textContent = morph.toFixed(2);
-  rebuild();
+  const p = panels[1];
+  if (display !== 'map' || !map || before === 1 || morph === 1 || !p.shown) return rebuild();
+  const out = p.shown.positions, a = map.shown[0], b = map.shown[1];
+  for (let i = 0; i < out.length; ++i) out[i] = (1 - morph) * a[i] + morph * b[i];
+  p.group.children[0].geometry.attributes.position.needsUpdate = true;
+  $('target-label').textContent = `morph t = ${morph.toFixed(2)}`;
+  p.idsStale = true;
+  requestRender();
 });
 
 // For the browser tests: what the page knows, and where a vertex is on the screen.
