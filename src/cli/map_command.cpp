@@ -225,6 +225,7 @@ int run_map(const Arguments& args) {
   run.wanted = &wanted;
   run.map = &m;
   run.features = fm ? &*fm : nullptr;
+  run.feature_file = feature_file.value_or("");
   run.seconds = total;
   if (!write_map_outputs(dir, run, morphs)) return kExitInvalidInput;
   const map::MapCertificate& c = m.certificate;

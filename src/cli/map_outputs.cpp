@@ -239,6 +239,8 @@ bool write_map_outputs(const fs::path& dir, const MapRun& run, const std::vector
                        {"torus_class", rr.torus_class},
                        {"seconds", rr.seconds}};
   }
+  if (!run.feature_file.empty())
+    j["features_file"] = {{"path", run.feature_file}, {"absolute_path", fs::absolute(run.feature_file).string()}, {"sha256", sha256_file(run.feature_file)}};
   if (fm) {
     const features::FeatureAlignment& fa = fm->features;
     j["features"] = fa.curves + fa.points;

@@ -26,6 +26,7 @@ struct MapRun {
   const std::optional<map::Matrix>* wanted = nullptr;  // --homology, when asked
   const map::SurfaceMap* map = nullptr;
   const features::FeatureMap* features = nullptr;      // a feature map (its `map` moved into *map), or null
+  std::string feature_file;                            // the --features file, if one was given (report.json names it, with its sha256)
   double seconds = 0;                                  // end to end
 };
 

@@ -2,6 +2,7 @@
 
 #include "cli/closed_input.h"
 #include "cli/commands.h"
+#include "cli/sha256.h"
 
 #include <nlohmann/json.hpp>
 
@@ -74,6 +75,12 @@ int run_view(const cli::Arguments& args, const MapRunner& run_map) {
     }
     config.folder = dir;
     config.map = dir;
+    // The feature file the map was made with, if it is still what it was (checksum).
+    if (report.contains("features_file")) {
+      const auto& f = report["features_file"];
+      const fs::path path = f.value("absolute_path", "");
+      if (fs::is_regular_file(path) && cli::sha256_file(path.string()) == f.value("sha256", "")) config.map_features = path;
+    }
   } else {
     config.source = args.positional(0);
     config.target = args.positional(1);

@@ -137,6 +137,7 @@ struct ViewServer::State {
     for (const auto& e : fs::directory_iterator(folder, ec))
       if (e.path().extension() == ".json" && e.path().filename().string().rfind("features", 0) == 0) saved.push_back(e.path().filename().string());
     j["feature_files"] = saved;
+    j["map_features"] = config.map_features ? json(config.map_features->filename().string()) : json(nullptr);
     return j;
   }
 
@@ -161,6 +162,11 @@ struct ViewServer::State {
         if (!value.get<bool>()) args.push_back("--no-relax");
       } else if (key == "features") {
         if (!value.is_string()) throw std::invalid_argument("'features' must name a feature file of the folder");
+        if (value == ":map") {
+          if (!config.map_features) throw std::invalid_argument("'features': the map shown was made without a feature file");
+          args.insert(args.end(), {"--features", config.map_features->string()});
+          continue;
+        }
         const auto file = resolve_inside(folder, value.get<std::string>());
         if (!file) throw std::invalid_argument("'features': no file '" + value.get<std::string>() + "' in the folder");
         args.insert(args.end(), {"--features", file->string()});

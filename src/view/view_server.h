@@ -17,7 +17,8 @@
 //   GET  /api/input/source.bin    an input mesh (positions, triangles, file vertex numbers)
 //   GET  /api/input/target.bin
 //   POST /api/map                 {"rotate", "source_basis", "target_basis", "homology",
-//                                  "homotopy": "auto", "relax": false, "features": "FILE.json"}:
+//                                  "homotopy": "auto", "relax": false, "features": "FILE.json"
+//                                  (of the folder, or ":map" for the file the shown map was made with)}:
 //                                 202 {"run": K}, or 409 while another map is being computed
 //   GET  /api/progress            {"status": idle | running | done | failed, "run", "seconds", "error"}
 //   POST /api/features            a feature file's JSON: checked on both inputs, saved as
@@ -41,6 +42,7 @@ struct ViewConfig {
   std::filesystem::path folder;            // served and written into (created if needed)
   std::string source, target;              // the input meshes
   std::optional<std::filesystem::path> map;  // a folder with a map of them (report.json, metamesh.ply), inside `folder`
+  std::optional<std::filesystem::path> map_features;  // the feature file that map was made with (its report names it; unchanged since)
   bool largest_component = false;          // the inputs are read keeping their largest component (and so are maps made)
   std::filesystem::path assets;            // the page (index.html, viewer.js, viewer.css)
   std::filesystem::path modules;           // node_modules holding three/

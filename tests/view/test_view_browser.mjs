@@ -209,6 +209,28 @@ const report = {};
   assert.match(view.output(), /topomap view: stopped/);
 }
 
+// ---------------------------------------------------------------- a feature map turned
+// A map made with a feature file: recomputing in another class keeps its features (":map").
+{
+  const dir = path.join(work, 'elk');
+  assert.equal(run(['map', path.join(dataDir, 'torus.off'), path.join(externalDir, 'elk.off'), '--features', path.join(dataDir, 'features', 'torus_elk.json'), '-o', dir]).code, 0);
+  const view = await startView([dir]);
+  const { page, problems } = await openPage(view.url);
+  assert.equal(await page.inputValue('#features-file'), ':map');
+  await page.locator('#rotate').fill('2');
+  await page.locator('#compute').click();
+  await page.waitForFunction(() => /map 1 loaded|error|failed/.test(document.getElementById('status').textContent), null, { timeout: 120000 });
+  assert.equal(await page.textContent('#status'), 'map 1 loaded');
+  const r = await page.evaluate(() => window.topomapView.state().report);
+  assert.equal(r.rotate, 2);
+  assert.equal(r.feature_curves, 2);
+  assert.equal(r.certificate.valid, true);
+  assert.deepEqual(r.homology_matrix_measured, [[-1, 0], [0, -1]]);
+  assert.deepEqual(problems, []);
+  await page.close();
+  assert.equal((await stopView(view)).code, 0);
+}
+
 // ---------------------------------------------------------------- picking features (genus 0)
 {
   const source = path.join(externalDir, 'sphere966.off'), target = path.join(externalDir, 'cow.off');

@@ -259,6 +259,7 @@ BOOST_AUTO_TEST_CASE(bad_bodies_get_a_4xx_and_one_line) {
       {"/api/map", R"({"features": "../torus.off"})", 400, "no file"},
       {"/api/map", R"({"features": "/etc/passwd"})", 400, "no file"},
       {"/api/map", R"({"homotopy": "manual"})", 400, "auto"},
+      {"/api/map", R"({"features": ":map"})", 400, "made without a feature file"},
       {"/api/features", "{", 400, "not valid JSON"},
       {"/api/features", R"({"features": [{"name": "x", "source": {"vertices": [999999]}, "target": {"vertices": [0]}}]})", 400, "999999"},
       {"/api/map", std::string(100 * 1024, ' '), 413, "too large"},

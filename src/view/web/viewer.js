@@ -668,9 +668,10 @@ function classOptions() {
   if ($('auto').checked) return { homotopy: 'auto', ...($('features-file').value ? { features: $('features-file').value } : {}) };
   const o = {};
   const num = (id) => Number.parseInt($(id).value || '0', 10);
+  if (num('rotate')) o.rotate = num('rotate');
+  // (feature maps use the bases routed clear of the features: no basis choice with them)
   if ($('features-file').value) o.features = $('features-file').value;
   else {
-    if (num('rotate')) o.rotate = num('rotate');
     if (num('source-basis')) o.source_basis = num('source-basis');
     if (num('target-basis')) o.target_basis = num('target-basis');
   }
@@ -683,8 +684,10 @@ async function refreshState() {
   $('files').textContent = `${state.source} → ${state.target}`;
   const select = $('features-file');
   const chosen = select.value;
-  select.replaceChildren(new Option('none', ''), ...state.feature_files.map((f) => new Option(f, f)));
-  select.value = state.feature_files.includes(chosen) ? chosen : '';
+  const own = state.map_features ? [new Option(`${state.map_features} (this map's)`, ':map')] : [];
+  select.replaceChildren(new Option('none', ''), ...own, ...state.feature_files.map((f) => new Option(f, f)));
+  // The shown map's own features stay chosen unless another file was.
+  select.value = state.feature_files.includes(chosen) || (chosen === ':map' && own.length) ? chosen : own.length ? ':map' : '';
   showReport();
 }
 
