@@ -199,6 +199,23 @@ BOOST_AUTO_TEST_CASE(rotations_combine_with_features) {
   BOOST_CHECK_THROW(map_pair(kCowBull, turned), FeatureError);
 }
 
+// The same for genus 2: two point features, the handles exchanged by tau = 1.
+BOOST_AUTO_TEST_CASE(a_genus_2_rotation_with_point_features) {
+  const mesh::Mesh s = fixtures::load_fixture({"double_torus.off", false, 2}), t = fixtures::load_fixture({"bumpy_double_torus.off", false, 2});
+  const std::vector<FeatureSpec> specs = parse_features(
+      R"({"features": [{"name": "p1", "source": {"vertices": [10]}, "target": {"vertices": [10]}},
+                       {"name": "p2", "source": {"vertices": [500]}, "target": {"vertices": [500]}}]})");
+  FeatureMapOptions o;
+  o.rotate = 1;
+  const FeatureMap m = map_with_features(s, t, resolve_curves(s, specs, true), resolve_curves(t, specs, false), o);
+  BOOST_TEST(m.map.certificate.valid(), m.map.certificate.problem);
+  BOOST_TEST(m.map.certificate.features_aligned);
+  BOOST_TEST((m.map.computed == m.map.predicted));
+  // Handle 1 onto handle 2 and back: f* has its 2 x 2 blocks off the diagonal.
+  const map::Matrix swapped = {{0, 0, 1, 0}, {0, 0, 0, 1}, {1, 0, 0, 0}, {0, 1, 0, 0}};
+  BOOST_TEST((m.map.computed == swapped));
+}
+
 BOOST_AUTO_TEST_CASE(reversed_curves_are_mapped_reversed) {
   // Reversing one target curve changes which end goes where; the map must follow.
   Mapped m;
