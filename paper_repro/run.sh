@@ -23,7 +23,7 @@ rm -rf "$work"
 mkdir -p "$work"
 start=$SECONDS
 if ((${#quick[@]})); then raw=0; else raw=1; fi
-TABLE1_RAW=$raw paper_repro/table1.sh "$build" "$work"
+TABLE1_RAW=$raw TABLE1_REFINE=$raw paper_repro/table1.sh "$build" "$work"
 /usr/bin/python3 paper_repro/figures.py --topomap "$build/topomap" --out "$work" "${quick[@]}"
 /usr/bin/python3 paper_repro/index.py "$work"
 rm -rf "$out"

@@ -12,17 +12,29 @@ ext=data/external
 feat=data/features
 outdir=${2:-paper_repro/out}
 mkdir -p "$outdir"
-# paper row | source mesh | target mesh | feature file (or -) | the paper's V1 V2 M^ g g'
+# paper row | source mesh | target mesh | feature file (or -) | the paper's V1 V2 M^ g g' | midpoint
+# subdivisions of the source and target (paper_repro/refine.py; the surface unchanged) that bring a
+# stand-in smaller than the paper's mesh near its size, with TABLE1_REFINE=1 (run.sh's full run;
+# the refined file is named MESH_rK.off)
 rows=(
-  "Lizard-Horse (8 features)|$ext/cow.off|$ext/bull.off|$feat/cow_bull.json|25002 19859 216821 0 7"
-  "Bunny-Gargoyle (8 features)|$ext/bear.off|$ext/camel.off|$feat/bear_camel.json|12502 10002 109825 0 7"
-  "Dirk-Skull (6 features)|$ext/homer.off|$ext/dino.off|$feat/homer_dino.json|4322 5002 40458 0 5"
-  "Face1-Face2 (4 features)|$ext/mannequin-devil.off|$ext/nefertiti.off|$feat/devil_nefertiti.json|76365 59700 N/A 0 4"
-  "2H-Torus-Vase|data/double_torus.off|$ext/eight.off|-|770 1476 10955 2 2"
-  "Teapot-Torus|$ext/knot1.off|data/torus.off|-|4256 2500 37569 1 1"
-  "Lock-Torus|$ext/elk.off|data/torus.off|-|1120 2500 16999 1 1"
-  "(genus 1, 2 features)|data/torus.off|$ext/elk.off|$feat/torus_elk.json|- - - - -"
+  "Lizard-Horse (8 features)|$ext/cow.off|$ext/bull.off|$feat/cow_bull.json|25002 19859 216821 0 7|1 1"
+  "Bunny-Gargoyle (8 features)|$ext/bear.off|$ext/camel.off|$feat/bear_camel.json|12502 10002 109825 0 7|0 0"
+  "Dirk-Skull (6 features)|$ext/homer.off|$ext/dino.off|$feat/homer_dino.json|4322 5002 40458 0 5|0 0"
+  "Face1-Face2 (4 features)|$ext/mannequin-devil.off|$ext/nefertiti.off|$feat/devil_nefertiti.json|76365 59700 N/A 0 4|1 3"
+  "2H-Torus-Vase|data/double_torus.off|$ext/eight.off|-|770 1476 10955 2 2|0 1"
+  "Teapot-Torus|$ext/knot1.off|data/torus.off|-|4256 2500 37569 1 1|0 0"
+  "Lock-Torus|$ext/elk.off|data/torus.off|-|1120 2500 16999 1 1|0 0"
+  "(genus 1, 2 features)|data/torus.off|$ext/elk.off|$feat/torus_elk.json|- - - - -|0 0"
 )
+# MESH refined K times into OUT_DIR/meshes/ (once), or MESH itself.
+refined() {
+  local mesh=$1 k=$2
+  if [[ $k == 0 || ${TABLE1_REFINE:-0} != 1 ]]; then echo "$mesh"; return; fi
+  local out="$outdir/meshes/$(basename "$mesh" .off)_r$k.off"
+  mkdir -p "$outdir/meshes"
+  [[ -f $out ]] || /usr/bin/python3 paper_repro/refine.py "$mesh" "$out" "$k"
+  echo "$out"
+}
 # TABLE1_RAW=1 also maps each pair with --no-relax for the raw map's distortion (run.sh's full run).
 # A top-level number or boolean of a report.json (written one key per line).
 top() { sed -n "s/^ \"$1\": \\([-0-9a-z.e]*\\),\\{0,1\\}$/\\1/p" "$2"; }
@@ -37,8 +49,11 @@ echo "row,M1,M2,V1,V2,metamesh_V,ratio,g,g_prime,features,boundaries,certified,s
 } > "$md"
 printf '%-26s %-20s %-14s %7s %7s %9s %3s %3s %5s %4s %10s %7s\n' row M1 M2 V1 V2 "M^ V" g "g'" feat bnd certified s
 for row in "${rows[@]}"; do
-  IFS='|' read -r name m1 m2 ff paper <<< "$row"
+  IFS='|' read -r name m1 m2 ff paper levels <<< "$row"
   read -r p1 p2 pm pg pgp <<< "$paper"
+  read -r k1 k2 <<< "$levels"
+  m1=$(refined "$m1" "$k1")
+  m2=$(refined "$m2" "$k2")
   dir="$outdir/runs/$(basename "$m1" .off)_$(basename "$m2" .off)"
   args=("$m1" "$m2" -o "$dir" --morph 0.25,0.5,0.75,0.9)
   [[ $ff == - ]] || args+=(--features "$ff")

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -75,14 +76,34 @@ Blob parse_blob(const std::string& s) {
   return b;
 }
 
+// A torus sampled on an nu x nv grid (the second one bumpy and shifted by half a cell): small,
+// so the maps the cases compute take seconds under the sanitizers too.
+void write_torus(const fs::path& file, int nu, int nv, double bumps, double shift) {
+  std::ofstream out(file);
+  out.precision(17);
+  out << "OFF\n" << nu * nv << ' ' << 2 * nu * nv << " 0\n";
+  const double pi = 3.14159265358979323846;
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      const double u = (i + shift) * 2 * pi / nu, v = (j + shift) * 2 * pi / nv;
+      const double r = 0.4 * (1 + bumps * std::sin(5 * u) * std::cos(3 * v));
+      out << (1 + r * std::cos(v)) * std::cos(u) << ' ' << (1 + r * std::cos(v)) * std::sin(u) << ' ' << r * std::sin(v) << '\n';
+    }
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      const int a = i * nv + j, b = ((i + 1) % nu) * nv + j, c = ((i + 1) % nu) * nv + (j + 1) % nv, d = i * nv + (j + 1) % nv;
+      out << "3 " << a << ' ' << b << ' ' << c << "\n3 " << a << ' ' << c << ' ' << d << '\n';
+    }
+}
+
 // The torus map every case starts from, computed once (removed when the module ends).
 struct Template {
   fs::path root = fs::temp_directory_path() / ("topomap_view_template_" + std::to_string(::getpid()));
   Template() {
     fs::remove_all(root);
     fs::create_directories(root);
-    fs::copy_file(fs::path(TOPOMAP_DATA_DIR) / "torus.off", root / "torus.off");
-    fs::copy_file(fs::path(TOPOMAP_DATA_DIR) / "bumpy_torus.off", root / "bumpy_torus.off");
+    write_torus(root / "torus.off", 30, 12, 0, 0);
+    write_torus(root / "bumpy_torus.off", 32, 12, 0.15, 0.5);
     BOOST_REQUIRE_EQUAL(run_binary_map({(root / "torus.off").string(), (root / "bumpy_torus.off").string(), "-o", (root / "map").string()}), 0);
   }
   ~Template() { fs::remove_all(root); }
@@ -148,12 +169,12 @@ struct Fixture {
     return r;
   }
   json wait_done() {
-    for (int i = 0; i < 600; ++i) {
+    for (int i = 0; i < 3000; ++i) {
       json p = get_json("/api/progress");
       if (p["status"] != "running") return p;
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
-    BOOST_FAIL("the map did not finish within a minute");
+    BOOST_FAIL("the map did not finish within five minutes");
     return {};
   }
 };
