@@ -28,15 +28,15 @@ std::string Blob::finish(const nlohmann::json& meta) const {
   return out;
 }
 
-namespace {
-
-std::string slurp(const fs::path& p) {
+std::string read_bytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   if (!in) throw std::runtime_error(p.string() + ": cannot be read");
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
 }
+
+namespace {
 
 // Whitespace-separated numbers from a text, without copying it.
 class Numbers {
@@ -62,7 +62,7 @@ class Numbers {
 
 std::string metamesh_blob(const fs::path& dir) {
   const fs::path file = dir / "metamesh.ply";
-  const std::string text = slurp(file);
+  const std::string text = read_bytes(file);
   const std::size_t end = text.find("end_header\n");
   if (text.rfind("ply\n", 0) != 0 || end == std::string::npos) throw std::runtime_error(file.string() + ": not an ASCII PLY");
   std::istringstream header(text.substr(0, end));
@@ -102,7 +102,7 @@ std::string metamesh_blob(const fs::path& dir) {
   const fs::path domain = dir / "metamesh_domain.bin";
   bool has_domain = false;
   if (fs::exists(domain)) {
-    const std::string bytes = slurp(domain);
+    const std::string bytes = read_bytes(domain);
     if (bytes.size() != 2 * vertices * sizeof(float)) throw std::runtime_error(domain.string() + ": not 2 floats per meta-vertex");
     std::vector<float> uv(2 * vertices);
     std::memcpy(uv.data(), bytes.data(), bytes.size());

@@ -29,6 +29,9 @@ class Blob {
   std::string data_;
 };
 
+// The bytes of a file; throws std::runtime_error naming it when it cannot be read.
+std::string read_bytes(const std::filesystem::path& file);
+
 // metamesh.ply of `dir` (the ASCII PLY `topomap map` writes: x y z x2 y2 z2 red green blue, then
 // triangles) as arrays "source" and "target" (f32, 3 per vertex), "color" (u8, 3 per vertex),
 // "faces" (u32, 3 per face), and "domain" (f32, 2 per vertex) when metamesh_domain.bin is there.

@@ -53,13 +53,6 @@ std::string mime_type(const fs::path& p) {
   return "application/octet-stream";
 }
 
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 void refuse(httplib::Response& res, int status, const std::string& reason) {
   res.status = status;
   res.set_content("topomap view: " + reason + "\n", "text/plain; charset=utf-8");
@@ -277,8 +270,14 @@ void ViewServer::State::routes() {
   auto serve_from = [](const fs::path& root, const std::string& rel, httplib::Response& res) {
     const auto file = resolve_inside(root, rel);
     if (!file) return refuse(res, 404, "no file '" + rel + "' here");
+    std::string bytes;
+    try {
+      bytes = read_bytes(*file);
+    } catch (const std::runtime_error&) {
+      return refuse(res, 404, "'" + rel + "' cannot be read");
+    }
     res.set_header("Cache-Control", "no-store");
-    res.set_content(read_file(*file), mime_type(*file).c_str());
+    res.set_content(bytes, mime_type(*file).c_str());
   };
   http.Get("/", [this, serve_from](const httplib::Request&, httplib::Response& res) { serve_from(config.assets, "index.html", res); });
   http.Get(R"(/assets/(.+))", [this, serve_from](const httplib::Request& req, httplib::Response& res) { serve_from(config.assets, req.matches[1], res); });

@@ -115,6 +115,15 @@ async function overlayInk(page, selector, x, y, r = 8) {
 
 const report = {};
 
+// Sets tau on the page, computes the map there (the server's first run) and returns its report.
+async function recompute(page, rotate) {
+  await page.locator('#rotate').fill(String(rotate));
+  await page.locator('#compute').click();
+  await page.waitForFunction(() => /map 1 loaded|error|failed/.test(document.getElementById('status').textContent), null, { timeout: 120000 });
+  assert.equal(await page.textContent('#status'), 'map 1 loaded');
+  return page.evaluate(() => window.topomapView.state().report);
+}
+
 // ---------------------------------------------------------------- a torus map
 {
   const source = path.join(dataDir, 'torus.off'), target = path.join(dataDir, 'bumpy_torus.off');
@@ -175,11 +184,7 @@ const report = {};
   assert.ok(hot.variance > 10 && hot.hash !== plain.hash, 'the heat map did not redraw');
 
   // Another class: tau = one quarter turn, recomputed by the server, reloaded, f* different.
-  await page.locator('#rotate').fill('1');
-  await page.locator('#compute').click();
-  await page.waitForFunction(() => /map 1 loaded|error|failed/.test(document.getElementById('status').textContent), null, { timeout: 120000 });
-  assert.equal(await page.textContent('#status'), 'map 1 loaded');
-  const second = await page.evaluate(() => window.topomapView.state().report);
+  const second = await recompute(page, 1);
   assert.equal(second.rotate, 1);
   assert.equal(second.certificate.valid, true);
   assert.notDeepEqual(second.homology_matrix_measured, first);
@@ -217,11 +222,7 @@ const report = {};
   const view = await startView([dir]);
   const { page, problems } = await openPage(view.url);
   assert.equal(await page.inputValue('#features-file'), ':map');
-  await page.locator('#rotate').fill('2');
-  await page.locator('#compute').click();
-  await page.waitForFunction(() => /map 1 loaded|error|failed/.test(document.getElementById('status').textContent), null, { timeout: 120000 });
-  assert.equal(await page.textContent('#status'), 'map 1 loaded');
-  const r = await page.evaluate(() => window.topomapView.state().report);
+  const r = await recompute(page, 2);
   assert.equal(r.rotate, 2);
   assert.equal(r.feature_curves, 2);
   assert.equal(r.certificate.valid, true);

@@ -240,7 +240,14 @@ BOOST_AUTO_TEST_CASE(assets_state_and_binary_arrays) {
   BOOST_CHECK_EQUAL(cuts["corners"].size(), 4u);
   BOOST_CHECK_EQUAL(cuts["source"]["cuts"].size(), 2u);
   BOOST_CHECK_EQUAL(cuts["source"]["cuts"][0]["label"], "a1");
-  BOOST_CHECK_EQUAL(cuts["target"]["uv"].size() / 2 * 3 >= cuts["target"]["triangles"].size() / 2, true);
+  // Each cut disk: triangles naming only vertices that have a place in the polygon.
+  for (const char* side : {"source", "target"}) {
+    const json& disk = cuts[side];
+    BOOST_CHECK_EQUAL(disk["uv"].size() % 2, 0u);
+    BOOST_CHECK_EQUAL(disk["triangles"].size() % 3, 0u);
+    BOOST_CHECK_GT(disk["triangles"].size(), 0u);
+    for (const auto& v : disk["triangles"]) BOOST_CHECK_LT(v.get<std::size_t>(), disk["uv"].size() / 2);
+  }
 }
 
 BOOST_AUTO_TEST_CASE(path_traversal_is_refused) {

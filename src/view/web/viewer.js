@@ -12,7 +12,7 @@ const $ = (id) => document.getElementById(id);
 const moduleStart = performance.now() / 1000;
 const prefetched = new Map(['/api/state', '/api/input/source.bin', '/api/input/target.bin', '/api/metamesh.bin'].map((u) => [u, fetch(u)]));
 // Times are seconds since the navigation started (performance.now()'s origin).
-const stats = { phases: {}, frames: 0, loadSeconds: null, hoverFrames: 0, hoverMsMax: 0, hoverMsTotal: 0, hoverStart: null, hoverLast: null, renders: 0, errors: [] };
+const stats = { phases: {}, frames: 0, loadSeconds: null, hoverFrames: 0, hoverMsMax: 0, hoverMsTotal: 0, renders: 0, errors: [] };
 let state = null;      // /api/state
 let inputs = null;     // [source, target]: {positions, faces, file_vertex, fit, shown, adj, byFile}
 let map = null;        // {source, target, color, faces, domain, heat, ...}
@@ -381,10 +381,6 @@ function mixed(a, b, t) {
 let pointer = null;  // {panel, x, y}
 let cursor = null;   // {side, face, bary}
 
-function triangleOf(side, face) {
-  return panels[side].triangle(face);
-}
-
 function barycentric(tri, point) {
   const t = new THREE.Triangle(tri[0], tri[1], tri[2]);
   const b = new THREE.Vector3();
@@ -395,18 +391,18 @@ function barycentric(tri, point) {
 function locate(panel, x, y) {
   const face = panel.faceAt(x, y);
   if (face < 0) return null;
-  const tri = triangleOf(panel.side, face);
+  const tri = panel.triangle(face);
   const ray = panel.ray(x, y);
   const hit = new THREE.Vector3();
   if (!ray.intersectTriangle(tri[0], tri[1], tri[2], false, hit)) {
     const plane = new THREE.Plane().setFromCoplanarPoints(tri[0], tri[1], tri[2]);
     if (!ray.intersectPlane(plane, hit)) return null;
   }
-  return { side: panel.side, face, bary: barycentric(tri, hit), point: hit };
+  return { side: panel.side, face, bary: barycentric(tri, hit) };
 }
 
 function pointOf(side, face, bary) {
-  const tri = triangleOf(side, face);
+  const tri = panels[side].triangle(face);
   return [0, 1, 2].map((j) => bary[0] * tri[0].getComponent(j) + bary[1] * tri[1].getComponent(j) + bary[2] * tri[2].getComponent(j));
 }
 
@@ -444,7 +440,7 @@ function drawCursor() {
 function shows(panel, x, y, q) {
   const face = panel.faceAt(x, y);
   if (face < 0) return false;
-  const tri = triangleOf(panel.side, face);
+  const tri = panel.triangle(face);
   const c = tri[0].clone().add(tri[1]).add(tri[2]).multiplyScalar(1 / 3);
   return c.distanceTo(new THREE.Vector3(...q)) < 0.05;
 }
@@ -457,7 +453,7 @@ glCanvas.addEventListener('pointerleave', () => {
 });
 
 // Hover work happens once per animation frame, on the latest pointer position.
-function frame(now) {
+function frame() {
   stats.frames += 1;
   if (pointer) {
     const { panel, x, y } = pointer;
@@ -469,8 +465,6 @@ function frame(now) {
     stats.hoverMsMax = Math.max(stats.hoverMsMax, ms);
     stats.hoverMsTotal += ms;
     stats.hoverFrames += 1;
-    if (stats.hoverStart === null) stats.hoverStart = now;
-    stats.hoverLast = now;
   }
   requestAnimationFrame(frame);
 }
@@ -478,7 +472,7 @@ requestAnimationFrame(frame);
 
 // ---------------------------------------------------------------- the fundamental domain
 // Both cut disks in the polygon, drawn with WebGL once per map; the cursor on a 2-D overlay.
-const domain = { renderer: null, camera: null, at: null };
+const domain = { renderer: null, at: null };
 
 function drawDomain() {
   const canvas = $('domain');
@@ -763,7 +757,7 @@ $('morph').addEventListener('input', () => {
 
 // For the browser tests: what the page knows, and where a vertex is on the screen.
 window.topomapView = {
-  stats: () => ({ ...stats, hoverFps: stats.hoverFrames > 1 ? (1000 * (stats.hoverFrames - 1)) / (stats.hoverLast - stats.hoverStart) : null }),
+  stats: () => ({ ...stats }),
   state: () => state,
   cursor: () => cursor && { side: cursor.side, face: cursor.face, image: cursor.image, domain: cursor.domain },
   display: () => display,
