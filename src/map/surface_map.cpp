@@ -1,6 +1,7 @@
 #include "map/surface_map.h"
 
 #include "map/base_search.h"
+#include "map/shape_alignment.h"
 
 #include "mesh/build_mesh.h"
 
@@ -744,9 +745,7 @@ struct Rebased {
   topology::BasisSet set;
   QMatrix to_default;  // f* in this set's basis 0 coordinates, times this: in the default ones
 };
-Rebased rebase(const Mesh& target, Vertex v, std::size_t count, const DefaultCoordinates& d) {
-  topology::BasisOptions o;
-  o.count = count;
+Rebased rebase(const Mesh& target, Vertex v, const topology::BasisOptions& o, const DefaultCoordinates& d) {
   Rebased r{topology::canonical_bases(target, v, o), {}};
   const Matrix q = to_integer(multiply(to_q(classes_on_input(target, d.hc, r.set, 0)), d.inverse));
   if (!is_symplectic(q)) throw std::logic_error("map: a basis from another base is not a symplectic change of the default one");
@@ -757,7 +756,9 @@ Rebased rebase(const Mesh& target, Vertex v, std::size_t count, const DefaultCoo
 SurfaceMap map_from_target_base(const Mesh& target, const topology::BasisSet& ss, const topology::BasisSet& ts, const MapOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const DefaultCoordinates d(target, ts);
-  const Rebased r = rebase(target, *options.target_base, options.target_basis + 1, d);
+  topology::BasisOptions o;
+  o.count = options.target_basis + 1;
+  const Rebased r = rebase(target, *options.target_base, o, d);
   const double bases = seconds_since(t0);
   SurfaceMap m = map_surfaces(ss, r.set, options);
   m.predicted = in_coordinates(m.predicted, r.to_default);
@@ -781,10 +782,9 @@ SurfaceMap map_searching_bases(const Mesh& source, const Mesh& target, const top
   std::vector<topology::BasisSet> sets{ts};
   std::vector<Vertex> bases{home};
   std::vector<QMatrix> to_default{multiply(to_q(ts.bases.at(0).classes), d.inverse)};  // the identity
-  for (Vertex v : matching_bases(source, default_base(source), target, kBaseCandidates)) {
-    if (v == home) continue;
+  auto add_base = [&](Vertex v, const topology::BasisOptions& o) {
     try {
-      Rebased r = rebase(target, v, 1, d);
+      Rebased r = rebase(target, v, o, d);
       sets.push_back(std::move(r.set));
       to_default.push_back(std::move(r.to_default));
       bases.push_back(v);
@@ -792,7 +792,27 @@ SurfaceMap map_searching_bases(const Mesh& source, const Mesh& target, const top
       // a base the basis search cannot start from is skipped (canonical_bases still refuses a
       // few with a logic_error: "the cut along the loops is not one disk")
     }
+  };
+  // The classes the shapes' rigid correspondence gives (map/shape_alignment.h): the source's
+  // loops carried across by each principal-axis motion nearly as good as the best, kept when
+  // their classes are a symplectic basis, routed from the image of the source's base.
+  const std::vector<RigidMotion> motions = rigid_alignments(source, target);
+  const topology::Arrangement arrangement = topology::arrangement_at_base(ss.mesh, ss.base, ss.bases.at(0).loops);
+  for (const RigidMotion& motion : motions) {
+    if (motion.residual > 1.5 * motions.front().residual) break;
+    topology::BasisOptions o;
+    o.preferred_classes = transport_loops(ss.mesh, ss.bases.at(0).loops, target, motion);
+    o.preferred_arrangement = arrangement;
+    std::vector<std::vector<long>> classes;
+    for (const Loop& l : o.preferred_classes) classes.push_back(d.hc.of(l));
+    const QMatrix q = multiply(to_q(classes), d.inverse);
+    if (!std::all_of(q.begin(), q.end(), [](const auto& row) { return std::all_of(row.begin(), row.end(), [](const mpq_class& x) { return x.get_den() == 1; }); }) ||
+        !is_symplectic(to_integer(q)))
+      continue;
+    add_base(nearest_target_vertex(target, motion, ss.mesh.point(ss.base)), o);
   }
+  for (Vertex v : matching_bases(source, default_base(source), target, kBaseCandidates))
+    if (v != home) add_base(v, topology::BasisOptions{});
   // Every base with every rotation, judged by its raw map's energy.
   struct Tried {
     std::size_t set;

@@ -11,6 +11,7 @@
 #include <functional>
 #include <numeric>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <unordered_map>
@@ -407,6 +408,12 @@ std::vector<char> edges_of(const Mesh& m, const std::map<int, Loop>& system) {
 
 long determinant(std::vector<std::vector<long>> a);
 
+std::vector<std::vector<long>> preferred_classes_of(const BasisOptions& o, const HomologyCoordinates& h) {
+  std::vector<std::vector<long>> out;
+  for (const Loop& l : o.preferred_classes) out.push_back(h.of(l));
+  return out;
+}
+
 // (Q^T)^-1 for the unimodular intersection matrix Q of the generators, by adjugate.
 std::vector<std::vector<long>> inverse_transpose(const std::vector<std::vector<int>>& q) {
   const std::size_t n = q.size();
@@ -463,12 +470,38 @@ bool extends_to_basis(const std::vector<std::vector<long>>& rows) {
   return g == 1;
 }
 
+// The slots of sector j of the rotation (counter-clockwise from end j to end j + 1).
+std::vector<Halfedge> sector_slots(const Rotation& r, std::size_t j) {
+  std::vector<Halfedge> out;
+  const std::size_t e = r.ends.size();
+  for (std::size_t p = r.ends[j % e]; p != r.ends[(j + 1) % e]; p = (p + 1) % r.out.size()) out.push_back(r.out[p]);
+  return out;
+}
+
+// The sector of the rotation that outgoing halfedge h at the base lies in (the one counter-
+// clockwise after it when h is a loop's end), or none.
+std::optional<std::size_t> sector_of(const Rotation& r, Halfedge h) {
+  const std::size_t e = r.ends.size();
+  std::size_t p = r.out.size();
+  for (std::size_t i = 0; i < r.out.size(); ++i)
+    if (r.out[i] == h) p = i;
+  if (e == 0 || p == r.out.size()) return std::nullopt;
+  if (e == 1) return 0;
+  const std::size_t n = r.out.size();
+  for (std::size_t j = 0; j < e; ++j) {
+    const std::size_t from = r.ends[j], to = r.ends[(j + 1) % e];
+    if ((p + n - from) % n < (to + n - from) % n) return j;
+  }
+  return std::nullopt;
+}
+
 // One canonical basis, preferring an initial system with the given classes. Works on the shared
 // surgery; the loops it returns are tracked there (ids in `kept`), so later bases keep them up to
 // date. ref_ids: the input's generator loops, tracked.
 HomologyBasis build(Surgery& s, Vertex base, const std::vector<std::vector<long>>& targets,
                     const std::vector<std::size_t>& ref_ids, const std::vector<std::vector<int>>& q,
-                    std::vector<std::size_t>& kept, const std::vector<std::pair<Vertex, Vertex>>& keep_clear) {
+                    std::vector<std::size_t>& kept, const std::vector<std::pair<Vertex, Vertex>>& keep_clear,
+                    std::size_t exact_states = 200000, const Arrangement& arrangement = {}) {
   const std::size_t n = targets.size();
   // Edges of the loops so far, and the edges the caller wants no loop to cross.
   auto blocked_edges = [&](const std::map<int, Loop>& sys) {
@@ -520,11 +553,26 @@ HomologyBasis build(Surgery& s, Vertex base, const std::vector<std::vector<long>
       const Rotation rot = rotation(s.mesh(), base, sys);
       const auto blocked = blocked_edges(sys);
       switch (attempt % 4) {
-        case 0:
+        case 0: {
           // Bounded: where the class is not available the search would otherwise exhaust itself.
-          found = find_route(s.mesh(), base, rot.out, rot.out, blocked, references(), exact, rot, route, false,
-                             std::max<std::size_t>(200000, 4 * s.mesh().number_of_faces()));
+          // With an arrangement to follow, the loop leaves and reaches the base in the sectors
+          // it names (the system's arrangement decides how the canonical word reads); anywhere
+          // if no route in the class exists there.
+          const std::size_t budget = std::max<std::size_t>(exact_states, 4 * s.mesh().number_of_faces());
+          if (k >= 1 && k - 1 < arrangement.size()) {
+            auto sector_after = [&](const EndAtBase& end) -> std::optional<std::size_t> {
+              for (std::size_t j = 0; j < rot.ends.size(); ++j)
+                if (rot.at[rot.ends[j]] == std::pair<int, bool>{end.letter, end.out}) return j;
+              return std::nullopt;
+            };
+            const auto so = sector_after(arrangement[k - 1].first), si = sector_after(arrangement[k - 1].second);
+            if (so && si)
+              found = find_route(s.mesh(), base, sector_slots(rot, *so), sector_slots(rot, *si), blocked, references(), exact, rot,
+                                 route, false, budget);
+          }
+          if (!found) found = find_route(s.mesh(), base, rot.out, rot.out, blocked, references(), exact, rot, route, false, budget);
           break;
+        }
         case 1: {
           const auto components = rot.ends.empty() ? std::vector<std::vector<Halfedge>>{} : boundary_components(rot);
           for (std::size_t a = 0; a < components.size() && !found; ++a)
@@ -705,6 +753,25 @@ long determinant(std::vector<std::vector<long>> a) {
 
 }  // namespace
 
+Arrangement arrangement_at_base(const Mesh& mesh, Vertex base, const std::vector<Loop>& loops) {
+  Arrangement out;
+  std::map<int, Loop> system;
+  for (std::size_t k = 0; k < loops.size(); ++k) {
+    if (k >= 1) {
+      const Rotation rot = rotation(mesh, base, system);
+      auto before = [&](Halfedge h) {
+        const auto j = sector_of(rot, h);
+        if (!j) throw std::invalid_argument("arrangement_at_base: a loop does not start and end at the base");
+        const auto [letter, is_out] = rot.at[rot.ends[*j]];
+        return EndAtBase{letter, is_out};
+      };
+      out.push_back({before(loops[k].front()), before(mesh.opposite(loops[k].back()))});
+    }
+    system[static_cast<int>(k + 1)] = loops[k];
+  }
+  return out;
+}
+
 BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& options) {
   const TreeCotree tc = tree_cotree(mesh, base);
   const std::size_t n = tc.generators.size();
@@ -744,6 +811,16 @@ BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& opti
   std::size_t nodes = 0, fresh = 0, failures = 0;
   std::string first_failure;
   auto gave_up = [&] { return failures >= (out.empty() ? 1u : 3u); };
+  // The set of a basis' classes up to sign: bases are distinct when these are.
+  auto key_of = [](const std::vector<std::vector<long>>& classes) {
+    std::set<std::vector<long>> key;
+    for (const auto& c : classes) {
+      std::vector<long> neg = c;
+      for (long& t : neg) t = -t;
+      key.insert(std::min(c, neg));
+    }
+    return key;
+  };
   auto try_pick = [&] {
     if (std::none_of(pick.begin(), pick.end(), [&](std::size_t i) { return i >= fresh; })) return;
     std::vector<std::vector<long>> sq;
@@ -759,13 +836,7 @@ BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& opti
       if (failures++ == 0) first_failure = e.what();
       return;
     }
-    std::set<std::vector<long>> key;
-    for (const auto& c : b.classes) {
-      std::vector<long> neg = c;
-      for (long& t : neg) t = -t;
-      key.insert(std::min(c, neg));
-    }
-    if (seen.insert(key).second) {
+    if (seen.insert(key_of(b.classes)).second) {
       out.push_back(std::move(b));
       kept_ids.push_back(kept);
     }
@@ -779,6 +850,20 @@ BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& opti
       pick.pop_back();
     }
   };
+  // The classes asked for first, in the arrangement asked for (a larger budget for exact routes:
+  // these classes need not be among the shortest).
+  if (options.preferred_classes.size() == n && std::abs(determinant(preferred_classes_of(options, h))) == 1) {
+    std::vector<std::size_t> kept;
+    try {
+      HomologyBasis b = build(s, base, preferred_classes_of(options, h), ref_ids, q, kept, options.keep_clear, 4000000,
+                              options.preferred_arrangement);
+      seen.insert(key_of(b.classes));
+      out.push_back(std::move(b));
+      kept_ids.push_back(kept);
+    } catch (const std::exception&) {
+      // not routable here: the search below still finds a basis
+    }
+  }
   search(0);
   // Not enough distinct bases among the shortest classes: widen the search (more sheet layers,
   // longer loops, more candidates), as the paper adds layers of the cover on demand.

@@ -41,6 +41,19 @@ struct BasisSet {
   std::vector<HomologyBasis> bases;
 };
 
+// How a system of loops through one base vertex sits there: for each loop k >= 1 (0-based), the
+// ends of loops 0..k-1 just clockwise of its out-end and of its in-end, i.e. the sectors of the
+// earlier loops it leaves and reaches the base in. Letters are 1-based loop numbers; `out` tells
+// a loop's first halfedge from its last. The arrangement decides how the cut disk's word is
+// read, so two systems with equal classes and equal arrangements read out as equal bases.
+struct EndAtBase {
+  int letter = 0;
+  bool out = true;
+  bool operator==(const EndAtBase&) const = default;
+};
+using Arrangement = std::vector<std::pair<EndAtBase, EndAtBase>>;  // entry k - 1 for loop k
+Arrangement arrangement_at_base(const Mesh& mesh, Vertex base, const std::vector<Loop>& loops);
+
 struct BasisOptions {
   // The candidate search that supplies the initial classes: it stops at max_candidates, so
   // only the shortest classes are explored.
@@ -50,6 +63,15 @@ struct BasisOptions {
   // routing treats them like loops already cut. They stay intact unless the routing has to
   // subdivide the whole mesh (callers check).
   std::vector<std::pair<Vertex, Vertex>> keep_clear;
+  // Closed walks on the mesh (2g of them, in the order a1, b1, ..., ag, bg) whose classes the
+  // first basis' initial system is routed in, before the search of shortest classes: e.g. another
+  // surface's basis carried across by a correspondence (map/shape_alignment.h). Ignored when their
+  // classes are not a Z-basis of H1 or cannot be routed; normalization may still change them.
+  std::vector<Loop> preferred_classes;
+  // With preferred_classes: the arrangement at the base those loops should be routed in (e.g.
+  // the other surface's basis', so that both bases read out alike); followed where a route in
+  // the class exists there.
+  Arrangement preferred_arrangement;
 };
 
 // The highest genus the basis search supports (its homology cover tracks 2g <= 12 classes).

@@ -4,6 +4,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include "map/base_search.h"
+#include "map/shape_alignment.h"
 #include "map/surface_map.h"
 #include "mesh/topology_report.h"
 #include "support/deformed_copy.h"
@@ -94,6 +95,82 @@ BOOST_AUTO_TEST_CASE(the_best_match_is_near_the_true_base) {
   for (mesh::Vertex v : found) nearest = std::min(nearest, std::sqrt(CGAL::squared_distance(a.point(mesh::Vertex(c.order[v.idx()])), a.point(s0))));
   BOOST_TEST_MESSAGE("nearest of the best 4 to the true base: " << nearest / diag << " of the diagonal");
   BOOST_TEST(nearest < 0.1 * diag);
+}
+
+namespace {
+// The class of a walk on a copy (same connectivity, vertices renumbered by order), pulled back
+// onto the original: the copy's halfedge u -> v is the original's order[u] -> order[v].
+topology::Loop pulled_back(const mesh::Mesh& a, const fixtures::DeformedCopy& c, const topology::Loop& walk) {
+  topology::Loop out;
+  for (mesh::Halfedge h : walk) {
+    const mesh::Halfedge g = a.halfedge(mesh::Vertex(c.order[c.b.source(h).idx()]), mesh::Vertex(c.order[c.b.target(h).idx()]));
+    BOOST_TEST_REQUIRE((g != mesh::Mesh::null_halfedge()));
+    out.push_back(g);
+  }
+  return out;
+}
+}  // namespace
+
+// A rigidly moved, scaled and renumbered copy is laid back exactly: residual zero, every vertex
+// onto its original.
+BOOST_AUTO_TEST_CASE(rigid_alignment_lays_a_moved_copy_back) {
+  const mesh::Mesh a = fixtures::load_fixture({"bumpy_double_torus.off", false, 2});
+  fixtures::DeformedCopy c = fixtures::deformed_copy(a, 7);
+  const double turn = 2.1, s = 1.7;  // about the axis (1, 2, 2) / 3, then scaled and shifted
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(turn, Eigen::Vector3d(1, 2, 2) / 3).toRotationMatrix();
+  for (mesh::Vertex v : c.b.vertices()) {
+    const mesh::Point3& p = a.point(mesh::Vertex(c.order[v.idx()]));
+    const Eigen::Vector3d q = s * (r * Eigen::Vector3d(p.x(), p.y(), p.z())) + Eigen::Vector3d(3, -1, 4);
+    c.b.point(v) = mesh::Point3(q.x(), q.y(), q.z());
+  }
+  const std::vector<map::RigidMotion> motions = map::rigid_alignments(a, c.b);
+  BOOST_TEST_REQUIRE(motions.size() == 4u);
+  for (std::size_t i = 1; i < motions.size(); ++i) BOOST_TEST(motions[i - 1].residual <= motions[i].residual);
+  const map::RigidMotion& m = motions.front();
+  BOOST_TEST(m.residual < 1e-9);
+  BOOST_TEST(std::abs(m.scale - 1 / s) < 1e-9);
+  const double diag = mesh::compute_topology_report(a).bbox_diagonal;
+  double worst = 0;
+  for (mesh::Vertex v : c.b.vertices()) {
+    worst = std::max(worst, std::sqrt(CGAL::squared_distance(m.apply(c.b.point(v)), a.point(mesh::Vertex(c.order[v.idx()])))));
+    worst = std::max(worst, std::sqrt(CGAL::squared_distance(m.inverse(m.apply(c.b.point(v))), c.b.point(v))) * s);
+  }
+  BOOST_TEST(worst < 1e-9 * diag);
+}
+
+// The source's basis carried onto a deformed copy by the best rigid motion: each walk, pulled back
+// by the true map, is in the class of the loop it came from (two independent codes: the
+// copy's transport and the original's homology coordinates).
+BOOST_AUTO_TEST_CASE(transported_loops_are_in_the_true_maps_classes) {
+  const mesh::Mesh a = fixtures::load_fixture({"bumpy_double_torus.off", false, 2});
+  const fixtures::DeformedCopy c = fixtures::deformed_copy(a, 5);
+  const topology::BasisSet set = map::default_bases(a, 1);
+  const topology::TreeCotree tc = topology::tree_cotree(a, highest_valence(a));
+  const topology::HomologyCoordinates hc(a, tc);
+  const auto expected = map::classes_on_input(a, hc, set, 0);
+  const std::vector<map::RigidMotion> motions = map::rigid_alignments(a, c.b);
+  BOOST_TEST_REQUIRE(!motions.empty());
+  BOOST_TEST_MESSAGE("residuals " << motions[0].residual << " " << motions[1].residual);
+  BOOST_TEST(motions[0].residual < 0.5 * motions[1].residual);  // the shape is not symmetric
+  const std::vector<topology::Loop> walks = map::transport_loops(set.mesh, set.bases[0].loops, c.b, motions[0]);
+  BOOST_TEST_REQUIRE(walks.size() == expected.size());
+  for (std::size_t i = 0; i < walks.size(); ++i) {
+    BOOST_TEST_REQUIRE(topology::is_closed_walk(c.b, walks[i]));
+    BOOST_TEST((hc.of(pulled_back(a, c, walks[i])) == expected[i]));
+  }
+  // A basis routed in those classes (and the source basis' arrangement at its base) on the copy
+  // from the image of the base: its loops are in the classes asked for ...
+  topology::BasisOptions o;
+  o.preferred_classes = walks;
+  o.preferred_arrangement = topology::arrangement_at_base(set.mesh, set.base, set.bases[0].loops);
+  const mesh::Vertex base = map::nearest_target_vertex(c.b, motions[0], set.mesh.point(set.base));
+  const topology::BasisSet routed = topology::canonical_bases(c.b, base, o);
+  const topology::TreeCotree tcb = topology::tree_cotree(c.b, base);
+  const topology::HomologyCoordinates hcb(c.b, tcb);
+  // ... read out in the same arrangement at the base as the source's basis.
+  BOOST_TEST((topology::arrangement_at_base(routed.mesh, routed.base, routed.bases[0].loops) == o.preferred_arrangement));
+  const auto classes = map::classes_on_input(c.b, hcb, routed, 0);
+  for (std::size_t i = 0; i < walks.size(); ++i) BOOST_TEST((classes[i] == hcb.of(walks[i])));
 }
 
 BOOST_AUTO_TEST_SUITE_END()

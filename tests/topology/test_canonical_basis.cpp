@@ -33,7 +33,7 @@ const Fixture kMeshes[] = {{"torus.off", false, 1},  {"elk.off", true, 1},    {"
                            {"helmet.off", true, 3},  {"triple_torus.off", false, 3}};
 
 
-const BasisOptions kOptions{.cover = {.layers = 2, .length_factor = 1.5, .max_candidates = 40}, .count = 5, .keep_clear = {}};
+const BasisOptions kOptions{.cover = {.layers = 2, .length_factor = 1.5, .max_candidates = 40}, .count = 5, .keep_clear = {}, .preferred_classes = {}, .preferred_arrangement = {}};
 
 std::vector<std::vector<long>> standard_form(std::size_t n) {
   std::vector<std::vector<long>> j(n, std::vector<long>(n, 0));
