@@ -38,19 +38,6 @@ std::vector<double> geodesic_distances(const Mesh& m, Vertex from) {
   return d;
 }
 
-// Per vertex a third of its faces' areas, and the total.
-std::vector<double> vertex_areas(const Mesh& m, double& total) {
-  std::vector<double> a(m.number_of_vertices(), 0);
-  total = 0;
-  for (Face f : m.faces()) {
-    const Halfedge h = m.halfedge(f);
-    const Vertex u = m.source(h), v = m.target(h), w = m.target(m.next(h));
-    const double area = 0.5 * std::sqrt(CGAL::cross_product(m.point(v) - m.point(u), m.point(w) - m.point(u)).squared_length());
-    for (Vertex x : {u, v, w}) a[x.idx()] += area / 3;
-    total += area;
-  }
-  return a;
-}
 
 std::vector<double> signature(const Mesh& m, Vertex v, const std::vector<double>& area, double total, std::size_t bins) {
   const std::vector<double> d = geodesic_distances(m, v);
@@ -72,6 +59,19 @@ double l1(const std::vector<double>& a, const std::vector<double>& b) {
 }
 
 }  // namespace
+
+std::vector<double> vertex_areas(const Mesh& m, double& total) {
+  std::vector<double> a(m.number_of_vertices(), 0);
+  total = 0;
+  for (Face f : m.faces()) {
+    const Halfedge h = m.halfedge(f);
+    const Vertex u = m.source(h), v = m.target(h), w = m.target(m.next(h));
+    const double area = 0.5 * std::sqrt(CGAL::cross_product(m.point(v) - m.point(u), m.point(w) - m.point(u)).squared_length());
+    for (Vertex x : {u, v, w}) a[x.idx()] += area / 3;
+    total += area;
+  }
+  return a;
+}
 
 std::vector<double> distance_signature(const Mesh& m, Vertex v, std::size_t bins) {
   double total = 0;

@@ -20,6 +20,9 @@
 
 namespace topomap::map {
 
+// Per vertex a third of its faces' areas; the total in `total`.
+std::vector<double> vertex_areas(const mesh::Mesh& m, double& total);
+
 // The area-weighted cumulative distribution of edge-graph geodesic distances from v, at unit
 // total area, sampled at `bins` distances evenly spaced in [0, 2]: a signature of v that
 // isometries keep.

@@ -1,5 +1,7 @@
 #include "map/shape_alignment.h"
 
+#include "map/base_search.h"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -29,19 +31,6 @@ std::array<double, 9> array(const Eigen::Matrix3d& m) {
   return {m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1), m(2, 2)};
 }
 
-// Per vertex a third of its faces' areas; the total in `total`.
-std::vector<double> vertex_areas(const Mesh& m, double& total) {
-  std::vector<double> a(m.number_of_vertices(), 0);
-  total = 0;
-  for (Face f : m.faces()) {
-    const Halfedge h = m.halfedge(f);
-    const Vertex u = m.source(h), v = m.target(h), w = m.target(m.next(h));
-    const double area = 0.5 * std::sqrt(CGAL::cross_product(m.point(v) - m.point(u), m.point(w) - m.point(u)).squared_length());
-    for (Vertex x : {u, v, w}) a[x.idx()] += area / 3;
-    total += area;
-  }
-  return a;
-}
 
 // Nearest vertex queries on a uniform grid of cells (about two vertices per cell).
 class NearestVertex {
