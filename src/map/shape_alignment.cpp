@@ -13,7 +13,6 @@
 namespace topomap::map {
 namespace {
 
-using mesh::Face;
 using mesh::Halfedge;
 using mesh::Mesh;
 using mesh::Point3;
@@ -30,7 +29,6 @@ Eigen::Matrix3d matrix(const std::array<double, 9>& r) {
 std::array<double, 9> array(const Eigen::Matrix3d& m) {
   return {m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1), m(2, 2)};
 }
-
 
 // Nearest vertex queries on a uniform grid of cells (about two vertices per cell).
 class NearestVertex {
@@ -135,7 +133,7 @@ std::vector<RigidMotion> rigid_alignments(const Mesh& source, const Mesh& target
     Eigen::Matrix3d r = sa * mt.axes.transpose();
     Eigen::Vector3d t = ms.centre;  // x -> scale r (x - ct) + t
     double residual = 0;
-    for (int iteration = 0; iteration < 40; ++iteration) {
+    for (int iteration = 0;; ++iteration) {
       // Moved target vertices against their nearest source vertices; weighted Kabsch.
       Eigen::Vector3d mean_moved = Eigen::Vector3d::Zero(), mean_near = Eigen::Vector3d::Zero();
       std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pairs;
@@ -153,6 +151,9 @@ std::vector<RigidMotion> rigid_alignments(const Mesh& source, const Mesh& target
         total += w;
       }
       const double now = std::sqrt(sum / total) / std::sqrt(ms.area);
+      const bool settled = iteration > 0 && std::abs(residual - now) <= 1e-4 * residual;
+      residual = now;
+      if (settled || iteration == 40) break;  // the residual measured is the motion's own
       mean_moved /= total;
       mean_near /= total;
       Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
@@ -167,9 +168,6 @@ std::vector<RigidMotion> rigid_alignments(const Mesh& source, const Mesh& target
       const Eigen::Matrix3d turn = svd.matrixU() * d * svd.matrixV().transpose();
       r = turn * r;
       t = mean_near - turn * mean_moved;
-      const bool settled = iteration > 0 && std::abs(residual - now) <= 1e-4 * residual;
-      residual = now;
-      if (settled) break;
     }
     RigidMotion m;
     m.rotation = array(r);
@@ -183,14 +181,10 @@ std::vector<RigidMotion> rigid_alignments(const Mesh& source, const Mesh& target
   return out;
 }
 
-Vertex nearest_target_vertex(const Mesh& target, const RigidMotion& motion, const Point3& source_point) {
+CarriedBasis carry_basis(const Mesh& from, const std::vector<topology::Loop>& loops, const Point3& base_point, const Mesh& target,
+                         const RigidMotion& motion) {
   const NearestVertex near(target);
-  return Vertex(near.query(vec(motion.inverse(source_point))).first);
-}
-
-std::vector<topology::Loop> transport_loops(const Mesh& from, const std::vector<topology::Loop>& loops, const Mesh& target,
-                                            const RigidMotion& motion) {
-  const NearestVertex near(target);
+  auto nearest = [&](const Point3& p) { return Vertex(near.query(vec(motion.inverse(p))).first); };
   auto length = [&](Vertex a, Vertex b) { return std::sqrt(CGAL::squared_distance(target.point(a), target.point(b))); };
   // The shortest edge path from a to b (Dijkstra, stopping at b), as halfedges.
   auto path = [&](Vertex a, Vertex b) {
@@ -224,11 +218,12 @@ std::vector<topology::Loop> transport_loops(const Mesh& from, const std::vector<
     std::reverse(out.begin(), out.end());
     return out;
   };
-  std::vector<topology::Loop> out;
+  CarriedBasis out;
+  out.base = nearest(base_point);
   for (const topology::Loop& loop : loops) {
     std::vector<Vertex> stops;
     for (Halfedge h : loop) {
-      const Vertex v(near.query(vec(motion.inverse(from.point(from.source(h))))).first);
+      const Vertex v = nearest(from.point(from.source(h)));
       if (stops.empty() || stops.back() != v) stops.push_back(v);
     }
     while (stops.size() > 1 && stops.back() == stops.front()) stops.pop_back();
@@ -238,7 +233,7 @@ std::vector<topology::Loop> transport_loops(const Mesh& from, const std::vector<
         const auto piece = path(stops[i], stops[(i + 1) % stops.size()]);
         walk.insert(walk.end(), piece.begin(), piece.end());
       }
-    out.push_back(std::move(walk));
+    out.loops.push_back(std::move(walk));
   }
   return out;
 }

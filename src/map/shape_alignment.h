@@ -35,13 +35,15 @@ struct RigidMotion {
 // The principal-axis motions refined by ICP, best (least residual) first.
 std::vector<RigidMotion> rigid_alignments(const mesh::Mesh& source, const mesh::Mesh& target);
 
-// Loops given as closed walks on `from` (any mesh whose points are in the source's frame, e.g. a
-// basis' subdivided mesh) carried onto `target` by `motion`: closed edge walks on `target`.
-// A loop whose image collapses to one vertex comes back empty.
-std::vector<topology::Loop> transport_loops(const mesh::Mesh& from, const std::vector<topology::Loop>& loops, const mesh::Mesh& target,
-                                            const RigidMotion& motion);
-
-// The target vertex nearest to the motion's image of a source point.
-mesh::Vertex nearest_target_vertex(const mesh::Mesh& target, const RigidMotion& motion, const mesh::Point3& source_point);
+// A basis carried onto `target` by `motion`: its loops, given as closed walks on `from` (any
+// mesh whose points are in the source's frame, e.g. a basis' subdivided mesh), become closed edge
+// walks on `target` (a loop whose image collapses to one vertex comes back empty), and its base
+// point the target vertex nearest to the motion's image of it.
+struct CarriedBasis {
+  std::vector<topology::Loop> loops;
+  mesh::Vertex base;
+};
+CarriedBasis carry_basis(const mesh::Mesh& from, const std::vector<topology::Loop>& loops, const mesh::Point3& base_point,
+                         const mesh::Mesh& target, const RigidMotion& motion);
 
 }  // namespace topomap::map

@@ -18,6 +18,7 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 namespace topomap::map {
@@ -90,14 +91,20 @@ QMatrix inverse(QMatrix a) {
   return inv;
 }
 
-Matrix to_integer(const QMatrix& q) {
+std::optional<Matrix> as_integer(const QMatrix& q) {
   Matrix m(q.size(), std::vector<long>(q.empty() ? 0 : q[0].size()));
   for (std::size_t i = 0; i < q.size(); ++i)
     for (std::size_t j = 0; j < q[i].size(); ++j) {
-      if (q[i][j].get_den() != 1) throw std::logic_error("surface_map: a homology matrix is not integral");
+      if (q[i][j].get_den() != 1) return std::nullopt;
       m[i][j] = q[i][j].get_num().get_si();
     }
   return m;
+}
+
+Matrix to_integer(const QMatrix& q) {
+  std::optional<Matrix> m = as_integer(q);
+  if (!m) throw std::logic_error("surface_map: a homology matrix is not integral");
+  return *m;
 }
 
 // Rows of the classes in the rotated order, with the signs of reversed loops.
@@ -801,15 +808,14 @@ SurfaceMap map_searching_bases(const Mesh& source, const Mesh& target, const top
   for (const RigidMotion& motion : motions) {
     if (motion.residual > 1.5 * motions.front().residual) break;
     topology::BasisOptions o;
-    o.preferred_classes = transport_loops(ss.mesh, ss.bases.at(0).loops, target, motion);
-    o.preferred_arrangement = arrangement;
+    CarriedBasis carried = carry_basis(ss.mesh, ss.bases.at(0).loops, ss.mesh.point(ss.base), target, motion);
     std::vector<std::vector<long>> classes;
-    for (const Loop& l : o.preferred_classes) classes.push_back(d.hc.of(l));
-    const QMatrix q = multiply(to_q(classes), d.inverse);
-    if (!std::all_of(q.begin(), q.end(), [](const auto& row) { return std::all_of(row.begin(), row.end(), [](const mpq_class& x) { return x.get_den() == 1; }); }) ||
-        !is_symplectic(to_integer(q)))
-      continue;
-    add_base(nearest_target_vertex(target, motion, ss.mesh.point(ss.base)), o);
+    for (const Loop& l : carried.loops) classes.push_back(d.hc.of(l));
+    const std::optional<Matrix> q = as_integer(multiply(to_q(classes), d.inverse));
+    if (!q || !is_symplectic(*q)) continue;
+    o.preferred_classes = std::move(carried.loops);
+    o.preferred_arrangement = arrangement;
+    add_base(carried.base, o);
   }
   for (Vertex v : matching_bases(source, default_base(source), target, kBaseCandidates))
     if (v != home) add_base(v, topology::BasisOptions{});

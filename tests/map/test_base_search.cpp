@@ -152,7 +152,8 @@ BOOST_AUTO_TEST_CASE(transported_loops_are_in_the_true_maps_classes) {
   BOOST_TEST_REQUIRE(!motions.empty());
   BOOST_TEST_MESSAGE("residuals " << motions[0].residual << " " << motions[1].residual);
   BOOST_TEST(motions[0].residual < 0.5 * motions[1].residual);  // the shape is not symmetric
-  const std::vector<topology::Loop> walks = map::transport_loops(set.mesh, set.bases[0].loops, c.b, motions[0]);
+  const map::CarriedBasis carried = map::carry_basis(set.mesh, set.bases[0].loops, set.mesh.point(set.base), c.b, motions[0]);
+  const std::vector<topology::Loop>& walks = carried.loops;
   BOOST_TEST_REQUIRE(walks.size() == expected.size());
   for (std::size_t i = 0; i < walks.size(); ++i) {
     BOOST_TEST_REQUIRE(topology::is_closed_walk(c.b, walks[i]));
@@ -163,7 +164,7 @@ BOOST_AUTO_TEST_CASE(transported_loops_are_in_the_true_maps_classes) {
   topology::BasisOptions o;
   o.preferred_classes = walks;
   o.preferred_arrangement = topology::arrangement_at_base(set.mesh, set.base, set.bases[0].loops);
-  const mesh::Vertex base = map::nearest_target_vertex(c.b, motions[0], set.mesh.point(set.base));
+  const mesh::Vertex base = carried.base;
   const topology::BasisSet routed = topology::canonical_bases(c.b, base, o);
   const topology::TreeCotree tcb = topology::tree_cotree(c.b, base);
   const topology::HomologyCoordinates hcb(c.b, tcb);
