@@ -35,17 +35,17 @@ class Surgery {
   }
   Loop& loop(std::size_t id) { return loops_[id]; }
 
-  // Splits the edge of g at its midpoint: g then runs from the new vertex. Tracked loops that
-  // walked g or its opposite walk both halves.
-  Vertex split_edge(Halfedge g) {
+  // Splits the edge of g at its midpoint (or at fraction t from g's source): g then runs from
+  // the new vertex. Tracked loops that walked g or its opposite walk both halves.
+  Vertex split_edge(Halfedge g, double t = 0.5) {
     const Vertex a = m_.source(g), b = m_.target(g);
     const auto pa = m_.point(a), pb = m_.point(b);
     const Halfedge hnew = CGAL::Euler::split_edge(g, m_);  // a -> w, then g: w -> b
     const Vertex w = m_.target(hnew);
-    m_.point(w) = CGAL::midpoint(pa, pb);
+    m_.point(w) = t == 0.5 ? CGAL::midpoint(pa, pb) : pa + t * (pb - pa);
     InputLocation l;
-    for (const auto& [v, t] : location_[a.idx()]) add(l, v, t / 2);
-    for (const auto& [v, t] : location_[b.idx()]) add(l, v, t / 2);
+    for (const auto& [v, s] : location_[a.idx()]) add(l, v, s * (1 - t));
+    for (const auto& [v, s] : location_[b.idx()]) add(l, v, s * t);
     if (location_.size() <= w.idx()) location_.resize(w.idx() + 1);
     location_[w.idx()] = l;
     const Halfedge og = m_.opposite(g), ohnew = m_.opposite(hnew);  // b -> w, w -> a
@@ -246,7 +246,114 @@ std::vector<int> sides(const Rotation& r, const std::vector<std::pair<std::size_
 struct Route {
   Halfedge start_slot, end_slot;
   std::vector<Halfedge> crossed;  // in order; crossed[i] belongs to the face before it
+  // Where the loop crosses each crossed[i], as a fraction from its source; empty: at the
+  // midpoints (a route through distinct faces).
+  std::vector<double> at;
 };
+
+// A route through some faces more than once (a winding route, e.g. one that runs out along a
+// corridor and back): it is realized as a simple loop when its passes through every edge can be
+// ordered so that no two of its arcs in a face cross. Passes through one edge are ordered by
+// following them on (two passes entering a face through the same halfedge keep their order until
+// they leave it through different sides: the one leaving nearer the halfedge's target is nearer
+// it); then every face's arcs are checked not to interleave on its boundary. Returns the
+// crossings' fractions (Route::at), or nothing when the passes must cross.
+// Where the passes must cross, the faces concerned go to `tangled`.
+std::optional<std::vector<double>> untangle(const Mesh& m, Halfedge start_slot, const std::vector<Halfedge>& crossed,
+                                            std::vector<Face>& tangled) {
+  const std::size_t n = crossed.size();  // passes 1..n cross crossed[i - 1]
+  if (n == 0) return std::nullopt;
+  // A strand walking the route: pass i in direction d enters a face through entry(i, d).
+  auto entry = [&](std::size_t i, int d) { return d > 0 ? m.opposite(crossed[i - 1]) : crossed[i - 1]; };
+  // Where it leaves that face relative to the halfedge e it entered through: 2 through next(e),
+  // 0 through prev(e), 1 at the base (opposite e).
+  auto exit_rank = [&](std::size_t i, int d, Halfedge e) -> int {
+    if ((d > 0 && i == n) || (d < 0 && i == 1)) return 1;
+    const Halfedge x = d > 0 ? crossed[i] : m.opposite(crossed[i - 2]);
+    return x == m.next(e) ? 2 : x == m.prev(e) ? 0 : -1;
+  };
+  // Whether strand (i, di) lies nearer the target of the halfedge both enter through than (j, dj);
+  // nullopt when the two cannot be told apart (the route then is not a simple loop).
+  auto nearer_target = [&](std::size_t i, int di, std::size_t j, int dj) -> std::optional<bool> {
+    for (std::size_t step = 0; step <= n; ++step) {
+      const Halfedge e = entry(i, di);
+      const int ri = exit_rank(i, di, e), rj = exit_rank(j, dj, e);
+      if (ri < 0 || rj < 0) return std::nullopt;
+      if (ri != rj) return ri > rj;
+      if (ri == 1) return std::nullopt;
+      i = di > 0 ? i + 1 : i - 1;
+      j = dj > 0 ? j + 1 : j - 1;
+      // both now enter the next face through the same halfedge; "nearer the target" carries over
+    }
+    return std::nullopt;
+  };
+  // Passes per edge, ordered from the source of the first pass' crossed halfedge.
+  std::map<std::size_t, std::vector<std::size_t>> by_edge;
+  for (std::size_t i = 1; i <= n; ++i) by_edge[m.edge(crossed[i - 1]).idx()].push_back(i);
+  std::vector<double> at(n, 0.5);
+  for (auto& [edge, passes] : by_edge) {
+    (void)edge;
+    if (passes.size() == 1) continue;
+    const Halfedge along = crossed[passes.front() - 1];  // fractions from its source
+    // Strands entering through opposite(along): forward passes crossing along, backward ones
+    // crossing its opposite. Nearer target(opposite(along)) = nearer source(along).
+    auto strand = [&](std::size_t i) { return std::pair{i, crossed[i - 1] == along ? 1 : -1}; };
+    bool ok = true;
+    auto before = [&](std::size_t a, std::size_t b) {  // a nearer along's source than b
+      const auto [ia, da] = strand(a);
+      const auto [ib, db] = strand(b);
+      const std::optional<bool> r = nearer_target(ia, da, ib, db);
+      if (!r) ok = false;
+      return r.value_or(false);
+    };
+    std::vector<std::size_t> order = passes;
+    for (std::size_t x = 1; x < order.size(); ++x)  // insertion sort: the comparison is checked below
+      for (std::size_t y = x; y > 0 && before(order[y], order[y - 1]); --y) std::swap(order[y], order[y - 1]);
+    for (std::size_t x = 0; x < order.size() && ok; ++x)
+      for (std::size_t y = x + 1; y < order.size() && ok; ++y)
+        if (!before(order[x], order[y]) || before(order[y], order[x])) ok = false;
+    if (!ok) {
+      tangled.push_back(m.face(along));
+      tangled.push_back(m.face(m.opposite(along)));
+      return std::nullopt;
+    }
+    const double k = static_cast<double>(order.size());
+    for (std::size_t x = 0; x < order.size(); ++x) {
+      const double t = static_cast<double>(x + 1) / (k + 1);
+      at[order[x] - 1] = crossed[order[x] - 1] == along ? t : 1 - t;
+    }
+  }
+  // Every face's arcs, as pairs of places on its boundary (halfedge k of the face at fraction t
+  // from its source: k + t; a corner: the index of the halfedge leaving it), must not interleave.
+  std::map<std::size_t, std::vector<std::pair<double, double>>> arcs;
+  auto place = [&](Halfedge in_face, double t) {
+    double k = 0;
+    for (Halfedge h = m.halfedge(m.face(in_face)); h != in_face; h = m.next(h)) k += 1;
+    return k + t;
+  };
+  for (std::size_t i = 0; i <= n; ++i) {
+    const Halfedge in = i == 0 ? start_slot : m.opposite(crossed[i - 1]);
+    const Halfedge out = i == n ? Halfedge() : crossed[i];
+    // The corner at the base: the start slot leaves it in the first face; in the last face the
+    // base is opposite the halfedge entered through.
+    const double a = i == 0 ? place(start_slot, 0) : place(in, 1 - at[i - 1]);
+    const double b = i == n ? place(m.next(m.next(in)), 0) : place(out, at[i]);
+    arcs[m.face(in).idx()].push_back({std::min(a, b), std::max(a, b)});
+  }
+  for (const auto& [face, list] : arcs) {
+    for (std::size_t x = 0; x < list.size(); ++x)
+      for (std::size_t y = x + 1; y < list.size(); ++y) {
+        const auto [a, b] = list[x];
+        const auto [c, d] = list[y];
+        auto inside = [&](double v) { return a < v && v < b; };
+        if (a == c || a == d || b == c || b == d || inside(c) != inside(d)) {  // two arcs at one corner, or crossing
+          tangled.push_back(Face(static_cast<std::uint32_t>(face)));
+          return std::nullopt;
+        }
+      }
+  }
+  return at;
+}
 
 // Breadth-first search for a path through faces from a start slot at the base to an end slot,
 // crossing no blocked edge and never leaving a start or end face through an edge at the base.
@@ -257,9 +364,11 @@ constexpr std::uint32_t kNone = 0xffffffffu;
 
 // by_face: one state per face (the class is carried along the first path that reaches a face
 // but does not tell states apart): cheap, for predicates that many classes satisfy.
+// winding: a route through some faces more than once is also taken when untangle realizes it as
+// a simple loop; the faces where its passes would have to cross are added to *winding.
 bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_slots, const std::vector<Halfedge>& end_slots,
                 const std::vector<char>& blocked, const std::vector<const Loop*>& reference, const Accept& accept,
-                const Rotation& rot, Route& route, bool by_face = false, std::size_t max_states = 4000000) {
+                const Rotation& rot, Route& route, bool by_face = false, std::size_t max_states = 4000000, std::vector<Face>* winding = nullptr) {
   const bool target = static_cast<bool>(accept);
   const std::size_t r = target ? reference.size() : 0;
   if (r > kMaxReferences) throw std::invalid_argument("canonical_basis: supports genus up to 6");
@@ -360,11 +469,16 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
             simple = simple && faces.insert(states[s].face.idx()).second;
           }
           simple = simple && faces.insert(states[s].face.idx()).second;
+          std::reverse(crossed.begin(), crossed.end());
           if (simple) {
-            std::reverse(crossed.begin(), crossed.end());
-            route = {st.start, slot, crossed};
+            route = {st.start, slot, crossed, {}};
             return true;
           }
+          if (winding)
+            if (auto at = untangle(m, st.start, crossed, *winding)) {
+              route = {st.start, slot, crossed, std::move(*at)};
+              return true;
+            }
         }
       }
       if (closes && !target) continue;
@@ -377,9 +491,80 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
   return false;
 }
 
+// Splits the face of the slot (an outgoing halfedge at the base) in two by a new edge from the
+// base to the midpoint of its far edge, and the face across that edge likewise from its own
+// opposite corner: one more slot in that sector, no flat triangle.
+void widen_sector(Surgery& s, Vertex base, Halfedge slot) {
+  Mesh& m = s.mesh();
+  const Face f = m.face(slot);
+  const Halfedge far = m.next(slot);
+  const Vertex across = m.target(m.next(m.opposite(far)));
+  const Face other = m.face(m.opposite(far));
+  const Vertex w = s.split_edge(far);
+  s.connect(f, base, w);
+  s.connect(other, w, across);
+}
+
+// Joins a and b by a new edge inside the face (a piece of a face the route crosses) that has both.
+Halfedge connect_in_face(Surgery& s, Vertex a, Vertex b) {
+  Mesh& m = s.mesh();
+  const Vertex around = a;
+  for (Halfedge h : m.halfedges_around_target(m.halfedge(around))) {
+    const Face f = m.face(h);
+    if (f == Mesh::null_face()) continue;
+    bool has = false, adjacent = false;
+    for (Halfedge g : m.halfedges_around_face(m.halfedge(f))) {
+      has = has || m.target(g) == b;
+      adjacent = adjacent || (m.source(g) == a && m.target(g) == b) || (m.source(g) == b && m.target(g) == a);
+    }
+    if (has && !adjacent) return s.connect(f, a, b);
+  }
+  throw std::logic_error("canonical_basis: a winding route's arc has no face");
+}
+
+// A winding route (Route::at set by untangle): every crossed edge split at its passes' fractions,
+// the arcs joined face piece by face piece, the pieces triangulated.
+Loop materialize_winding(Surgery& s, Vertex base, const Route& route) {
+  Mesh& m = s.mesh();
+  const std::size_t n = route.crossed.size();
+  std::map<std::size_t, std::vector<std::size_t>> by_edge;
+  for (std::size_t i = 0; i < n; ++i) by_edge[m.edge(route.crossed[i]).idx()].push_back(i);
+  std::vector<Vertex> point(n);
+  for (const auto& [edge, passes] : by_edge) {
+    (void)edge;
+    Halfedge g = route.crossed[passes.front()];
+    std::vector<std::pair<double, std::size_t>> along;  // fraction from g's source, pass
+    for (std::size_t i : passes) along.push_back({route.crossed[i] == g ? route.at[i] : 1 - route.at[i], i});
+    std::sort(along.begin(), along.end());
+    double done = 0;
+    for (const auto& [t, i] : along) {
+      point[i] = s.split_edge(g, (t - done) / (1 - done));  // g now runs from the new vertex on
+      done = t;
+    }
+  }
+  Loop loop;
+  loop.push_back(connect_in_face(s, point.front(), base));
+  loop.back() = m.opposite(loop.back());
+  for (std::size_t i = 0; i + 1 < n; ++i) loop.push_back(connect_in_face(s, point[i], point[i + 1]));
+  loop.push_back(connect_in_face(s, point.back(), base));
+  std::set<std::size_t> visited{base.idx()};
+  for (std::size_t i = 0; i + 1 < loop.size(); ++i)
+    if (m.target(loop[i]) != m.source(loop[i + 1]) || !visited.insert(m.target(loop[i]).idx()).second)
+      throw std::logic_error("canonical_basis: a winding route did not give a simple loop");
+  const std::size_t id = s.track(loop);
+  std::vector<Face> touched;
+  for (Halfedge h : loop) {
+    touched.push_back(m.face(h));
+    touched.push_back(m.face(m.opposite(h)));
+  }
+  s.triangulate(touched);
+  return s.loop(id);
+}
+
 // Builds the loop of a route: the crossed edges are split at their midpoints, the faces joined
 // straight through, and the pieces triangulated.
 Loop materialize(Surgery& s, Vertex base, const Route& route) {
+  if (!route.at.empty()) return materialize_winding(s, base, route);
   Mesh& m = s.mesh();
   std::vector<Face> faces{m.face(route.start_slot)};
   for (Halfedge h : route.crossed) faces.push_back(m.face(m.opposite(h)));
@@ -560,17 +745,37 @@ HomologyBasis build(Surgery& s, Vertex base, const std::vector<std::vector<long>
           // if no route in the class exists there.
           const std::size_t budget = std::max<std::size_t>(exact_states, 4 * s.mesh().number_of_faces());
           if (k >= 1 && k - 1 < arrangement.size()) {
+            Rotation r = rot;
             auto sector_after = [&](const EndAtBase& end) -> std::optional<std::size_t> {
-              for (std::size_t j = 0; j < rot.ends.size(); ++j)
-                if (rot.at[rot.ends[j]] == std::pair<int, bool>{end.letter, end.out}) return j;
+              for (std::size_t j = 0; j < r.ends.size(); ++j)
+                if (r.at[r.ends[j]] == std::pair<int, bool>{end.letter, end.out}) return j;
               return std::nullopt;
             };
             const auto so = sector_after(arrangement[k - 1].first), si = sector_after(arrangement[k - 1].second);
-            if (so && si)
-              found = find_route(s.mesh(), base, sector_slots(rot, *so), sector_slots(rot, *si), blocked, references(), exact, rot,
-                                 route, false, budget);
+            if (so && si) {
+              // A loop leaving and reaching the base in one sector needs two faces there.
+              if (*so == *si && sector_slots(r, *so).size() < 2) {
+                widen_sector(s, base, sector_slots(r, *so).front());
+                r = rotation(s.mesh(), base, system());
+              }
+              // The route may wind; where its passes would have to cross, those faces are kept
+              // out of the next search (a few times).
+              std::vector<char> b = blocked_edges(system());
+              for (int retry = 0; retry < 8 && !found; ++retry) {
+                std::vector<Face> tangled;
+                found = find_route(s.mesh(), base, sector_slots(r, *so), sector_slots(r, *si), b, references(), exact, r, route, false,
+                                   budget, &tangled);
+                if (tangled.empty()) break;
+                for (Face t : tangled)
+                  for (Halfedge h : s.mesh().halfedges_around_face(s.mesh().halfedge(t))) b[s.mesh().edge(h).idx()] = 1;
+              }
+            }
           }
-          if (!found) found = find_route(s.mesh(), base, rot.out, rot.out, blocked, references(), exact, rot, route, false, budget);
+          if (!found) {
+            const auto now = system();
+            const Rotation r = rotation(s.mesh(), base, now);
+            found = find_route(s.mesh(), base, r.out, r.out, blocked_edges(now), references(), exact, r, route, false, budget);
+          }
           break;
         }
         case 1: {

@@ -174,4 +174,41 @@ BOOST_AUTO_TEST_CASE(transported_loops_are_in_the_true_maps_classes) {
   for (std::size_t i = 0; i < walks.size(); ++i) BOOST_TEST((classes[i] == hcb.of(walks[i])));
 }
 
+// A basis' classes and arrangement asked for from other bases of the same mesh: the basis routed
+// there reads out in exactly those classes. From most bases the loops in the arrangement's
+// sectors must wind (run out along a corridor beside an earlier loop and back), which the router
+// realizes by ordering the passes through each edge. Measured: 3 of 6 bases on the double torus
+// and 5 of 6 on the bumpy one (0 and 1 without winding routes); the rest find only routes whose
+// passes cross. On the triple torus the search in the class exceeds its state budget (0 of 6).
+const Fixture kGenusTwo[] = {{"double_torus.off", false, 2}, {"bumpy_double_torus.off", false, 2}};
+BOOST_DATA_TEST_CASE(a_basis_is_rerouted_from_other_bases_in_its_classes, bdata::make(kGenusTwo), f) {
+  const mesh::Mesh a = fixtures::load_fixture(f);
+  const topology::BasisSet set = map::default_bases(a, 1);
+  const topology::TreeCotree tc = topology::tree_cotree(a, highest_valence(a));
+  const topology::HomologyCoordinates hc(a, tc);
+  const auto expected = map::classes_on_input(a, hc, set, 0);
+  const map::CarriedBasis walks = map::carry_basis(set.mesh, set.bases[0].loops, set.mesh.point(set.base), a, map::RigidMotion{});
+  for (std::size_t i = 0; i < walks.loops.size(); ++i) BOOST_TEST_REQUIRE((hc.of(walks.loops[i]) == expected[i]));
+  topology::BasisOptions o;
+  o.preferred_classes = walks.loops;
+  o.preferred_arrangement = topology::arrangement_at_base(set.mesh, set.base, set.bases[0].loops);
+  const std::size_t tries = 6;
+  std::size_t same = 0;
+  for (std::size_t t = 0; t < tries; ++t) {
+    const mesh::Vertex base(static_cast<std::uint32_t>((2 * t + 1) * a.number_of_vertices() / (2 * tries)));
+    const topology::BasisSet routed = topology::canonical_bases(a, base, o);
+    // Equal up to the cyclic order of the handles (`--rotate` chooses among those).
+    const auto classes = map::classes_on_input(a, hc, routed, 0);
+    bool equal = false;
+    for (std::size_t k = 0; k < classes.size(); k += 2) {
+      std::vector<std::vector<long>> turned(classes.begin() + static_cast<long>(k), classes.end());
+      turned.insert(turned.end(), classes.begin(), classes.begin() + static_cast<long>(k));
+      equal = equal || turned == expected;
+    }
+    BOOST_TEST_MESSAGE(f.file << " from vertex " << base.idx() << ": " << (equal ? "the same classes" : "other classes"));
+    same += equal ? 1 : 0;
+  }
+  BOOST_TEST(2 * same >= tries);
+}
+
 BOOST_AUTO_TEST_SUITE_END()
