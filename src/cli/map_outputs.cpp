@@ -212,6 +212,7 @@ bool write_map_outputs(const fs::path& dir, const MapRun& run, const std::vector
       if (cc.target_base != map::ClassCandidate::kDefaultBase) {
         c["target_base"] = target_vertex_number(cc.target_base);  // map it again: --target-base V --rotate K
         c["rotate"] = cc.rotate;
+        if (cc.carried) c["carried_by_pose"] = true;  // ... unless carried: then only --homotopy auto
       }
       list.push_back(std::move(c));
       if (cc.homology == m.predicted && cc.target_base == m.target_base) chosen = i;

@@ -788,6 +788,7 @@ SurfaceMap map_searching_bases(const Mesh& source, const Mesh& target, const top
   constexpr std::size_t kBaseCandidates = 12;
   std::vector<topology::BasisSet> sets{ts};
   std::vector<Vertex> bases{home};
+  std::vector<char> carried_by_pose{0};  // per set: routed in the classes the pose carries across
   std::vector<QMatrix> to_default{multiply(to_q(ts.bases.at(0).classes), d.inverse)};  // the identity
   auto add_base = [&](Vertex v, const topology::BasisOptions& o) {
     try {
@@ -795,6 +796,7 @@ SurfaceMap map_searching_bases(const Mesh& source, const Mesh& target, const top
       sets.push_back(std::move(r.set));
       to_default.push_back(std::move(r.to_default));
       bases.push_back(v);
+      carried_by_pose.push_back(o.preferred_classes.empty() ? 0 : 1);
     } catch (const std::exception&) {
       // a base the basis search cannot start from is skipped (canonical_bases still refuses a
       // few with a logic_error: "the cut along the loops is not one disk")
@@ -830,8 +832,13 @@ SurfaceMap map_searching_bases(const Mesh& source, const Mesh& target, const top
   for (std::size_t s = 0; s < sets.size(); ++s)
     for (int k = 0; k < genus; ++k) {
       const std::vector<Loop> rotated = rotate_loops(sets[s].mesh, sets[s].bases[0].loops, k);
-      const param::DiskEmbedding tgt = param::embed_disk(param::slice_along_loops(sets[s].mesh, sets[s].input_location, sets[s].base, rotated), options.embed);
-      const double e = relax::map_energy(src, tgt);
+      double e = std::numeric_limits<double>::infinity();
+      try {
+        const param::DiskEmbedding tgt = param::embed_disk(param::slice_along_loops(sets[s].mesh, sets[s].input_location, sets[s].base, rotated), options.embed);
+        e = relax::map_energy(src, tgt);
+      } catch (const std::exception&) {
+        continue;  // a basis whose disk cannot be embedded (e.g. a face too flat to weigh) is no candidate
+      }
       tried.push_back({s, k, std::isfinite(e) ? e : std::numeric_limits<double>::infinity()});
     }
   std::stable_sort(tried.begin(), tried.end(), [](const Tried& a, const Tried& b) { return a.energy < b.energy; });
@@ -839,7 +846,7 @@ SurfaceMap map_searching_bases(const Mesh& source, const Mesh& target, const top
   std::vector<ClassCandidate> listed;
   for (const Tried& t : tried)
     listed.push_back({in_coordinates(predicted_homology(ss, sets[t.set], 0, 0, t.rotate), to_default[t.set]), t.energy, false,
-                      static_cast<std::uint32_t>(bases[t.set].idx()), t.rotate});
+                      static_cast<std::uint32_t>(bases[t.set].idx()), t.rotate, carried_by_pose[t.set] != 0});
   // The best mapped in full. When it does not stand out (half the energy of the best of another
   // class), that one and the default bases' map are mapped too, so that auto never ends below a
   // plain map. The least distortion measured on the meta-mesh is kept.

@@ -56,6 +56,9 @@ struct ClassCandidate {
   bool relaxed = false;
   std::uint32_t target_base = kDefaultBase; // g >= 2: the target vertex its loops start from (map/base_search.h)
   int rotate = 0;                           // with that base
+  bool carried = false;                     // its target basis was routed in the classes the shapes'
+                                            // pose carries across (map/shape_alignment.h): only
+                                            // --homotopy auto builds it, not --target-base
   static constexpr std::uint32_t kDefaultBase = UINT32_MAX;  // the default bases'
 };
 

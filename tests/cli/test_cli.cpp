@@ -563,8 +563,8 @@ BOOST_AUTO_TEST_CASE(map_homotopy_auto_lists_its_candidates_and_verifies) {
 }
 
 // Genus 2: the target's base is searched for; every candidate names its base and rotation, and
-// mapping again from the chosen one (--target-base, --rotate) gives the same class, reported in
-// the default bases' coordinates.
+// mapping again from the best one not carried by the pose (--target-base, --rotate) gives the
+// same class, reported in the default bases' coordinates.
 BOOST_AUTO_TEST_CASE(map_homotopy_auto_on_genus_two_names_its_base) {
   const fs::path dir = fs::temp_directory_path() / ("topomap_map_auto2_" + std::to_string(::getpid()));
   fs::remove_all(dir);
@@ -579,12 +579,19 @@ BOOST_AUTO_TEST_CASE(map_homotopy_auto_on_genus_two_names_its_base) {
   BOOST_TEST(j["certificate"]["valid"].get<bool>());
   const Run v = topomap("verify '" + dir.string() + "'");
   BOOST_TEST(v.code == 0, v.out);
+  nlohmann::json plain;
+  for (const auto& c : j["homotopy"]["candidates"])
+    if (!c.contains("carried_by_pose")) {
+      plain = c;
+      break;
+    }
+  BOOST_TEST_REQUIRE(!plain.is_null());
   const fs::path again = dir / "again";
-  const Run a = topomap("map " + data("double_torus.off") + " " + external("eight.off") + " --target-base " + std::to_string(chosen["target_base"].get<long>()) +
-                        " --rotate " + std::to_string(chosen["rotate"].get<int>()) + " --morph 0.5 -o '" + again.string() + "'");
+  const Run a = topomap("map " + data("double_torus.off") + " " + external("eight.off") + " --target-base " + std::to_string(plain["target_base"].get<long>()) +
+                        " --rotate " + std::to_string(plain["rotate"].get<int>()) + " --morph 0.5 -o '" + again.string() + "'");
   BOOST_TEST_REQUIRE(a.code == 0, a.err);
   const auto k = nlohmann::json::parse(slurp(again / "report.json"));
-  BOOST_TEST((k["homology_matrix_measured"] == chosen["homology_matrix"]));
+  BOOST_TEST((k["homology_matrix_measured"] == plain["homology_matrix"]));
   BOOST_TEST(k["certificate"]["valid"].get<bool>());
   fs::remove_all(dir);
 }
