@@ -21,7 +21,7 @@ target_compile_definitions(map_bench PRIVATE TOPOMAP_DATA_DIR="${PROJECT_SOURCE_
 
 # Ground truth: generated pairs with a known map, run through the real command.
 add_executable(quality_bench quality_bench.cpp)
-target_link_libraries(quality_bench PRIVATE topomap::mesh CGAL::CGAL nlohmann_json::nlohmann_json topomap_warnings)
+target_link_libraries(quality_bench PRIVATE topomap::map topomap::mesh CGAL::CGAL nlohmann_json::nlohmann_json topomap_warnings)
 target_compile_definitions(quality_bench PRIVATE TOPOMAP_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
                            TOPOMAP_EXTERNAL_DATA_DIR="${TOPOMAP_EXTERNAL_DATA_DIR}" TOPOMAP_BINARY="$<TARGET_FILE:topomap>")
 add_dependencies(quality_bench topomap)

@@ -10,7 +10,8 @@
 // its target copy). Reported per pair and mode: ground-truth error (distance from the image of
 // the true preimage to the B vertex over B's bounding-box diagonal: mean, p95, max), the map's
 // mean and p95 symmetric Dirichlet energy (report.json, checked here as well), the truth's own,
-// the meta-mesh over the combined input vertices, f*, time and peak memory of the command.
+// the meta-mesh over the combined input vertices, f*, time and peak memory of the command, and
+// the mean error up to A's rigid symmetries (the least over the truth followed by each).
 // Pairs: libcgal-demo's cow and homer (genus 0, mapped on the sphere; no auto mode, genus 0 has
 // one class; also with three point features, 3pt-raw (--no-relax: the paper's cut tree) and
 // 3pt-rel (on the sphere, pinned and relaxed): three spread B vertices, each with the A vertex
@@ -20,6 +21,7 @@
 // be told from its shape), bumpy double torus, double and triple torus, libcgal-demo's elk, and the
 // bumpy torus at ~25k + ~25k vertices (the speed goal's size).
 // Usage: quality_bench [--csv FILE] [--work DIR] [--topomap PATH] [--only NAME]
+#include "map/shape_alignment.h"
 #include "mesh/distortion.h"
 #include "mesh/load_mesh.h"
 #include "mesh/triangle_indices.h"
@@ -221,7 +223,9 @@ struct Errors {
   double mean = 0, p95 = 0, max = 0;
 };
 
-Errors ground_truth_error(const Pair& p, const fs::path& dir) {
+// The map's error against the truth; with `symmetry` (a rigid motion of A onto itself), against
+// the truth followed by it: each true preimage moved by the symmetry before it is pushed through.
+Errors ground_truth_error(const Pair& p, const fs::path& dir, const map::RigidMotion* symmetry = nullptr) {
   std::vector<Point3> src, dst;
   std::vector<std::array<std::uint32_t, 3>> tri;
   if (!read_metamesh(dir / "metamesh.ply", src, dst, tri)) return {NAN, NAN, NAN};
@@ -235,7 +239,7 @@ Errors ground_truth_error(const Pair& p, const fs::path& dir) {
   const double diag = diagonal(p.b);
   std::vector<double> err;
   for (std::uint32_t v = 0; v < p.truth.size(); ++v) {
-    const Point3 x = on_a(p.a, p.truth[v]);
+    const Point3 x = symmetry ? symmetry->apply(on_a(p.a, p.truth[v])) : on_a(p.a, p.truth[v]);
     const auto [closest, it] = tree.closest_point_and_primitive(x);
     const std::size_t k = static_cast<std::size_t>(it - triangles.cbegin());
     const Triangle& t = triangles[k];
@@ -302,11 +306,11 @@ int main(int argc, char** argv) {
                                        {"bumpy_25k", data + "/bumpy_torus.off", 21800, 21800}};
   std::ofstream out(csv);
   out << "pair,genus,mode,source_vertices,target_vertices,exit,gt_error_mean,gt_error_p95,gt_error_max,sd_mean,sd_p95,truth_sd_mean,"
-         "metamesh_ratio,relaxed,seconds,peak_mb\n";
+         "metamesh_ratio,relaxed,seconds,peak_mb,gt_error_mean_up_to_symmetry\n";
   std::cout << std::left << std::setw(14) << "pair" << std::right << std::setw(4) << "g" << std::setw(9) << "mode" << std::setw(7) << "V_A"
             << std::setw(7) << "V_B" << std::setw(9) << "err mean" << std::setw(9) << "err p95" << std::setw(9) << "err max" << std::setw(10)
             << "SD mean" << std::setw(10) << "SD p95" << std::setw(9) << "truth" << std::setw(8) << "M/V" << std::setw(8) << "time" << std::setw(8)
-            << "MB" << '\n';
+            << "MB" << std::setw(9) << "err sym" << '\n';
   unsigned seed = 1;
   for (const Source& s : sources) {
     if (!only.empty() && s.name != only) continue;
@@ -315,6 +319,10 @@ int main(int argc, char** argv) {
       std::cout << s.name << ": " << s.path << " not found, skipped\n";
       continue;
     }
+    const std::vector<map::RigidMotion> symmetries = map::rigid_alignments(p->a, p->a);
+    std::cout << s.name << ": self-alignment residuals";
+    for (const map::RigidMotion& m : symmetries) std::cout << ' ' << m.residual;
+    std::cout << '\n';
     const fs::path a = work / (s.name + "_A.off"), b = work / (s.name + "_B.off");
     write_off(a, p->a);
     write_off(b, p->b);
@@ -426,13 +434,18 @@ int main(int argc, char** argv) {
       const Run r = run(cmd, work / (s.name + "_" + mode + ".log"));
       nlohmann::json rep;
       Errors e{NAN, NAN, NAN};
-      double sd = NAN, sd95 = NAN, ratio = NAN;
+      double sd = NAN, sd95 = NAN, ratio = NAN, sym = NAN;
       bool relaxed = false;
       long genus = -1;
       if (r.exit_code == 0) {
         std::ifstream in(dir / "report.json");
         rep = nlohmann::json::parse(in);
         e = ground_truth_error(*p, dir);
+        // Up to A's rigid symmetries (self-alignments that lay A onto itself within 1% of its
+        // size): on a symmetric shape the truth cannot be told from its images under them.
+        sym = e.mean;
+        for (const map::RigidMotion& m : symmetries)
+          if (m.residual < 1e-2) sym = std::min(sym, ground_truth_error(*p, dir, &m).mean);
         sd = rep["distortion"]["symmetric_dirichlet"]["mean"].get<double>();
         sd95 = rep["distortion"]["symmetric_dirichlet"]["p95"].get<double>();
         ratio = rep["metamesh"]["ratio_to_inputs"].get<double>();
@@ -443,13 +456,14 @@ int main(int argc, char** argv) {
                 << p->a.number_of_vertices() << std::setw(7) << p->b.number_of_vertices() << std::fixed << std::setprecision(4) << std::setw(9)
                 << e.mean << std::setw(9) << e.p95 << std::setw(9) << e.max << std::setprecision(3) << std::setw(10) << sd << std::setw(10) << sd95
                 << std::setw(9) << truth << std::setprecision(2) << std::setw(8) << ratio << std::setw(8) << r.seconds << std::setw(8)
-                << std::setprecision(0) << r.peak_mb << (r.exit_code == 0 ? "" : "  (exit " + std::to_string(r.exit_code) + ")")
+                << std::setprecision(0) << r.peak_mb << std::setprecision(4) << std::setw(9) << sym
+                << (r.exit_code == 0 ? "" : "  (exit " + std::to_string(r.exit_code) + ")")
                 << (!mode.ends_with("raw") && r.exit_code == 0 && !relaxed ? "  (" + rep["relaxation"]["status"].get<std::string>() + ")" : "")
                 << '\n';
       std::cout.unsetf(std::ios::fixed);
       out << s.name << ',' << genus << ',' << mode << ',' << p->a.number_of_vertices() << ',' << p->b.number_of_vertices() << ',' << r.exit_code << ','
           << e.mean << ',' << e.p95 << ',' << e.max << ',' << sd << ',' << sd95 << ',' << truth << ',' << ratio << ',' << relaxed << ','
-          << r.seconds << ',' << r.peak_mb << '\n';
+          << r.seconds << ',' << r.peak_mb << ',' << sym << '\n';
     }
   }
   std::cout << "quality_bench: wrote " << csv << '\n';
