@@ -491,6 +491,19 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
   return false;
 }
 
+// The new loop, tracked, with the faces on both of its sides triangulated.
+Loop track_and_triangulate(Surgery& s, const Loop& loop) {
+  Mesh& m = s.mesh();
+  const std::size_t id = s.track(loop);
+  std::vector<Face> touched;
+  for (Halfedge h : loop) {
+    touched.push_back(m.face(h));
+    touched.push_back(m.face(m.opposite(h)));
+  }
+  s.triangulate(touched);
+  return s.loop(id);
+}
+
 // Splits the face of the slot (an outgoing halfedge at the base) in two by a new edge from the
 // base to the midpoint of its far edge, and the face across that edge likewise from its own
 // opposite corner: one more slot in that sector, no flat triangle.
@@ -551,14 +564,7 @@ Loop materialize_winding(Surgery& s, Vertex base, const Route& route) {
   for (std::size_t i = 0; i + 1 < loop.size(); ++i)
     if (m.target(loop[i]) != m.source(loop[i + 1]) || !visited.insert(m.target(loop[i]).idx()).second)
       throw std::logic_error("canonical_basis: a winding route did not give a simple loop");
-  const std::size_t id = s.track(loop);
-  std::vector<Face> touched;
-  for (Halfedge h : loop) {
-    touched.push_back(m.face(h));
-    touched.push_back(m.face(m.opposite(h)));
-  }
-  s.triangulate(touched);
-  return s.loop(id);
+  return track_and_triangulate(s, loop);
 }
 
 // Builds the loop of a route: the crossed edges are split at their midpoints, the faces joined
@@ -574,14 +580,7 @@ Loop materialize(Surgery& s, Vertex base, const Route& route) {
   loop.push_back(s.connect(faces.front(), base, mids.front()));
   for (std::size_t i = 0; i + 1 < mids.size(); ++i) loop.push_back(s.connect(faces[i + 1], mids[i], mids[i + 1]));
   loop.push_back(s.connect(faces.back(), mids.back(), base));
-  const std::size_t id = s.track(loop);
-  std::vector<Face> touched;
-  for (Halfedge h : loop) {
-    touched.push_back(m.face(h));
-    touched.push_back(m.face(m.opposite(h)));
-  }
-  s.triangulate(touched);
-  return s.loop(id);
+  return track_and_triangulate(s, loop);
 }
 
 std::vector<char> edges_of(const Mesh& m, const std::map<int, Loop>& system) {
