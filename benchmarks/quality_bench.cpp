@@ -223,12 +223,13 @@ struct Errors {
   double mean = 0, p95 = 0, max = 0;
 };
 
-// The map's error against the truth; with `symmetry` (a rigid motion of A onto itself), against
-// the truth followed by it: each true preimage moved by the symmetry before it is pushed through.
-Errors ground_truth_error(const Pair& p, const fs::path& dir, const map::RigidMotion* symmetry = nullptr) {
+// The map's error against the truth (first), then against the truth followed by each of
+// `symmetries` (rigid motions of A onto itself: each true preimage moved before it is pushed
+// through). One read of the meta-mesh; NaNs when it cannot be read.
+std::vector<Errors> ground_truth_errors(const Pair& p, const fs::path& dir, const std::vector<map::RigidMotion>& symmetries) {
   std::vector<Point3> src, dst;
   std::vector<std::array<std::uint32_t, 3>> tri;
-  if (!read_metamesh(dir / "metamesh.ply", src, dst, tri)) return {NAN, NAN, NAN};
+  if (!read_metamesh(dir / "metamesh.ply", src, dst, tri)) return std::vector<Errors>(symmetries.size() + 1, Errors{NAN, NAN, NAN});
   using Triangle = mesh::Kernel::Triangle_3;
   std::vector<Triangle> triangles;
   for (const auto& t : tri) triangles.emplace_back(src[t[0]], src[t[1]], src[t[2]]);
@@ -237,26 +238,30 @@ Errors ground_truth_error(const Pair& p, const fs::path& dir, const map::RigidMo
   Tree tree(triangles.cbegin(), triangles.cend());
   tree.accelerate_distance_queries();
   const double diag = diagonal(p.b);
-  std::vector<double> err;
-  for (std::uint32_t v = 0; v < p.truth.size(); ++v) {
-    const Point3 x = symmetry ? symmetry->apply(on_a(p.a, p.truth[v])) : on_a(p.a, p.truth[v]);
-    const auto [closest, it] = tree.closest_point_and_primitive(x);
-    const std::size_t k = static_cast<std::size_t>(it - triangles.cbegin());
-    const Triangle& t = triangles[k];
-    const auto e1 = t[1] - t[0], e2 = t[2] - t[0], d = closest - t[0];
-    const double a11 = e1 * e1, a12 = e1 * e2, a22 = e2 * e2, b1 = d * e1, b2 = d * e2, det = a11 * a22 - a12 * a12;
-    const double l1 = det > 0 ? (a22 * b1 - a12 * b2) / det : 0, l2 = det > 0 ? (a11 * b2 - a12 * b1) / det : 0;
-    const Point3 &y0 = dst[tri[k][0]], &y1 = dst[tri[k][1]], &y2 = dst[tri[k][2]];
-    const Point3 image(y0.x() + l1 * (y1.x() - y0.x()) + l2 * (y2.x() - y0.x()), y0.y() + l1 * (y1.y() - y0.y()) + l2 * (y2.y() - y0.y()),
-                       y0.z() + l1 * (y1.z() - y0.z()) + l2 * (y2.z() - y0.z()));
-    err.push_back(std::sqrt(CGAL::squared_distance(image, p.b.point(Mesh::Vertex_index(v)))) / diag);
+  std::vector<Errors> out;
+  for (std::size_t s = 0; s <= symmetries.size(); ++s) {
+    std::vector<double> err;
+    for (std::uint32_t v = 0; v < p.truth.size(); ++v) {
+      const Point3 x = s == 0 ? on_a(p.a, p.truth[v]) : symmetries[s - 1].apply(on_a(p.a, p.truth[v]));
+      const auto [closest, it] = tree.closest_point_and_primitive(x);
+      const std::size_t k = static_cast<std::size_t>(it - triangles.cbegin());
+      const Triangle& t = triangles[k];
+      const auto e1 = t[1] - t[0], e2 = t[2] - t[0], d = closest - t[0];
+      const double a11 = e1 * e1, a12 = e1 * e2, a22 = e2 * e2, b1 = d * e1, b2 = d * e2, det = a11 * a22 - a12 * a12;
+      const double l1 = det > 0 ? (a22 * b1 - a12 * b2) / det : 0, l2 = det > 0 ? (a11 * b2 - a12 * b1) / det : 0;
+      const Point3 &y0 = dst[tri[k][0]], &y1 = dst[tri[k][1]], &y2 = dst[tri[k][2]];
+      const Point3 image(y0.x() + l1 * (y1.x() - y0.x()) + l2 * (y2.x() - y0.x()), y0.y() + l1 * (y1.y() - y0.y()) + l2 * (y2.y() - y0.y()),
+                         y0.z() + l1 * (y1.z() - y0.z()) + l2 * (y2.z() - y0.z()));
+      err.push_back(std::sqrt(CGAL::squared_distance(image, p.b.point(Mesh::Vertex_index(v)))) / diag);
+    }
+    Errors e;
+    for (double x : err) e.mean += x / static_cast<double>(err.size());
+    std::sort(err.begin(), err.end());
+    e.p95 = err[static_cast<std::size_t>(0.95 * static_cast<double>(err.size() - 1))];
+    e.max = err.back();
+    out.push_back(e);
   }
-  Errors e;
-  for (double x : err) e.mean += x / static_cast<double>(err.size());
-  std::sort(err.begin(), err.end());
-  e.p95 = err[static_cast<std::size_t>(0.95 * static_cast<double>(err.size() - 1))];
-  e.max = err.back();
-  return e;
+  return out;
 }
 
 // The true map's own distortion: each B triangle against the triangle its vertices' preimages span on A.
@@ -319,9 +324,15 @@ int main(int argc, char** argv) {
       std::cout << s.name << ": " << s.path << " not found, skipped\n";
       continue;
     }
-    const std::vector<map::RigidMotion> symmetries = map::rigid_alignments(p->a, p->a);
+    // A's rigid symmetries: self-alignments that lay A onto itself within 1% of its size (on a
+    // symmetric shape the truth cannot be told from its images under them).
+    const std::vector<map::RigidMotion> self = map::rigid_alignments(p->a, p->a);
+    std::vector<map::RigidMotion> symmetries;
     std::cout << s.name << ": self-alignment residuals";
-    for (const map::RigidMotion& m : symmetries) std::cout << ' ' << m.residual;
+    for (const map::RigidMotion& m : self) {
+      std::cout << ' ' << m.residual;
+      if (m.residual < 1e-2) symmetries.push_back(m);
+    }
     std::cout << '\n';
     const fs::path a = work / (s.name + "_A.off"), b = work / (s.name + "_B.off");
     write_off(a, p->a);
@@ -440,12 +451,10 @@ int main(int argc, char** argv) {
       if (r.exit_code == 0) {
         std::ifstream in(dir / "report.json");
         rep = nlohmann::json::parse(in);
-        e = ground_truth_error(*p, dir);
-        // Up to A's rigid symmetries (self-alignments that lay A onto itself within 1% of its
-        // size): on a symmetric shape the truth cannot be told from its images under them.
+        const std::vector<Errors> all = ground_truth_errors(*p, dir, symmetries);
+        e = all.front();
         sym = e.mean;
-        for (const map::RigidMotion& m : symmetries)
-          if (m.residual < 1e-2) sym = std::min(sym, ground_truth_error(*p, dir, &m).mean);
+        for (const Errors& x : all) sym = std::min(sym, x.mean);
         sd = rep["distortion"]["symmetric_dirichlet"]["mean"].get<double>();
         sd95 = rep["distortion"]["symmetric_dirichlet"]["p95"].get<double>();
         ratio = rep["metamesh"]["ratio_to_inputs"].get<double>();

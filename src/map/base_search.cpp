@@ -38,7 +38,6 @@ std::vector<double> geodesic_distances(const Mesh& m, Vertex from) {
   return d;
 }
 
-
 std::vector<double> signature(const Mesh& m, Vertex v, const std::vector<double>& area, double total, std::size_t bins) {
   const std::vector<double> d = geodesic_distances(m, v);
   const double unit = 1 / std::sqrt(total);

@@ -786,17 +786,15 @@ SurfaceMap map_searching_bases(const Mesh& source, const Mesh& target, const top
   // One canonical basis per base (two were tried: on the symmetric double torus no second basis
   // came closer, and the search took twice as long). The default base's is `ts` itself.
   constexpr std::size_t kBaseCandidates = 12;
-  std::vector<topology::BasisSet> sets{ts};
-  std::vector<Vertex> bases{home};
-  std::vector<char> carried_by_pose{0};  // per set: routed in the classes the pose carries across
-  std::vector<QMatrix> to_default{multiply(to_q(ts.bases.at(0).classes), d.inverse)};  // the identity
+  struct Based {
+    Rebased r;
+    Vertex base;
+    bool carried_by_pose;  // routed in the classes the pose carries across
+  };
+  std::vector<Based> sets{{{ts, multiply(to_q(ts.bases.at(0).classes), d.inverse)}, home, false}};  // the identity
   auto add_base = [&](Vertex v, const topology::BasisOptions& o) {
     try {
-      Rebased r = rebase(target, v, o, d);
-      sets.push_back(std::move(r.set));
-      to_default.push_back(std::move(r.to_default));
-      bases.push_back(v);
-      carried_by_pose.push_back(o.preferred_classes.empty() ? 0 : 1);
+      sets.push_back({rebase(target, v, o, d), v, !o.preferred_classes.empty()});
     } catch (const std::exception&) {
       // a base the basis search cannot start from is skipped (canonical_bases still refuses a
       // few with a logic_error: "the cut along the loops is not one disk")
@@ -809,12 +807,12 @@ SurfaceMap map_searching_bases(const Mesh& source, const Mesh& target, const top
   const topology::Arrangement arrangement = topology::arrangement_at_base(ss.mesh, ss.base, ss.bases.at(0).loops);
   for (const RigidMotion& motion : motions) {
     if (motion.residual > 1.5 * motions.front().residual) break;
-    topology::BasisOptions o;
     CarriedBasis carried = carry_basis(ss.mesh, ss.bases.at(0).loops, ss.mesh.point(ss.base), target, motion);
     std::vector<std::vector<long>> classes;
     for (const Loop& l : carried.loops) classes.push_back(d.hc.of(l));
     const std::optional<Matrix> q = as_integer(multiply(to_q(classes), d.inverse));
     if (!q || !is_symplectic(*q)) continue;
+    topology::BasisOptions o;
     o.preferred_classes = std::move(carried.loops);
     o.preferred_arrangement = arrangement;
     add_base(carried.base, o);
@@ -831,11 +829,11 @@ SurfaceMap map_searching_bases(const Mesh& source, const Mesh& target, const top
   const param::DiskEmbedding src = param::embed_disk(param::slice_along_basis(ss, 0), options.embed);
   for (std::size_t s = 0; s < sets.size(); ++s)
     for (int k = 0; k < genus; ++k) {
-      const std::vector<Loop> rotated = rotate_loops(sets[s].mesh, sets[s].bases[0].loops, k);
-      double e = std::numeric_limits<double>::infinity();
+      const topology::BasisSet& set = sets[s].r.set;
+      const std::vector<Loop> rotated = rotate_loops(set.mesh, set.bases[0].loops, k);
+      double e;
       try {
-        const param::DiskEmbedding tgt = param::embed_disk(param::slice_along_loops(sets[s].mesh, sets[s].input_location, sets[s].base, rotated), options.embed);
-        e = relax::map_energy(src, tgt);
+        e = relax::map_energy(src, param::embed_disk(param::slice_along_loops(set.mesh, set.input_location, set.base, rotated), options.embed));
       } catch (const std::exception&) {
         continue;  // a basis whose disk cannot be embedded (e.g. a face too flat to weigh) is no candidate
       }
@@ -845,8 +843,8 @@ SurfaceMap map_searching_bases(const Mesh& source, const Mesh& target, const top
   const double searched = seconds_since(t0);
   std::vector<ClassCandidate> listed;
   for (const Tried& t : tried)
-    listed.push_back({in_coordinates(predicted_homology(ss, sets[t.set], 0, 0, t.rotate), to_default[t.set]), t.energy, false,
-                      static_cast<std::uint32_t>(bases[t.set].idx()), t.rotate, carried_by_pose[t.set] != 0});
+    listed.push_back({in_coordinates(predicted_homology(ss, sets[t.set].r.set, 0, 0, t.rotate), sets[t.set].r.to_default), t.energy, false,
+                      static_cast<std::uint32_t>(sets[t.set].base.idx()), t.rotate, sets[t.set].carried_by_pose});
   // The best mapped in full. When it does not stand out (half the energy of the best of another
   // class), that one and the default bases' map are mapped too, so that auto never ends below a
   // plain map. The least distortion measured on the meta-mesh is kept.
@@ -861,9 +859,9 @@ SurfaceMap map_searching_bases(const Mesh& source, const Mesh& target, const top
     MapOptions o = options;
     o.homotopy_auto = false;
     o.rotate = t.rotate;
-    SurfaceMap m = map_surfaces(ss, sets[t.set], o);
-    m.predicted = in_coordinates(m.predicted, to_default[t.set]);
-    m.computed = in_coordinates(m.computed, to_default[t.set]);
+    SurfaceMap m = map_surfaces(ss, sets[t.set].r.set, o);
+    m.predicted = in_coordinates(m.predicted, sets[t.set].r.to_default);
+    m.computed = in_coordinates(m.computed, sets[t.set].r.to_default);
     m.target_base = listed[i].target_base;
     listed[i].energy = candidate_energy(m);
     listed[i].relaxed = m.relaxation.relaxed;

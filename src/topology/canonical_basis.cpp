@@ -257,8 +257,8 @@ struct Route {
 // following them on (two passes entering a face through the same halfedge keep their order until
 // they leave it through different sides: the one leaving nearer the halfedge's target is nearer
 // it); then every face's arcs are checked not to interleave on its boundary. Returns the
-// crossings' fractions (Route::at), or nothing when the passes must cross.
-// Where the passes must cross, the faces concerned go to `tangled`.
+// crossings' fractions (Route::at), or nothing when the passes must cross (the faces concerned
+// then go to `tangled`).
 std::optional<std::vector<double>> untangle(const Mesh& m, Halfedge start_slot, const std::vector<Halfedge>& crossed,
                                             std::vector<Face>& tangled) {
   const std::size_t n = crossed.size();  // passes 1..n cross crossed[i - 1]
@@ -521,8 +521,7 @@ void widen_sector(Surgery& s, Vertex base, Halfedge slot) {
 // Joins a and b by a new edge inside the face (a piece of a face the route crosses) that has both.
 Halfedge connect_in_face(Surgery& s, Vertex a, Vertex b) {
   Mesh& m = s.mesh();
-  const Vertex around = a;
-  for (Halfedge h : m.halfedges_around_target(m.halfedge(around))) {
+  for (Halfedge h : m.halfedges_around_target(m.halfedge(a))) {
     const Face f = m.face(h);
     if (f == Mesh::null_face()) continue;
     bool has = false, adjacent = false;
