@@ -201,6 +201,20 @@ struct Glued {
     for (std::size_t i = 0; i < c.size(); ++i) a += cross(c[i], c[(i + 1) % c.size()]);
     return a;
   }
+  // The group element g stands for, recomputed from a few side pairings. A chart composed with
+  // the motions of many seam crossings drifts by rounding (measured 3e-8 on a genus-3 map after
+  // 80 steps), enough for the same tile to be taken for two when the map is cut again. g's tile
+  // is the one holding g(centre): walking there from the centre crosses the sides whose
+  // pairings make it.
+  Motion snap(const Motion& g) const {
+    if (!hyperbolic) return g;
+    const Point2 c = Point2{0, 0}, at = g(c);
+    Point2 end;
+    Motion w;
+    if (!follow(c, at - c, end, w) || distance(end, c) > 1e-6) return g;  // not near a group element: left alone
+    return w.inverse();
+  }
+
   // From p (in the polygon) moved by v across the sides it meets: the end point in the polygon
   // and the motion W with W(p + v) = that point (the pairings crossed, in order). The motions
   // keep lines straight, so the rest of the way is the segment to the moved end point.
@@ -536,8 +550,12 @@ class Relaxation {
       const double e = energy_at(image, &d, alpha);
       if (!(e < s_.energy)) continue;
       for (std::size_t v = 0; v < s_.p.size(); ++v) {
+        if (moved[v].m == Eigen::Matrix3d::Identity()) continue;
         const Motion back = moved[v].inverse();
-        for (const auto& [f, i] : corners_of_[v]) s_.chart[f][static_cast<std::size_t>(i)] = compose(s_.chart[f][static_cast<std::size_t>(i)], back);
+        for (const auto& [f, i] : corners_of_[v]) {
+          Motion& chart = s_.chart[f][static_cast<std::size_t>(i)];
+          chart = glued_.snap(compose(chart, back));
+        }
       }
       s_.p = std::move(p);
       s_.image = std::move(image);
