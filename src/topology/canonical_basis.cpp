@@ -678,13 +678,50 @@ std::optional<std::size_t> sector_of(const Rotation& r, Halfedge h) {
   return std::nullopt;
 }
 
+// Blocks every edge of the given faces.
+void block_faces(const Mesh& m, const std::vector<Face>& faces, std::vector<char>& blocked) {
+  for (Face f : faces)
+    for (Halfedge h : m.halfedges_around_face(m.halfedge(f))) blocked[m.edge(h).idx()] = 1;
+}
+
+// Blocks every edge of the faces more than `radius` faces (across edges) from the faces around
+// the walk's vertices.
+void block_outside_corridor(const Mesh& m, const Loop& walk, int radius, std::vector<char>& blocked) {
+  std::vector<int> d(m.number_of_faces(), -1);
+  std::vector<Face> front;
+  for (Halfedge e : walk)
+    for (Face f : CGAL::faces_around_target(e, m))
+      if (f != Mesh::null_face() && d[f.idx()] < 0) {
+        d[f.idx()] = 0;
+        front.push_back(f);
+      }
+  for (int r = 0; r < radius && !front.empty(); ++r) {
+    std::vector<Face> next;
+    for (Face f : front)
+      for (Halfedge h : m.halfedges_around_face(m.halfedge(f))) {
+        const Face g = m.face(m.opposite(h));
+        if (g != Mesh::null_face() && d[g.idx()] < 0) {
+          d[g.idx()] = r + 1;
+          next.push_back(g);
+        }
+      }
+    front = std::move(next);
+  }
+  std::vector<Face> outside;
+  for (Face f : m.faces())
+    if (d[f.idx()] < 0) outside.push_back(f);
+  block_faces(m, outside, blocked);
+}
+
 // One canonical basis, preferring an initial system with the given classes. Works on the shared
 // surgery; the loops it returns are tracked there (ids in `kept`), so later bases keep them up to
 // date. ref_ids: the input's generator loops, tracked.
+// guides (tracked, one per target class, through the base): walks the routes should follow.
 HomologyBasis build(Surgery& s, Vertex base, const std::vector<std::vector<long>>& targets,
                     const std::vector<std::size_t>& ref_ids, const std::vector<std::vector<int>>& q,
                     std::vector<std::size_t>& kept, const std::vector<std::pair<Vertex, Vertex>>& keep_clear,
-                    std::size_t exact_states = 200000, const Arrangement& arrangement = {}) {
+                    std::size_t exact_states = 200000, const Arrangement& arrangement = {},
+                    const std::vector<std::size_t>& guides = {}) {
   const std::size_t n = targets.size();
   // Edges of the loops so far, and the edges the caller wants no loop to cross.
   auto blocked_edges = [&](const std::map<int, Loop>& sys) {
@@ -740,39 +777,61 @@ HomologyBasis build(Surgery& s, Vertex base, const std::vector<std::vector<long>
           // Bounded: where the class is not available the search would otherwise exhaust itself.
           // With an arrangement to follow, the loop leaves and reaches the base in the sectors
           // it names (the system's arrangement decides how the canonical word reads); anywhere
-          // if no route in the class exists there.
+          // if no route in the class exists there. With a guide (a walk in the class through
+          // the base), first inside ever wider corridors around it: a route that follows the
+          // guide keeps the guides' mutual position, so the later loops' classes stay available
+          // beside it in their sectors.
           const std::size_t budget = std::max<std::size_t>(exact_states, 4 * s.mesh().number_of_faces());
-          if (k >= 1 && k - 1 < arrangement.size()) {
-            Rotation r = rot;
-            auto sector_after = [&](const EndAtBase& end) -> std::optional<std::size_t> {
-              for (std::size_t j = 0; j < r.ends.size(); ++j)
-                if (r.at[r.ends[j]] == std::pair<int, bool>{end.letter, end.out}) return j;
-              return std::nullopt;
+          std::vector<int> radii;
+          if (k < guides.size()) radii = {2, 6, 16};
+          radii.push_back(-1);  // anywhere
+          for (const int radius : radii) {
+            if (found) break;
+            auto restricted = [&](std::vector<char> b) {
+              if (radius >= 0) block_outside_corridor(s.mesh(), s.loop(guides[k]), radius, b);
+              return b;
             };
-            const auto so = sector_after(arrangement[k - 1].first), si = sector_after(arrangement[k - 1].second);
-            if (so && si) {
-              // A loop leaving and reaching the base in one sector needs two faces there.
-              if (*so == *si && sector_slots(r, *so).size() < 2) {
-                widen_sector(s, base, sector_slots(r, *so).front());
-                r = rotation(s.mesh(), base, system());
-              }
-              // The route may wind; where its passes would have to cross, those faces are kept
-              // out of the next search (a few times).
-              std::vector<char> b = blocked_edges(system());
-              for (int retry = 0; retry < 8 && !found; ++retry) {
-                std::vector<Face> tangled;
-                found = find_route(s.mesh(), base, sector_slots(r, *so), sector_slots(r, *si), b, references(), exact, r, route, false,
-                                   budget, &tangled);
-                if (tangled.empty()) break;
-                for (Face t : tangled)
-                  for (Halfedge h : s.mesh().halfedges_around_face(s.mesh().halfedge(t))) b[s.mesh().edge(h).idx()] = 1;
+            if (k >= 1 && k - 1 < arrangement.size()) {
+              Rotation r = rotation(s.mesh(), base, system());
+              auto sector_after = [&](const EndAtBase& end) -> std::optional<std::size_t> {
+                for (std::size_t j = 0; j < r.ends.size(); ++j)
+                  if (r.at[r.ends[j]] == std::pair<int, bool>{end.letter, end.out}) return j;
+                return std::nullopt;
+              };
+              const auto so = sector_after(arrangement[k - 1].first), si = sector_after(arrangement[k - 1].second);
+              if (so && si) {
+                // A loop leaving and reaching the base in one sector needs two faces there.
+                if (*so == *si && sector_slots(r, *so).size() < 2) {
+                  widen_sector(s, base, sector_slots(r, *so).front());
+                  r = rotation(s.mesh(), base, system());
+                }
+                // The route may wind; where its passes would have to cross, those faces are kept
+                // out of the next search (a few times).
+                std::vector<char> b = restricted(blocked_edges(system()));
+                for (int retry = 0; retry < 8 && !found; ++retry) {
+                  std::vector<Face> tangled;
+                  found = find_route(s.mesh(), base, sector_slots(r, *so), sector_slots(r, *si), b, references(), exact, r,
+                                     route, false, budget, &tangled);
+                  if (tangled.empty()) break;
+                  block_faces(s.mesh(), tangled, b);
+                }
               }
             }
-          }
-          if (!found) {
-            const auto now = system();
-            const Rotation r = rotation(s.mesh(), base, now);
-            found = find_route(s.mesh(), base, r.out, r.out, blocked_edges(now), references(), exact, r, route, false, budget);
+            if (!found) {
+              const auto now = system();
+              const Rotation r = rotation(s.mesh(), base, now);
+              // Following an arrangement (the classes carried from another surface), the route
+              // may wind here too: a loop in a class far from the base runs out and back along
+              // one corridor.
+              std::vector<char> b = restricted(blocked_edges(now));
+              for (int retry = 0; retry < (arrangement.empty() ? 1 : 8) && !found; ++retry) {
+                std::vector<Face> tangled;
+                found = find_route(s.mesh(), base, r.out, r.out, b, references(), exact, r, route, false, budget,
+                                   arrangement.empty() ? nullptr : &tangled);
+                if (tangled.empty()) break;
+                block_faces(s.mesh(), tangled, b);
+              }
+            }
           }
           break;
         }
@@ -1058,8 +1117,13 @@ BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& opti
   if (options.preferred_classes.size() == n && std::abs(determinant(preferred_classes_of(options, h))) == 1) {
     std::vector<std::size_t> kept;
     try {
+      // The walks guide the routes when they pass through the base (they were carried there).
+      std::vector<std::size_t> guides;
+      for (const Loop& w : options.preferred_classes)
+        if (std::any_of(w.begin(), w.end(), [&](Halfedge e) { return mesh.source(e) == base; })) guides.push_back(s.track(w));
+      if (guides.size() < n) guides.clear();
       HomologyBasis b = build(s, base, preferred_classes_of(options, h), ref_ids, q, kept, options.keep_clear, 4000000,
-                              options.preferred_arrangement);
+                              options.preferred_arrangement, guides);
       seen.insert(key_of(b.classes));
       out.push_back(std::move(b));
       kept_ids.push_back(kept);

@@ -13,6 +13,7 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <optional>
 
 using namespace topomap;
 namespace bdata = boost::unit_test::data;
@@ -174,12 +175,64 @@ BOOST_AUTO_TEST_CASE(transported_loops_are_in_the_true_maps_classes) {
   for (std::size_t i = 0; i < walks.size(); ++i) BOOST_TEST((classes[i] == hcb.of(walks[i])));
 }
 
+// On the symmetric double and triple torus the best motion may be a symmetry, so the classes it
+// carries need not be the true map's; they are still a symplectic basis, and the basis routed
+// from the image of the base is in exactly those classes and reads out in the source's
+// arrangement. Each loop is first routed inside a narrow corridor around its carried walk:
+// without the corridors, the triple torus' fifth loop found no route in its class beside the
+// first four (they were routed elsewhere in their classes), and its first loop's search, out
+// along a corridor and back, was rejected as not simple.
+const Fixture kSymmetric[] = {{"double_torus.off", false, 2}, {"triple_torus.off", false, 3}};
+BOOST_DATA_TEST_CASE(carried_classes_are_routed_in_the_source_arrangement, bdata::make(kSymmetric), f) {
+  const mesh::Mesh a = fixtures::load_fixture(f);
+  const fixtures::DeformedCopy c = fixtures::deformed_copy(a, 5);
+  const topology::BasisSet set = map::default_bases(a, 1);
+  // The first motion (best residual first) whose carried walks' classes are a basis of H1, as
+  // `--homotopy auto` takes them.
+  std::optional<map::CarriedBasis> carried;
+  for (const map::RigidMotion& m : map::rigid_alignments(a, c.b)) {
+    map::CarriedBasis cb = map::carry_basis(set.mesh, set.bases[0].loops, set.mesh.point(set.base), c.b, m);
+    const topology::HomologyCoordinates h(c.b, topology::tree_cotree(c.b, cb.base));
+    const Eigen::Index n = static_cast<Eigen::Index>(cb.loops.size());
+    Eigen::MatrixXd k(n, n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const std::vector<long> ci = h.of(cb.loops[static_cast<std::size_t>(i)]);
+      for (Eigen::Index j = 0; j < n; ++j) k(i, j) = static_cast<double>(ci[static_cast<std::size_t>(j)]);
+    }
+    if (std::abs(std::abs(k.determinant()) - 1) < 1e-9) {
+      carried = std::move(cb);
+      break;
+    }
+  }
+  BOOST_TEST_REQUIRE(carried.has_value());
+  topology::BasisOptions o;
+  o.preferred_classes = carried->loops;
+  o.preferred_arrangement = topology::arrangement_at_base(set.mesh, set.base, set.bases[0].loops);
+  const topology::BasisSet routed = topology::canonical_bases(c.b, carried->base, o);
+  const topology::TreeCotree tcb = topology::tree_cotree(c.b, carried->base);
+  const topology::HomologyCoordinates hcb(c.b, tcb);
+  BOOST_TEST((topology::arrangement_at_base(routed.mesh, routed.base, routed.bases[0].loops) == o.preferred_arrangement));
+  // The classes asked for, up to the cyclic order of the handles (`--rotate` chooses among those).
+  const auto classes = map::classes_on_input(c.b, hcb, routed, 0);
+  std::vector<std::vector<long>> asked;
+  for (const topology::Loop& l : carried->loops) asked.push_back(hcb.of(l));
+  bool equal = false;
+  for (std::size_t k = 0; k < classes.size(); k += 2) {
+    std::vector<std::vector<long>> turned(classes.begin() + static_cast<long>(k), classes.end());
+    turned.insert(turned.end(), classes.begin(), classes.begin() + static_cast<long>(k));
+    equal = equal || turned == asked;
+  }
+  BOOST_TEST(equal);
+}
+
 // A basis' classes and arrangement asked for from other bases of the same mesh: the basis routed
 // there reads out in exactly those classes. From most bases the loops in the arrangement's
 // sectors must wind (run out along a corridor beside an earlier loop and back), which the router
-// realizes by ordering the passes through each edge. Measured: 3 of 6 bases on the double torus
-// and 5 of 6 on the bumpy one (0 and 1 without winding routes); the rest find only routes whose
-// passes cross. On the triple torus the search in the class exceeds its state budget (0 of 6).
+// realizes by ordering the passes through each edge, in the sectors and, failing those,
+// anywhere. Measured: 6 of 6 bases on the double torus and 5 of 6 on the bumpy one (3 and 5 with
+// winding routes in the sectors only, 0 and 1 without). On the triple torus, from bases far from
+// the walks' own, 0 of 6: no guide passes there, and the later loops find no route in their
+// classes beside the first ones (see the test above for the triple torus from its carried base).
 const Fixture kGenusTwo[] = {{"double_torus.off", false, 2}, {"bumpy_double_torus.off", false, 2}};
 BOOST_DATA_TEST_CASE(a_basis_is_rerouted_from_other_bases_in_its_classes, bdata::make(kGenusTwo), f) {
   const mesh::Mesh a = fixtures::load_fixture(f);
