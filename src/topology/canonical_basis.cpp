@@ -787,51 +787,41 @@ HomologyBasis build(Surgery& s, Vertex base, const std::vector<std::vector<long>
           radii.push_back(-1);  // anywhere
           for (const int radius : radii) {
             if (found) break;
-            auto restricted = [&](std::vector<char> b) {
-              if (radius >= 0) block_outside_corridor(s.mesh(), s.loop(guides[k]), radius, b);
-              return b;
+            // Searches from starts to ends in the class; a winding route may be taken, and where
+            // its passes would have to cross, those faces are kept out of the next search.
+            auto search = [&](const std::vector<Halfedge>& starts, const std::vector<Halfedge>& ends, std::vector<char> b,
+                              const Rotation& r, int tries) {
+              for (int retry = 0; retry < tries && !found; ++retry) {
+                std::vector<Face> tangled;
+                found = find_route(s.mesh(), base, starts, ends, b, references(), exact, r, route, false, budget,
+                                   arrangement.empty() ? nullptr : &tangled);
+                if (tangled.empty()) break;
+                block_faces(s.mesh(), tangled, b);
+              }
             };
+            Rotation r = rotation(s.mesh(), base, system());
+            std::optional<std::size_t> so, si;
             if (k >= 1 && k - 1 < arrangement.size()) {
-              Rotation r = rotation(s.mesh(), base, system());
               auto sector_after = [&](const EndAtBase& end) -> std::optional<std::size_t> {
                 for (std::size_t j = 0; j < r.ends.size(); ++j)
                   if (r.at[r.ends[j]] == std::pair<int, bool>{end.letter, end.out}) return j;
                 return std::nullopt;
               };
-              const auto so = sector_after(arrangement[k - 1].first), si = sector_after(arrangement[k - 1].second);
-              if (so && si) {
-                // A loop leaving and reaching the base in one sector needs two faces there.
-                if (*so == *si && sector_slots(r, *so).size() < 2) {
-                  widen_sector(s, base, sector_slots(r, *so).front());
-                  r = rotation(s.mesh(), base, system());
-                }
-                // The route may wind; where its passes would have to cross, those faces are kept
-                // out of the next search (a few times).
-                std::vector<char> b = restricted(blocked_edges(system()));
-                for (int retry = 0; retry < 8 && !found; ++retry) {
-                  std::vector<Face> tangled;
-                  found = find_route(s.mesh(), base, sector_slots(r, *so), sector_slots(r, *si), b, references(), exact, r,
-                                     route, false, budget, &tangled);
-                  if (tangled.empty()) break;
-                  block_faces(s.mesh(), tangled, b);
-                }
+              so = sector_after(arrangement[k - 1].first);
+              si = sector_after(arrangement[k - 1].second);
+              // A loop leaving and reaching the base in one sector needs two faces there.
+              if (so && si && *so == *si && sector_slots(r, *so).size() < 2) {
+                widen_sector(s, base, sector_slots(r, *so).front());
+                r = rotation(s.mesh(), base, system());
               }
             }
-            if (!found) {
-              const auto now = system();
-              const Rotation r = rotation(s.mesh(), base, now);
-              // Following an arrangement (the classes carried from another surface), the route
-              // may wind here too: a loop in a class far from the base runs out and back along
-              // one corridor.
-              std::vector<char> b = restricted(blocked_edges(now));
-              for (int retry = 0; retry < (arrangement.empty() ? 1 : 8) && !found; ++retry) {
-                std::vector<Face> tangled;
-                found = find_route(s.mesh(), base, r.out, r.out, b, references(), exact, r, route, false, budget,
-                                   arrangement.empty() ? nullptr : &tangled);
-                if (tangled.empty()) break;
-                block_faces(s.mesh(), tangled, b);
-              }
-            }
+            std::vector<char> b = blocked_edges(system());
+            if (radius >= 0) block_outside_corridor(s.mesh(), s.loop(guides[k]), radius, b);
+            if (so && si) search(sector_slots(r, *so), sector_slots(r, *si), b, r, 8);
+            // Following an arrangement (the classes carried from another surface), the route
+            // may wind anywhere too: a loop in a class far from the base runs out and back along
+            // one corridor.
+            if (!found) search(r.out, r.out, b, r, arrangement.empty() ? 1 : 8);
           }
           break;
         }
