@@ -225,7 +225,11 @@ Prescan prescan_off(const std::filesystem::path& file, std::uintmax_t size) {
         return malformed("face " + std::to_string(f) + ": colour value '" + t[i].substr(0, 32) + "' is not a number");
       }
     }
-    if (t.size() > 1 + static_cast<std::size_t>(k) && !colour_in_range(t, 1 + k, t.size() - 1 - k))
+    // A face's colour too is read as one value or three whatever the line holds.
+    const std::size_t face_colour = t.size() - 1 - static_cast<std::size_t>(k);
+    if (face_colour == 2)
+      return malformed("face " + std::to_string(f) + " has 2 colour values, expected 1, 3 or 4");
+    if (face_colour > 0 && !colour_in_range(t, 1 + k, face_colour))
       return malformed("face " + std::to_string(f) + ": colour values out of range (one index 0..255, or 0..255 integers, or 0..1)");
   }
   return {};

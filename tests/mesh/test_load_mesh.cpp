@@ -40,6 +40,7 @@ const BadFile kBadFiles[] = {
     {"garbage.off", Status::FileMalformed, "'zero' is not a number"},
     {"not_a_mesh.off", Status::FileMalformed, "is not an OFF header"},
     {"colour_out_of_range.off", Status::FileMalformed, "vertex 1: colour values out of range"},
+    {"face_two_colour_values.off", Status::FileMalformed, "face 0 has 2 colour values"},
     {"points_only.off", Status::NoFaces, "4 vertices, 0 faces"},
     {"bad_index.off", Status::InvalidVertexIndex, "face 3 uses vertex 7"},
     {"bad_index.obj", Status::InvalidVertexIndex, "face 3 uses vertex 8"},
