@@ -19,7 +19,9 @@
 // the cut disk), libcgal-demo's mannequin-devil (a head open at the neck: genus 0,
 // one boundary, no feature file needed), the bundled bumpy torus (no symmetry), torus (rotationally symmetric: its truth cannot
 // be told from its shape), bumpy double torus, double and triple torus, libcgal-demo's elk, and the
-// bumpy torus at ~25k + ~25k vertices (the speed goal's size).
+// bumpy torus at ~25k + ~25k vertices (the speed goal's size). Closed pairs are also mapped with
+// the same three spread points as landmarks (soft, relax/landmarks.h): auto-3lm (--homotopy auto
+// --landmarks) for genus >= 1, 3lm (--landmarks) for closed genus 0.
 // Usage: quality_bench [--csv FILE] [--work DIR] [--topomap PATH] [--only NAME]
 #include "map/shape_alignment.h"
 #include "mesh/distortion.h"
@@ -360,8 +362,12 @@ int main(int argc, char** argv) {
     }
     // Genus 0: three point features too, as a user would click them: three B vertices spread
     // out (farthest points), each matched with the A vertex nearest its true preimage.
-    const fs::path points = work / (s.name + "_points.json");
-    if (s.genus_zero) {
+    // The same three, as landmarks (soft; closed surfaces of any genus): mode auto-3lm
+    // (--homotopy auto --landmarks) for genus >= 1, 3lm (--landmarks) for closed genus 0.
+    const fs::path points = work / (s.name + "_points.json"), landmarks = work / (s.name + "_landmarks.json");
+    bool open = false;
+    for (auto v : p->b.vertices()) open = open || p->b.is_border(v);
+    {
       std::vector<Mesh::Vertex_index> picked{Mesh::Vertex_index(0)};
       while (picked.size() < 3) {
         Mesh::Vertex_index far = picked[0];
@@ -378,7 +384,8 @@ int main(int argc, char** argv) {
         const Point3 x = on_a(p->a, p->truth[v.idx()]);
         f.push_back({{"name", "p" + std::to_string(v.idx())}, {"source", {{"points", {{x.x(), x.y(), x.z()}}}}}, {"target", {{"vertices", {v.idx()}}}}});
       }
-      std::ofstream(points) << nlohmann::json{{"features", f}}.dump(1) << '\n';
+      if (s.genus_zero) std::ofstream(points) << nlohmann::json{{"features", f}}.dump(1) << '\n';
+      std::ofstream(landmarks) << nlohmann::json{{"landmarks", f}}.dump(1) << '\n';
     }
     // Genus 0: six short feature curves too (the "6 curves" rows): from each of six spread
     // B vertices to the B vertex nearest 4% of the diagonal away, each end's true preimage on A;
@@ -427,8 +434,9 @@ int main(int argc, char** argv) {
       }
       std::ofstream(curves) << nlohmann::json{{"features", f}}.dump(1) << '\n';
     }
-    for (const std::string mode : {"raw", "relaxed", "auto", "3pt-raw", "3pt-rel", "6c-raw", "6c-rel"}) {
-      if (mode == "auto" && s.genus_zero) continue;  // genus 0 has one class
+    for (const std::string mode : {"raw", "relaxed", "auto", "auto-3lm", "3lm", "3pt-raw", "3pt-rel", "6c-raw", "6c-rel"}) {
+      if (mode.starts_with("auto") && s.genus_zero) continue;  // genus 0 has one class
+      if (mode == "3lm" && (!s.genus_zero || open)) continue;  // (landmarks are for closed surfaces)
       if ((mode.starts_with("3pt") || mode.starts_with("6c")) && !s.genus_zero) continue;
       const fs::path dir = work / (s.name + "_" + mode);
       std::vector<std::string> cmd = {topomap_binary, "map", a.string(), b.string(), "-o", dir.string(), "--morph", "0.5"};
@@ -438,9 +446,13 @@ int main(int argc, char** argv) {
         cmd.push_back("--features");
         cmd.push_back((mode.starts_with("3pt") ? points : curves).string());
       }
-      if (mode == "auto") {
+      if (mode.starts_with("auto")) {
         cmd.push_back("--homotopy");
         cmd.push_back("auto");
+      }
+      if (mode.ends_with("3lm")) {
+        cmd.push_back("--landmarks");
+        cmd.push_back(landmarks.string());
       }
       const Run r = run(cmd, work / (s.name + "_" + mode + ".log"));
       nlohmann::json rep;

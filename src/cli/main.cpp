@@ -92,6 +92,7 @@ const std::vector<Command>& commands() {
          {"--features", "FILE", "feature curves, points and boundary pairs to align exactly (JSON, see the README): genus 0 closed or with boundaries, or closed genus >= 1"},
          {"--preview", "", "quick look: vertex correspondence (correspondence.csv) and colours, no meta-mesh"},
          {"--homotopy", "auto", "choose the homotopy class: the least distorted relaxed map among the likely classes"},
+         {"--landmarks", "FILE", "corresponding points (JSON, see the README), soft: they choose the class with --homotopy auto, the placement on a torus or sphere, and pull the map while it relaxes; closed surfaces without --features"},
          {"--relax", "", "relax the map in its class: over the glued polygon, on the sphere, or a feature map in its cut disk (the default; kept for scripts)"},
          {"--no-relax", "", "keep the paper's construction: no relaxation (genus 0 without features: the two evened sphere embeddings, turned into place, the map not relaxed; feature maps: the paper's cut tree as is, two or more point features included)"}}},
        run_map},

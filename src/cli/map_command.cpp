@@ -85,6 +85,9 @@ int run_map(const Arguments& args) {
     options.homotopy_auto = true;
   }
 
+  const std::optional<std::string> landmark_file = args.value("--landmarks");
+  if (landmark_file && args.value("--features"))
+    throw UsageError("--landmarks are soft correspondences for maps without features; with --features, give them as point features (exact)");
   const std::optional<std::string> feature_file = args.value("--features");
   if (feature_file) {
     if (args.value("--source-basis") || args.value("--target-basis") || args.value("--homology"))
@@ -107,6 +110,10 @@ int run_map(const Arguments& args) {
   // boundary is a feature already); closed ones without a file through the bases or the sphere.
   const bool open_pair = !feature_file && (boundaries[0] > 0 || boundaries[1] > 0);
   const bool feature_mode = feature_file || open_pair;
+  if (open_pair && landmark_file) {
+    report_input_error(*landmark_file, "--landmarks apply to closed surfaces; a surface with boundary takes its correspondences as point features (--features)");
+    return kExitInvalidInput;
+  }
   if (open_pair && (args.value("--rotate") || args.value("--source-basis") || args.value("--target-basis") || args.value("--homology") ||
                     args.value("--homotopy") || target_base))
     throw UsageError("surfaces with boundary are mapped through the feature construction; --rotate, --source-basis, --target-basis, --homology, --homotopy and --target-base do not apply");
@@ -150,10 +157,27 @@ int run_map(const Arguments& args) {
     }
     options.target_base = mesh::Vertex(static_cast<mesh::Mesh::size_type>(numbers.empty() ? *target_base : static_cast<std::size_t>(it - numbers.begin())));
   }
+  // --landmarks: resolved on both meshes (vertex numbers as in the files; points snapped).
+  std::vector<features::FeatureSpec> landmark_specs;
+  if (landmark_file) {
+    try {
+      landmark_specs = features::read_landmark_file(*landmark_file);  // its messages name the file
+      const std::vector<mesh::Vertex> s = features::resolve_landmarks(meshes[0].mesh, landmark_specs, true, meshes[0].input_vertex);
+      const std::vector<mesh::Vertex> t = features::resolve_landmarks(meshes[1].mesh, landmark_specs, false, meshes[1].input_vertex);
+      for (std::size_t i = 0; i < s.size(); ++i) options.relaxation.landmarks.push_back({s[i], t[i]});
+    } catch (const features::FeatureError& e) {
+      report_input_error(*landmark_file, e.what());
+      return kExitInvalidInput;
+    }
+  }
+
   const fs::path dir = *out_dir;
   if (!make_output_dir(dir)) return kExitInvalidInput;
+  std::vector<std::string> inputs(std::begin(files), std::end(files));
+  for (const auto& extra : {feature_file, landmark_file})
+    if (extra) inputs.push_back(*extra);
   for (const std::string& name : map_output_names(morphs))
-    for (const std::string& f : files)
+    for (const std::string& f : inputs)
       if (same_file(dir / name, f)) {
         report_input_error(f, "writing " + (dir / name).string() + " would overwrite the input");
         return kExitInvalidInput;
@@ -226,6 +250,8 @@ int run_map(const Arguments& args) {
   run.map = &m;
   run.features = fm ? &*fm : nullptr;
   run.feature_file = feature_file.value_or("");
+  run.landmark_file = landmark_file.value_or("");
+  for (const features::FeatureSpec& l : landmark_specs) run.landmark_names.push_back(l.name);
   run.seconds = total;
   if (!write_map_outputs(dir, run, morphs)) return kExitInvalidInput;
   const map::MapCertificate& c = m.certificate;

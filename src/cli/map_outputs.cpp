@@ -209,6 +209,7 @@ bool write_map_outputs(const fs::path& dir, const MapRun& run, const std::vector
     for (std::size_t i = 0; i < m.candidates.size(); ++i) {
       const map::ClassCandidate& cc = m.candidates[i];
       json c = {{"homology_matrix", cc.homology}, {"energy", std::isfinite(cc.energy) ? json(cc.energy) : json(nullptr)}, {"relaxed", cc.relaxed}};
+      if (std::isfinite(cc.landmark_error)) c["landmark_error"] = cc.landmark_error;
       if (cc.target_base != map::ClassCandidate::kDefaultBase) {
         c["target_base"] = target_vertex_number(cc.target_base);  // map it again: --target-base V --rotate K
         c["rotate"] = cc.rotate;
@@ -239,6 +240,29 @@ bool write_map_outputs(const fs::path& dir, const MapRun& run, const std::vector
                        {"seam_crossings", {{"source", rr.source_seam_crossings}, {"target", rr.seam_crossings}}},
                        {"torus_class", rr.torus_class},
                        {"seconds", rr.seconds}};
+  }
+  if (!run.landmark_file.empty()) {
+    // Per landmark: where the map sends its source vertex, against its target vertex, over the
+    // target's bounding-box diagonal (measured on the meta-mesh).
+    const auto& landmarks = options.relaxation.landmarks;
+    auto file_number = [&](int side, mesh::Vertex v) { return meshes[side]->input_vertex.empty() ? v.idx() : meshes[side]->input_vertex[v.idx()]; };
+    json list = json::array();
+    double worst = 0;
+    for (std::size_t i = 0; i < landmarks.size(); ++i) {
+      const double e = i < m.landmark_error.size() ? m.landmark_error[i] : std::numeric_limits<double>::quiet_NaN();
+      list.push_back({{"name", i < run.landmark_names.size() ? run.landmark_names[i] : std::string()},
+                      {"source_vertex", file_number(0, landmarks[i].source)},
+                      {"target_vertex", file_number(1, landmarks[i].target)},
+                      {"error", std::isfinite(e) ? json(e) : json(nullptr)}});
+      if (std::isfinite(e)) worst = std::max(worst, e);
+    }
+    const double mean = m.landmark_mean();
+    j["landmarks"] = {{"path", run.landmark_file},
+                      {"sha256", sha256_file(run.landmark_file)},
+                      {"count", landmarks.size()},
+                      {"error_mean", std::isfinite(mean) ? json(mean) : json(nullptr)},
+                      {"error_max", m.landmark_error.empty() ? json(nullptr) : json(worst)},
+                      {"list", list}};
   }
   if (!run.feature_file.empty())
     j["features_file"] = {{"path", run.feature_file}, {"absolute_path", fs::absolute(run.feature_file).string()}, {"sha256", sha256_file(run.feature_file)}};

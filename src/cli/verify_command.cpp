@@ -199,26 +199,50 @@ int run_verify(const Arguments& args) {
                         (c.outside + c.reversed ? "; the first bad meta-triangle is face " + std::to_string(c.first) : std::string()) + ")");
     }
   }
+  // Feature curves and landmarks name input vertices by their numbers in the files.
+  const bool named_vertices = report.contains("feature_curves_list") || report.contains("landmarks");
+  mesh::LoadedMesh in[2];
+  std::map<exact::Point3, std::size_t> meta_at[2];  // meta-vertex at each position, per side
+  double diag[2] = {0, 0};
+  if (named_vertices) {
+    for (int side = 0; side < 2; ++side) {
+      in[side] = mesh::load_mesh(report[sides[side]].value("absolute_path", report[sides[side]]["path"].get<std::string>()));
+      if (in[side].ok()) diag[side] = diagonal(in[side].mesh);
+    }
+    for (std::size_t v = 0; v < ply.source.points.size(); ++v) {
+      meta_at[0].emplace(ply.source.points[v], v);
+      meta_at[1].emplace(ply.target.points[v], v);
+    }
+  }
+  auto position_of = [&](int side, std::size_t file_index) -> std::optional<mesh::Point3> {
+    const auto& iv = in[side].input_vertex;
+    for (std::size_t v = 0; v < iv.size(); ++v)
+      if (iv[v] == file_index) return in[side].mesh.point(mesh::Vertex(static_cast<mesh::Mesh::size_type>(v)));
+    if (iv.empty() && file_index < in[side].mesh.number_of_vertices())
+      return in[side].mesh.point(mesh::Vertex(static_cast<mesh::Mesh::size_type>(file_index)));
+    return std::nullopt;
+  };
+  // Landmarks: each source landmark vertex is a meta-vertex; its target position against the
+  // target landmark vertex is the reported error.
+  if (report.contains("landmarks") && in[0].ok() && in[1].ok()) {
+    std::size_t agree = 0;
+    const auto& list = report["landmarks"]["list"];
+    for (const auto& l : list) {
+      const auto s = position_of(0, l["source_vertex"].get<std::size_t>()), t = position_of(1, l["target_vertex"].get<std::size_t>());
+      if (!s || !t || !l["error"].is_number()) continue;
+      const auto it = meta_at[0].find({s->x(), s->y(), s->z()});
+      if (it == meta_at[0].end()) continue;
+      const exact::Point3& q = ply.target.points[it->second];
+      const double e = std::sqrt(CGAL::squared_distance(mesh::Point3(q[0], q[1], q[2]), *t)) / diag[1];
+      if (std::abs(e - l["error"].get<double>()) <= 1e-9) ++agree;
+    }
+    check(agree == list.size(), "every landmark's error recomputed from the meta-mesh (" + std::to_string(agree) + " of " +
+                                    std::to_string(list.size()) + " agree)");
+  }
   // Feature curves: each source curve vertex is a meta-vertex whose target position lies on the
   // target curve (as a polyline of the target file's vertices), and the other way round.
   if (report.contains("feature_curves_list")) {
-    mesh::LoadedMesh in[2] = {mesh::load_mesh(report["source"].value("absolute_path", report["source"]["path"].get<std::string>())),
-                              mesh::load_mesh(report["target"].value("absolute_path", report["target"]["path"].get<std::string>()))};
     if (in[0].ok() && in[1].ok()) {
-      auto position_of = [&](int side, std::size_t file_index) -> std::optional<mesh::Point3> {
-        const auto& iv = in[side].input_vertex;
-        for (std::size_t v = 0; v < iv.size(); ++v)
-          if (iv[v] == file_index) return in[side].mesh.point(mesh::Vertex(static_cast<mesh::Mesh::size_type>(v)));
-        if (iv.empty() && file_index < in[side].mesh.number_of_vertices())
-          return in[side].mesh.point(mesh::Vertex(static_cast<mesh::Mesh::size_type>(file_index)));
-        return std::nullopt;
-      };
-      std::map<exact::Point3, std::size_t> meta_at[2];
-      for (std::size_t v = 0; v < ply.source.points.size(); ++v) {
-        meta_at[0].emplace(ply.source.points[v], v);
-        meta_at[1].emplace(ply.target.points[v], v);
-      }
-      const double diag[2] = {diagonal(in[0].mesh), diagonal(in[1].mesh)};
       std::size_t checked = 0, off = 0;
       for (const auto& f : report["feature_curves_list"]) {
         const std::vector<std::size_t> ids[2] = {f["source_vertices"].get<std::vector<std::size_t>>(), f["target_vertices"].get<std::vector<std::size_t>>()};

@@ -202,6 +202,73 @@ std::vector<Vertex> resolve_boundaries(const Mesh& m, const std::vector<FeatureS
   return out;
 }
 
+std::vector<FeatureSpec> parse_landmarks(const std::string& text, const std::string& file) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::exception& e) {
+    throw FeatureError(file + ": not valid JSON (" + std::string(e.what()) + ")");
+  }
+  if (!j.is_object() || !j.contains("landmarks") || !j["landmarks"].is_array())
+    throw FeatureError(file + ": expected {\"landmarks\": [{\"name\": ..., \"source\": ..., \"target\": ...}, ...]}");
+  const json& list = j["landmarks"];
+  if (list.empty()) throw FeatureError(file + ": the landmark list is empty");
+  std::vector<FeatureSpec> out;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const json& f = list[i];
+    FeatureSpec s;
+    std::string where = file + ": landmark " + std::to_string(i + 1);
+    if (!f.is_object()) throw FeatureError(where + " is not an object");
+    if (f.contains("name")) {
+      if (!f["name"].is_string()) throw FeatureError(where + ": \"name\" must be a string");
+      s.name = f["name"].get<std::string>();
+      where += " ('" + s.name + "')";
+    }
+    if (!f.contains("source") || !f.contains("target")) throw FeatureError(where + " needs a \"source\" and a \"target\" point");
+    s.source = parse_curve(f["source"], where + " source");
+    s.target = parse_curve(f["target"], where + " target");
+    if (s.source.vertices.size() + s.source.points.size() != 1 || s.target.vertices.size() + s.target.points.size() != 1)
+      throw FeatureError(where + ": a landmark is one vertex or one point per side");
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+std::vector<FeatureSpec> read_landmark_file(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw FeatureError(file.string() + ": cannot read the landmark file");
+  std::stringstream s;
+  s << in.rdbuf();
+  return parse_landmarks(s.str(), file.string());
+}
+
+std::vector<Vertex> resolve_landmarks(const Mesh& m, const std::vector<FeatureSpec>& specs, bool source, const std::vector<std::size_t>& file_vertex,
+                                      const SnapOptions& options) {
+  const std::string side = source ? "source" : "target";
+  std::map<std::size_t, Vertex> by_file;
+  for (Vertex v : m.vertices()) by_file[file_vertex.empty() ? v.idx() : file_vertex[v.idx()]] = v;
+  const double diagonal = bbox_diagonal(m);
+  std::vector<Vertex> out;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const std::string where = "landmark " + std::to_string(i + 1) + (specs[i].name.empty() ? "" : " ('" + specs[i].name + "')") + " (" + side + ")";
+    const CurveSpec& c = source ? specs[i].source : specs[i].target;
+    if (!c.by_points()) {
+      const auto it = by_file.find(c.vertices.front());
+      if (it == by_file.end()) throw FeatureError(where + ": vertex " + std::to_string(c.vertices.front()) + " is not a vertex of the mesh");
+      out.push_back(it->second);
+      continue;
+    }
+    const mesh::Point3 p(c.points[0][0], c.points[0][1], c.points[0][2]);
+    if (const double d = distance_to_surface(m, p); d > options.max_distance * diagonal) {
+      std::ostringstream o;
+      o << where << ": the point is " << d << " from the surface (more than " << options.max_distance * 100 << "% of the diagonal)";
+      throw FeatureError(o.str());
+    }
+    out.push_back(nearest_vertex(m, p));
+  }
+  return out;
+}
+
 std::vector<FeatureSpec> read_feature_file(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw FeatureError(file.string() + ": cannot read the feature file");

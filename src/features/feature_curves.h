@@ -55,6 +55,14 @@ struct FeatureSpec {
 std::vector<FeatureSpec> read_feature_file(const std::filesystem::path& file);
 std::vector<FeatureSpec> parse_features(const std::string& json_text, const std::string& file_name = "features");
 
+// Landmarks (`topomap map --landmarks FILE`, relax/landmarks.h): corresponding points, soft.
+//   {"landmarks": [{"name": "nose", "source": C, "target": C}, ...]}
+// each C one vertex ({"vertices": [i]}) or one point ({"points": [[x, y, z]]}, snapped to its
+// nearest vertex). Throws FeatureError ("FILE: landmark 2 ('nose'): ...") for unreadable JSON,
+// a missing list, an entry without both sides, or a side that is not exactly one vertex or point.
+std::vector<FeatureSpec> parse_landmarks(const std::string& json_text, const std::string& file_name = "landmarks");
+std::vector<FeatureSpec> read_landmark_file(const std::filesystem::path& file);
+
 struct SnapOptions {
   double max_distance = 0.01;  // of the bounding-box diagonal: points farther from the surface are refused
 };
@@ -74,6 +82,12 @@ struct FeatureCurve {
 // (sharing a vertex), on a boundary of the surface, a point too far from the surface.
 std::vector<FeatureCurve> resolve_curves(const Mesh& mesh, const std::vector<FeatureSpec>& specs, bool source,
                                          const std::vector<std::size_t>& file_vertex = {}, const SnapOptions& options = {});
+
+// The landmarks' vertices on one side (`source` or target) of `mesh`, in the file's order.
+// Throws FeatureError naming the landmark: a vertex index not in the mesh, a point farther from
+// the surface than SnapOptions allows.
+std::vector<Vertex> resolve_landmarks(const Mesh& mesh, const std::vector<FeatureSpec>& specs, bool source,
+                                      const std::vector<std::size_t>& file_vertex = {}, const SnapOptions& options = {});
 
 // The boundary markers of `specs` on `mesh`: one vertex per listed boundary, in the file's order.
 // Throws FeatureError naming the marker: a vertex not in the mesh or not on a boundary, a point

@@ -311,7 +311,9 @@ SurfaceMap map_in_class(const Mesh& source, const Mesh& target, MapOptions optio
   options.source_basis = choice->source_basis;
   options.target_basis = choice->target_basis;
   options.rotate = choice->rotate;
-  return map_surfaces(ss, ts, options);
+  SurfaceMap m = map_surfaces(ss, ts, options);
+  measure_landmarks(m, options.relaxation.landmarks);
+  return m;
 }
 
 std::optional<Choice> realize_homology(const topology::BasisSet& ss, const topology::BasisSet& ts, const Matrix& wanted) {
@@ -468,6 +470,7 @@ SurfaceMap map_genus_zero(const Mesh& source, const Mesh& target, const MapOptio
   so.max_iterations = options.relaxation.max_iterations;
   so.tolerance = options.relaxation.tolerance;
   so.pins = options.pins;
+  so.landmarks = options.relaxation.landmarks;
   relax::SphereReport report;
   relax::SphereMap sm = relax::map_spheres(source, target, so, report);
   out.source = std::move(sm.source);
@@ -514,7 +517,37 @@ SurfaceMap map_surfaces(const Mesh& source, const Mesh& target, const MapOptions
                        ? map_from_target_base(target, ss, ts, options)
                        : map_surfaces(ss, ts, options);
   out.timings.bases += bases;
+  measure_landmarks(out, options.relaxation.landmarks);
   return out;
+}
+
+double SurfaceMap::landmark_mean() const {
+  if (landmark_error.empty()) return std::numeric_limits<double>::quiet_NaN();
+  double sum = 0;
+  for (double e : landmark_error) sum += e;
+  return sum / static_cast<double>(landmark_error.size());
+}
+
+void measure_landmarks(SurfaceMap& m, const std::vector<relax::Landmark>& landmarks) {
+  m.landmark_error.clear();
+  if (landmarks.empty() || m.meta.mesh.number_of_vertices() == 0) return;
+  const Mesh& target = m.target.sliced.surface;
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (Vertex v : target.vertices())
+    for (int i = 0; i < 3; ++i) {
+      lo[i] = std::min(lo[i], target.point(v)[i]);
+      hi[i] = std::max(hi[i], target.point(v)[i]);
+    }
+  const double diagonal = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  for (const relax::Landmark& l : landmarks) {
+    const std::optional<Vertex> s = relax::vertex_of_input(m.source_input, l.source), t = relax::vertex_of_input(m.target_input, l.target);
+    if (!s || !t || s->idx() >= m.meta.source_vertex_at.size()) {
+      m.landmark_error.push_back(std::numeric_limits<double>::quiet_NaN());
+      continue;
+    }
+    const mesh::Point3& image = m.meta.target_position[m.meta.source_vertex_at[s->idx()].idx()];
+    m.landmark_error.push_back(std::sqrt(CGAL::squared_distance(image, target.point(*t))) / diagonal);
+  }
 }
 
 namespace {
@@ -588,15 +621,21 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
   SurfaceMap out;
   std::optional<RawEmbeddings> raw;
   if (options.homotopy_auto && genus >= 2) {
-    // Every rotation of the default bases (relaxed if asked); the least energy kept.
+    // Every rotation of the default bases (relaxed if asked); the least energy kept (landmarks
+    // first, when given).
     std::vector<ClassCandidate> tried;
+    std::vector<SurfaceMap> maps;
+    std::vector<std::pair<double, double>> scores;
     for (int k = 0; k < genus; ++k) {
       MapOptions o = options;
       o.rotate = k;
       SurfaceMap m = embed_and_relax(ss, ts, o);
       tried.push_back({m.predicted, candidate_energy(m), m.relaxation.relaxed});
-      if (k == 0 || candidate_energy(m) < candidate_energy(out)) out = std::move(m);
+      tried.back().landmark_error = m.relaxation.landmark_error;
+      scores.emplace_back(m.relaxation.landmark_error, candidate_energy(m));
+      maps.push_back(std::move(m));
     }
+    out = std::move(maps[relax::choose_candidate(scores)]);
     out.candidates = std::move(tried);
   } else {
     MapOptions o = options;
@@ -605,6 +644,7 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
     for (const relax::RelaxReport::Candidate& c : out.relaxation.candidates) {
       const auto& a = c.torus_class;
       out.candidates.push_back({Matrix{{a[3], -a[2]}, {-a[1], a[0]}}, c.energy, true});
+      out.candidates.back().landmark_error = c.landmark_error;
     }
   }
   if (options.preview) return out;
@@ -634,7 +674,11 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
     GluedOverlay glued_overlay;
     if (overlay_and_glue(alt, glued_overlay, 0)) measure_homology(alt, glued_overlay, ss, ts);
     const double relaxed = out.distortion.symmetric_dirichlet.mean, kept = alt.distortion.symmetric_dirichlet.mean;
-    if (alt.certificate.valid() && (!out.certificate.valid() || kept <= relaxed)) {
+    // (with landmarks, the relaxed map also stays when it is clearly nearer them)
+    measure_landmarks(out, options.relaxation.landmarks);
+    measure_landmarks(alt, options.relaxation.landmarks);
+    const bool raw_wins = relax::choose_candidate({{out.landmark_mean(), relaxed}, {alt.landmark_mean(), kept}}) == 1 || kept == relaxed;
+    if (alt.certificate.valid() && (!out.certificate.valid() || raw_wins)) {
       alt.relaxation.relaxed = false;
       alt.relaxation.status = out.certificate.valid() ? "raw kept: its measured symmetric Dirichlet energy (" + std::to_string(kept) +
                                                             ") is below the relaxed map's (" + std::to_string(relaxed) + ")"
@@ -824,38 +868,49 @@ SurfaceMap map_searching_bases(const Mesh& source, const Mesh& target, const top
     std::size_t set;
     int rotate;
     double energy;
+    double landmark_error;  // the raw map's (NaN without landmarks)
   };
+  const std::vector<relax::Landmark>& landmarks = options.relaxation.landmarks;
   std::vector<Tried> tried;
   const param::DiskEmbedding src = param::embed_disk(param::slice_along_basis(ss, 0), options.embed);
   for (std::size_t s = 0; s < sets.size(); ++s)
     for (int k = 0; k < genus; ++k) {
       const topology::BasisSet& set = sets[s].r.set;
       const std::vector<Loop> rotated = rotate_loops(set.mesh, set.bases[0].loops, k);
-      double e;
+      relax::MapMeasure e;
       try {
-        e = relax::map_energy(src, param::embed_disk(param::slice_along_loops(set.mesh, set.input_location, set.base, rotated), options.embed));
+        e = relax::measure_map(src, param::embed_disk(param::slice_along_loops(set.mesh, set.input_location, set.base, rotated), options.embed),
+                               landmarks);
       } catch (const std::exception&) {
         continue;  // a basis whose disk cannot be embedded (e.g. a face too flat to weigh) is no candidate
       }
-      tried.push_back({s, k, std::isfinite(e) ? e : std::numeric_limits<double>::infinity()});
+      tried.push_back({s, k, std::isfinite(e.energy) ? e.energy : std::numeric_limits<double>::infinity(), e.landmark_error});
     }
   std::stable_sort(tried.begin(), tried.end(), [](const Tried& a, const Tried& b) { return a.energy < b.energy; });
   const double searched = seconds_since(t0);
   std::vector<ClassCandidate> listed;
   for (const Tried& t : tried)
     listed.push_back({in_coordinates(predicted_homology(ss, sets[t.set].r.set, 0, 0, t.rotate), sets[t.set].r.to_default), t.energy, false,
-                      static_cast<std::uint32_t>(sets[t.set].base.idx()), t.rotate, sets[t.set].carried_by_pose});
+                      static_cast<std::uint32_t>(sets[t.set].base.idx()), t.rotate, sets[t.set].carried_by_pose, t.landmark_error});
   // The best mapped in full. When it does not stand out (half the energy of the best of another
   // class), that one and the default bases' map are mapped too, so that auto never ends below a
   // plain map. The least distortion measured on the meta-mesh is kept.
+  // With landmarks, the raw map nearest them (energy between near ties) is mapped too, and the
+  // map kept is the one nearest them on its meta-mesh (relax/landmarks.h).
   std::size_t rival = 1;
   while (rival < listed.size() && listed[rival].homology == listed[0].homology) ++rival;
   const bool stands_out = rival >= listed.size() || tried[0].energy < 0.5 * tried[rival].energy;
+  std::size_t nearest = 0;
+  if (!landmarks.empty() && !tried.empty()) {
+    std::vector<std::pair<double, double>> scores;
+    for (const Tried& t : tried) scores.emplace_back(t.landmark_error, t.energy);
+    nearest = relax::choose_candidate(scores);
+  }
   SurfaceMap out;
   bool have = false;
   for (std::size_t i = 0; i < tried.size(); ++i) {
     const Tried& t = tried[i];
-    if (!(i == 0 || (!stands_out && (i == rival || (t.set == 0 && t.rotate == 0))))) continue;
+    if (!(i == 0 || i == nearest || (!stands_out && (i == rival || (t.set == 0 && t.rotate == 0))))) continue;
     MapOptions o = options;
     o.homotopy_auto = false;
     o.rotate = t.rotate;
@@ -865,8 +920,13 @@ SurfaceMap map_searching_bases(const Mesh& source, const Mesh& target, const top
     m.target_base = listed[i].target_base;
     listed[i].energy = candidate_energy(m);
     listed[i].relaxed = m.relaxation.relaxed;
-    if (!have || (m.certificate.valid() && (!out.certificate.valid() || m.distortion.symmetric_dirichlet.mean < out.distortion.symmetric_dirichlet.mean)))
-      out = std::move(m);
+    measure_landmarks(m, landmarks);
+    listed[i].landmark_error = m.landmark_mean();
+    bool better = !have || (m.certificate.valid() && !out.certificate.valid());
+    if (have && m.certificate.valid() && out.certificate.valid())
+      better = relax::choose_candidate({{out.landmark_mean(), out.distortion.symmetric_dirichlet.mean},
+                                        {m.landmark_mean(), m.distortion.symmetric_dirichlet.mean}}) == 1;
+    if (better) out = std::move(m);
     have = true;
   }
   out.candidates = std::move(listed);

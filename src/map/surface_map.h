@@ -21,6 +21,7 @@
 #include "relax/sphere_map.h"
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -39,6 +40,9 @@ struct MapOptions {
   // map as is.
   enum class Relax { Always, Never } relax = Relax::Always;
   relax::RelaxOptions relaxation;   // on the torus, relaxation.torus_class also sets the class
+  // relaxation.landmarks (relax/landmarks.h), at any genus: with homotopy_auto they choose the
+  // class (the least landmark error measured on the meta-mesh, energy between near ties), in a
+  // given class the placement (torus) or rotation (sphere); they pull the map while it relaxes.
   // Choose the homotopy class too: on the torus among the flat tori's automorphisms whose
   // metrics and area fields match best, for g >= 2 among the rotations; the least energy
   // (relaxed where the map is relaxed) is kept, every candidate listed in SurfaceMap::candidates.
@@ -59,6 +63,8 @@ struct ClassCandidate {
   bool carried = false;                     // its target basis was routed in the classes the shapes'
                                             // pose carries across (map/shape_alignment.h): only
                                             // --homotopy auto builds it, not --target-base
+  double landmark_error = std::numeric_limits<double>::quiet_NaN();  // mean, over a diagonal: the mapped
+                                            // map's on its meta-mesh (target), else the relaxation's estimate (source)
   static constexpr std::uint32_t kDefaultBase = UINT32_MAX;  // the default bases'
 };
 
@@ -109,6 +115,10 @@ struct SurfaceMap {
   std::optional<relax::SphereReport> sphere;  // genus 0: the map was made on the sphere (relax/sphere_map.h)
   std::vector<ClassCandidate> candidates;  // with homotopy_auto: the classes tried
   mesh::Distortion distortion;    // of the map source -> target, measured on the meta-mesh
+  // Per landmark (options.relaxation.landmarks): the distance from the map's image of its source
+  // vertex to its target vertex, over the target's bounding-box diagonal, measured on the meta-mesh.
+  std::vector<double> landmark_error;
+  double landmark_mean() const;   // NaN without landmarks
   // The target vertex the target's loops start from, when searched for (homotopy_auto, g >= 2);
   // f* (predicted, computed, candidates) is in the default bases' coordinates all the same.
   std::uint32_t target_base = ClassCandidate::kDefaultBase;
@@ -153,6 +163,10 @@ bool overlay_and_glue(SurfaceMap& out, GluedOverlay& glued, std::size_t boundari
 // chord splitting): the source's tree-cotree generator loops and target basis 0 are pushed
 // onto the meta-mesh and intersected there.
 void measure_homology(SurfaceMap& out, const GluedOverlay& glued, const topology::BasisSet& source, const topology::BasisSet& target);
+
+// Fills m.landmark_error from the meta-mesh (empty when `landmarks` is; NaN for one whose vertex
+// is not on the map's surfaces).
+void measure_landmarks(SurfaceMap& m, const std::vector<relax::Landmark>& landmarks);
 
 // Where meta-vertex v lies on the source input mesh: weights of input vertices (the source disk
 // triangle holding it, each corner's own place on the input). Colours, texture coordinates or

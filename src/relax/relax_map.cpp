@@ -19,6 +19,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <tuple>
 
 namespace topomap::relax {
 namespace {
@@ -255,11 +256,18 @@ struct SourceImage {
   exact::PointLocator locator;
   std::vector<Point3> xyz;  // per source disk vertex, scaled
   const Glued glued;
+  double diagonal = 0;      // of the scaled source's bounding box
   SourceImage(const param::DiskEmbedding& s, double scale) : planar(s.planar()), locator(planar), glued(s.domain) {
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
     for (Vertex v : s.sliced.disk.mesh.vertices()) {
       const Point3& p = s.sliced.disk.mesh.point(v);
       xyz.emplace_back(p.x() * scale, p.y() * scale, p.z() * scale);
+      for (int i = 0; i < 3; ++i) {
+        lo[i] = std::min(lo[i], xyz.back()[i]);
+        hi[i] = std::max(hi[i], xyz.back()[i]);
+      }
     }
+    diagonal = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
   }
   using Jacobian = Eigen::Matrix<double, 3, 2>;
   // The point of the source at polygon point p, and (if asked) the derivative of that point
@@ -482,7 +490,23 @@ class Relaxation {
     return std::isfinite(s_.energy);
   }
 
-  double energy() const { return s_.energy; }  // what the steps lower (the map's, plus a little of the polygon's)
+  // Landmarks pulled: per target surface vertex, the point of the source (unit area) its image
+  // is pulled towards, at `weight` per squared distance. Takes effect at the next aim.
+  void pull(std::vector<std::pair<std::uint32_t, Point3>> landmarks, double weight) {
+    landmarks_ = std::move(landmarks);
+    landmark_weight_ = weight;
+  }
+  // The landmarks' mean distance from their goals (unit area), or NaN without any.
+  double landmark_distance() const {
+    if (landmarks_.empty() || s_.image.empty()) return std::numeric_limits<double>::quiet_NaN();
+    double sum = 0;
+    for (const auto& [v, goal] : landmarks_) sum += std::sqrt((s_.image[v] - goal).squared_length());
+    return sum / static_cast<double>(landmarks_.size());
+  }
+  // Where vertex v sits on the polygon (ideal coordinates).
+  Point2 position(std::uint32_t v) const { return s_.p[v]; }
+
+  double energy() const { return s_.energy; }  // what the steps lower (the map's, plus a little of the polygon's, plus the landmarks' pull)
   // The map's own energy (against the source), without the polygon's share.
   double map_energy() const {
     double e = 0;
@@ -531,6 +555,11 @@ class Relaxation {
       }
       if (!step_.add(cv, rest_onto_, f, y, dy, 1.0)) return false;
     }
+    if (onto_)
+      for (const auto& [v, goal] : landmarks_) {
+        const Point3& q = s_.image[v];
+        step_.add_anchor(Vertex(v), Eigen::Vector3d(q.x(), q.y(), q.z()), M[v], Eigen::Vector3d(goal.x(), goal.y(), goal.z()), landmark_weight_);
+      }
     Eigen::VectorXd solution;
     if (!step_.solve(solution)) return false;
     std::vector<Point2> d(s_.p.size());
@@ -692,7 +721,10 @@ class Relaxation {
       self += rest_self_.area[f] * face_energy(rest_self_, f, y[0], y[1], y[2]);
     }
     const double polygon = rest_self_.total_area();
-    return onto_ ? onto + kParameterizationWeight * self / polygon : self / polygon;
+    if (!onto_) return self / polygon;
+    double pulled = 0;
+    for (const auto& [v, goal] : landmarks_) pulled += landmark_weight_ * (image[v] - goal).squared_length();
+    return onto + kParameterizationWeight * self / polygon + pulled;
   }
 
   double flip_bound(const std::vector<Point2>& d) const {
@@ -721,6 +753,8 @@ class Relaxation {
   RestShapes rest_self_, rest_onto_;
   std::vector<std::vector<std::pair<std::size_t, int>>> corners_of_;
   LocalGlobalStep step_;
+  std::vector<std::pair<std::uint32_t, Point3>> landmarks_;
+  double landmark_weight_ = 0;
 };
 
 std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::size_t& crossing_count) const {
@@ -1086,14 +1120,94 @@ int iterate(Relaxation& r, const RelaxOptions& options) {
 
 double scale_to_unit_area(const param::DiskEmbedding& e) { return 1 / std::sqrt(surface_area(e.sliced.surface)); }
 
+// The landmarks as the relaxation pulls them: per target surface vertex, its partner's point on
+// the source (scaled by `scale`, as the source's image). False when a landmark is not a vertex of
+// both surfaces (a vertex the slicing does not keep, which cannot happen for input vertices).
+bool resolve_landmarks(const std::vector<Landmark>& landmarks, const param::DiskEmbedding& source, const param::DiskEmbedding& target,
+                       double scale, std::vector<std::pair<std::uint32_t, Point3>>& out) {
+  out.clear();
+  for (const Landmark& l : landmarks) {
+    const std::optional<Vertex> s = vertex_of_input(source.sliced.input_location, l.source);
+    const std::optional<Vertex> t = vertex_of_input(target.sliced.input_location, l.target);
+    if (!s || !t) return false;
+    const Point3& p = source.sliced.surface.point(*s);
+    out.emplace_back(t->idx(), Point3(p.x() * scale, p.y() * scale, p.z() * scale));
+  }
+  return true;
+}
+
+// A source landmark's place on the polygon: one of its disk copies' (ideal coordinates).
+Point2 polygon_place(const param::DiskEmbedding& e, const Glued& glued, Vertex input) {
+  const std::optional<Vertex> s = vertex_of_input(e.sliced.input_location, input);
+  for (Vertex d : e.sliced.disk.mesh.vertices())
+    if (s && e.sliced.disk.original_vertex[d.idx()] == *s) return glued.from_domain(e.uv[d.idx()]);
+  return {};
+}
+
+// Genus 1: the translation c of the flat torus that takes the target's landmark places, moved by
+// x -> A x, nearest their partners' (least squares of the wrapped differences: a grid, then two
+// refinements), and that fit's mean squared residual.
+std::pair<Point2, double> landmark_shift(const std::vector<Point2>& source, const std::vector<Point2>& target, const std::array<long, 4>& a) {
+  auto wrap = [](double x) { return x - std::round(x); };
+  std::vector<Point2> moved;
+  for (const Point2& x : target)
+    moved.push_back({static_cast<double>(a[0]) * x.x + static_cast<double>(a[1]) * x.y, static_cast<double>(a[2]) * x.x + static_cast<double>(a[3]) * x.y});
+  auto cost = [&](Point2 c) {
+    double sum = 0;
+    for (std::size_t i = 0; i < source.size(); ++i) {
+      const double dx = wrap(source[i].x - moved[i].x - c.x), dy = wrap(source[i].y - moved[i].y - c.y);
+      sum += dx * dx + dy * dy;
+    }
+    return sum / static_cast<double>(std::max<std::size_t>(1, source.size()));
+  };
+  constexpr int kGrid = 32;
+  Point2 best{};
+  double least = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < kGrid; ++i)
+    for (int j = 0; j < kGrid; ++j) {
+      const Point2 c{static_cast<double>(i) / kGrid, static_cast<double>(j) / kGrid};
+      if (const double e = cost(c); e < least) {
+        least = e;
+        best = c;
+      }
+    }
+  for (int round = 0; round < 2; ++round) {
+    Point2 mean{};
+    for (std::size_t i = 0; i < source.size(); ++i)
+      mean = mean + (1.0 / static_cast<double>(source.size())) * Point2{wrap(source[i].x - moved[i].x - best.x), wrap(source[i].y - moved[i].y - best.y)};
+    const Point2 c = best + mean;
+    if (const double e = cost(c); e < least) {
+      least = e;
+      best = c;
+    }
+  }
+  return {Point2{best.x - std::floor(best.x), best.y - std::floor(best.y)}, least};
+}
+
 }  // namespace
 
-double map_energy(const param::DiskEmbedding& source, const param::DiskEmbedding& target) {
-  const SourceImage image(source, scale_to_unit_area(source));
-  Relaxation r(target);
-  if (!r.initialize().empty() || !r.aim(&image)) return std::numeric_limits<double>::quiet_NaN();
-  return r.map_energy();
+std::optional<Vertex> vertex_of_input(const std::vector<topology::InputLocation>& location, Vertex input) {
+  for (std::size_t v = 0; v < location.size(); ++v)
+    if (location[v].size() == 1 && location[v][0].first == input && location[v][0].second == 1.0) return Vertex(static_cast<Mesh::size_type>(v));
+  return std::nullopt;
 }
+
+MapMeasure measure_map(const param::DiskEmbedding& source, const param::DiskEmbedding& target, const std::vector<Landmark>& landmarks) {
+  MapMeasure out;
+  const double scale = scale_to_unit_area(source);
+  const SourceImage image(source, scale);
+  Relaxation r(target);
+  if (!r.initialize().empty() || !r.aim(&image)) return out;
+  out.energy = r.map_energy();
+  std::vector<std::pair<std::uint32_t, Point3>> pulled;
+  if (!landmarks.empty() && resolve_landmarks(landmarks, source, target, scale, pulled)) {
+    r.pull(std::move(pulled), 0);
+    out.landmark_error = r.landmark_distance() / image.diagonal;
+  }
+  return out;
+}
+
+double map_energy(const param::DiskEmbedding& source, const param::DiskEmbedding& target) { return measure_map(source, target, {}).energy; }
 
 std::optional<RelaxedMap> relax_map(const param::DiskEmbedding& source, const param::DiskEmbedding& target, const RelaxOptions& options,
                                     RelaxReport& report) {
@@ -1111,7 +1225,13 @@ std::optional<RelaxedMap> relax_map(const param::DiskEmbedding& source, const pa
     if (report.status.empty() && !raw.aim(&raw_source)) report.status = "the raw map collapses a target triangle on the source";
     if (!report.status.empty()) return done(std::nullopt);
     report.energy_before = report.energy_after = raw.map_energy();
+    std::vector<std::pair<std::uint32_t, Point3>> pulled;
+    if (!options.landmarks.empty() && resolve_landmarks(options.landmarks, source, target, scale_to_unit_area(source), pulled)) {
+      raw.pull(std::move(pulled), 0);
+      report.landmark_error = raw.landmark_distance() / raw_source.diagonal;
+    }
   }
+  const double raw_landmark_error = report.landmark_error;
   // 1. The source's own parameterization made as even as the glued polygon allows, so that
   //    its triangles in the polygon look like its triangles in space.
   std::optional<param::DiskEmbedding> even_source;
@@ -1142,6 +1262,17 @@ std::optional<RelaxedMap> relax_map(const param::DiskEmbedding& source, const pa
   if (!report.status.empty()) return done(std::nullopt);
   report.target_iterations = iterate(t, options);
   const SourceImage image(src, scale_to_unit_area(src));
+  // Landmarks: pulled during the map's relaxation; on the torus they also place the target.
+  std::vector<std::pair<std::uint32_t, Point3>> pulled;
+  const bool landmarks = !options.landmarks.empty() && resolve_landmarks(options.landmarks, src, target, scale_to_unit_area(src), pulled);
+  std::vector<Point2> source_places, target_places;
+  if (landmarks) {
+    for (std::size_t i = 0; i < pulled.size(); ++i) {
+      source_places.push_back(polygon_place(src, image.glued, options.landmarks[i].source));
+      target_places.push_back(t.position(pulled[i].first));
+    }
+    t.pull(pulled, kLandmarkPull / (image.diagonal * image.diagonal));
+  }
   // 3. The map, in the class asked for. On the torus, the class is a linear automorphism of the
   //    flat torus applied to the target first: the one given, or each of the candidates whose
   //    flat metrics match best, relaxed in turn, the least energy kept.
@@ -1172,6 +1303,7 @@ std::optional<RelaxedMap> relax_map(const param::DiskEmbedding& source, const pa
       std::array<long, 4> a;
       Point2 shift;
     };
+    // (with landmarks, each class is placed by them and ranked by their fit instead)
     std::vector<Placed> placed;
     for (std::size_t r = 0; r < ranked.size() && r < 8; ++r) {
       const auto& a = ranked[r].second;
@@ -1190,6 +1322,7 @@ std::optional<RelaxedMap> relax_map(const param::DiskEmbedding& source, const pa
             }
           if (cost < best.mismatch) best = {cost, ranked[r].first, a, Point2{static_cast<double>(ci) / kGrid, static_cast<double>(cj) / kGrid}};
         }
+      if (landmarks) std::tie(best.shift, best.mismatch) = landmark_shift(source_places, target_places, a);
       placed.push_back(best);
     }
     std::sort(placed.begin(), placed.end(), [](const Placed& x, const Placed& y) { return x.mismatch < y.mismatch; });
@@ -1203,32 +1336,43 @@ std::optional<RelaxedMap> relax_map(const param::DiskEmbedding& source, const pa
   } else if (options.torus_class != std::array<long, 4>{1, 0, 0, 1}) {
     report.candidates.push_back({options.torus_class, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(), 0});
   }
+  if (landmarks && target.domain.genus == 1 && !options.choose_torus_class) shifts[0] = landmark_shift(source_places, target_places, classes[0]).first;
   // Several candidates are compared after a few iterations each; the best then goes on.
   const State evened = t.state();
-  std::optional<State> best;
   RelaxOptions trial = options;
   if (classes.size() > 1) trial.max_iterations = std::min(options.max_iterations, options.trial_iterations);
+  struct Trial {
+    State state;
+    std::size_t index;
+    int steps;
+  };
+  std::vector<Trial> trials;
+  std::vector<std::pair<double, double>> scores;  // (landmark error, energy)
   for (std::size_t i = 0; i < classes.size(); ++i) {
     t.set_state(evened);
     if (classes[i] != std::array<long, 4>{1, 0, 0, 1} || shifts[i].x != 0 || shifts[i].y != 0) t.apply_linear(classes[i], shifts[i]);
     if (!t.aim(&image)) continue;
     const int steps = iterate(t, trial);
+    const double error = t.landmark_distance() / image.diagonal;
     if (i < report.candidates.size()) {
       report.candidates[i].energy = t.map_energy();
       report.candidates[i].iterations = steps;
+      report.candidates[i].landmark_error = error;
     }
-    if (!best || t.map_energy() < report.energy_after) {
-      best = t.state();
-      report.energy_after = t.map_energy();
-      report.iterations = steps;
-      report.torus_class = classes[i];
-    }
+    trials.push_back({t.state(), i, steps});
+    scores.emplace_back(error, t.map_energy());
   }
-  if (!best) {
+  if (trials.empty()) {
     report.status = "a target vertex cannot be placed on the source";
     return done(std::nullopt);
   }
-  t.set_state(std::move(*best));
+  {
+    Trial& chosen = trials[choose_candidate(scores)];
+    report.iterations = chosen.steps;
+    report.torus_class = classes[chosen.index];
+    t.set_state(std::move(chosen.state));
+    report.energy_after = t.map_energy();
+  }
   if (classes.size() > 1) {
     report.iterations += iterate(t, options);
     report.energy_after = t.map_energy();
@@ -1236,14 +1380,21 @@ std::optional<RelaxedMap> relax_map(const param::DiskEmbedding& source, const pa
       if (c.torus_class == report.torus_class) c.energy = t.map_energy();
   }
   const bool class_changed = report.torus_class != std::array<long, 4>{1, 0, 0, 1};
-  // The raw map stays unless the relaxed one is clearly better (or is the only one in the class).
-  if (!class_changed && !(report.energy_after < (1 - 1e-4) * report.energy_before)) {
+  report.landmark_error = t.landmark_distance() / image.diagonal;
+  // The raw map stays unless the relaxed one is clearly better (or is the only one in the class):
+  // lower in energy, or (landmarks given) clearly nearer them.
+  const bool nearer = landmarks && report.landmark_error < raw_landmark_error - kLandmarkTolerance;
+  if (!class_changed && !nearer && !(report.energy_after < (1 - 1e-4) * report.energy_before)) {
+    report.landmark_error = raw_landmark_error;
     report.status = "relaxing did not lower the energy";
     return done(std::nullopt);
   }
   t.keep_off_seams();
   std::optional<param::DiskEmbedding> cut = t.cut(report.status, report.seam_crossings);
-  if (!cut) return done(std::nullopt);
+  if (!cut) {
+    report.landmark_error = raw_landmark_error;
+    return done(std::nullopt);
+  }
   return done(RelaxedMap{even_source ? std::move(*even_source) : source, std::move(*cut)});
 }
 

@@ -33,8 +33,10 @@
 // The homotopy class is kept (every vertex moves continuously, no triangle folds) unless a torus
 // class is applied on purpose; map/ measures f* on the meta-mesh again.
 #include "param/disk_embedding.h"
+#include "relax/landmarks.h"
 
 #include <array>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,6 +54,9 @@ struct RelaxOptions {
   bool choose_torus_class = false;
   int class_candidates = 4;
   int trial_iterations = 12;  // per candidate before the best goes on
+  // Soft correspondences (above): on the torus they also place the target (the translation of
+  // the flat torus, which keeps the class) and, when the class is chosen, rank the candidates.
+  std::vector<Landmark> landmarks;
 };
 
 struct RelaxReport {
@@ -70,8 +75,10 @@ struct RelaxReport {
     double estimate;   // symmetric Dirichlet of the linear map between the flat metrics (NaN when given)
     double energy;     // after relaxing in that class
     int iterations;
+    double landmark_error = std::numeric_limits<double>::quiet_NaN();  // mean, over the source's diagonal (NaN: no landmarks)
   };
   std::vector<Candidate> candidates;  // the classes tried, in order
+  double landmark_error = std::numeric_limits<double>::quiet_NaN();  // of the map returned (mean, over the source's diagonal)
 };
 
 struct RelaxedMap {
@@ -90,5 +97,18 @@ std::optional<RelaxedMap> relax_map(const param::DiskEmbedding& source, const pa
 // The energy above of a map as it stands (the target's embedding against the source's, both
 // unchanged), or NaN when a target vertex cannot be placed on the source.
 double map_energy(const param::DiskEmbedding& source, const param::DiskEmbedding& target);
+
+// The same, and the landmarks' mean error: each target landmark's image on the source against
+// its partner, over the source's bounding-box diagonal (NaN without landmarks, or when one is not
+// a vertex of both surfaces).
+struct MapMeasure {
+  double energy = std::numeric_limits<double>::quiet_NaN();
+  double landmark_error = std::numeric_limits<double>::quiet_NaN();
+};
+MapMeasure measure_map(const param::DiskEmbedding& source, const param::DiskEmbedding& target, const std::vector<Landmark>& landmarks);
+
+// The vertex of an embedded surface that is input vertex `input` itself (not a point between
+// input vertices), or nullopt.
+std::optional<mesh::Vertex> vertex_of_input(const std::vector<topology::InputLocation>& location, mesh::Vertex input);
 
 }  // namespace topomap::relax

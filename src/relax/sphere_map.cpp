@@ -1288,13 +1288,23 @@ SphereMap map_spheres(const mesh::Mesh& source, const mesh::Mesh& target, const 
       throw std::invalid_argument("sphere: a pinned vertex is not a vertex of its mesh");
     goals.emplace_back(tv.idx(), ms.positions()[sv.idx()]);
   }
-  const std::vector<std::pair<double, Eigen::Matrix3d>> candidates = rotations(mt, goals, options.rotation_candidates);
+  // Landmarks: the same goals, pulled softly (a hundredth of the sphere's diameter off costs
+  // 1e-3, as on the polygon), never dragged or put there.
+  std::vector<std::pair<std::uint32_t, Vec3>> soft;
+  if (options.pins.empty())
+    for (const Landmark& l : options.landmarks) {
+      if (l.source.idx() >= source.number_of_vertices() || l.target.idx() >= target.number_of_vertices())
+        throw std::invalid_argument("sphere: a landmark is not a vertex of its mesh");
+      soft.emplace_back(l.target.idx(), ms.positions()[l.source.idx()]);
+    }
+  const double pull = goals.empty() ? kLandmarkPull / 4 : kPinWeight;
+  const std::vector<std::pair<double, Eigen::Matrix3d>> candidates = rotations(mt, goals.empty() ? soft : goals, options.rotation_candidates);
   std::optional<SphereMover> best;
   double best_energy = std::numeric_limits<double>::infinity();
   for (const auto& [e, r] : candidates) {
     SphereMover trial = mt;
     trial.turn(r);
-    trial.pin(goals, kPinWeight);
+    trial.pin(goals.empty() ? soft : goals, pull);
     if (!trial.aim(&image)) continue;
     const double before = trial.map_energy();
     int done = options.relax ? iterate(trial, options.trial_iterations, options.tolerance) : 0;
@@ -1323,9 +1333,9 @@ SphereMap map_spheres(const mesh::Mesh& source, const mesh::Mesh& target, const 
     }
     best->pin(goals, kHoldWeight);
   };
-  drag_pins(kIterationsPerDrag);
+  if (!goals.empty()) drag_pins(kIterationsPerDrag);
   if (options.relax) report.iterations += iterate(*best, options.max_iterations, options.tolerance);
-  drag_pins(0);
+  if (!goals.empty()) drag_pins(0);
   report.pin_residual = goals.empty() ? 0 : best->pin_residual();
   if (!goals.empty() && !best->snap_pins())
     throw std::runtime_error("sphere: a point feature cannot be put onto its partner without a triangle turning over (" +

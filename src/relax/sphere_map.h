@@ -32,6 +32,7 @@
 //    projection is projective, so it stays straight; seam vertices get exact dyadic side
 //    parameters, and each disk is certified as any embedding (exact/embedding_certificate.h).
 //    The caller overlays them exactly.
+// Landmarks (soft) choose the rotation and pull the same way, and are not put in place.
 // Pinned points (point features): pairs of a source and a target vertex the map must match
 // exactly. They choose the rotation (one pin: the turns about it that put it onto its partner;
 // more: their least-squares fit, refined by energy plus misfit), pull their target vertices
@@ -41,6 +42,7 @@
 // point bit for bit, so the exact overlay makes them one meta-vertex.
 // Floating point throughout: the certificates decide.
 #include "param/disk_embedding.h"
+#include "relax/landmarks.h"
 
 #include <string>
 #include <utility>
@@ -57,6 +59,10 @@ struct SphereOptions {
   // (source vertex, target vertex) pairs matched exactly; honoured also when relax is false
   // (one pin needs no relaxing; more are pulled into place by the map's relaxation).
   std::vector<std::pair<mesh::Vertex, mesh::Vertex>> pins;
+  // Soft correspondences (relax/landmarks.h), when there are no pins: they choose the rotation
+  // (their least-squares fit, as pins do) and pull their target vertices while the map relaxes,
+  // but are not dragged or put onto their partners.
+  std::vector<Landmark> landmarks;
 };
 
 struct SphereReport {

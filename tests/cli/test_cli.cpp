@@ -843,6 +843,98 @@ BOOST_AUTO_TEST_CASE(bad_feature_files_exit_1_naming_the_curve, *boost::unit_tes
   fs::remove_all(dir);
 }
 
+// --landmarks: a bad file or a landmark that cannot be placed is one line naming the file and
+// the landmark, exit 1; with --features it is a usage error; surfaces with boundary refuse it.
+BOOST_AUTO_TEST_CASE(bad_landmark_files_exit_1_naming_the_landmark, *boost::unit_test::label("quick")) {
+  const fs::path dir = fs::temp_directory_path() / ("topomap_badlandmarks_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path f = dir / "l.json";
+  auto run_with = [&](const std::string& json, const std::string& extra = "") {
+    std::ofstream(f) << json;
+    return topomap("map " + data("torus.off") + " " + data("bumpy_torus.off") + " --landmarks '" + f.string() + "'" + extra + " -o '" +
+                   (dir / "out").string() + "'");
+  };
+  struct Case {
+    const char* json;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"{", "not valid JSON"},
+      {R"({"features": []})", "expected {\"landmarks\""},
+      {R"({"landmarks": []})", "the landmark list is empty"},
+      {R"({"landmarks": [{"name": "nose", "source": {"vertices": [1]}}]})", "landmark 1 ('nose') needs a \"source\" and a \"target\""},
+      {R"({"landmarks": [{"source": {"vertices": [1, 2]}, "target": {"vertices": [3]}}]})", "landmark 1: a landmark is one vertex or one point per side"},
+      {R"({"landmarks": [{"source": {"vertices": [1]}, "target": {"vertices": [3]}}, {"name": "ear", "source": {"vertices": [99999]}, "target": {"vertices": [3]}}]})",
+       "landmark 2 ('ear') (source): vertex 99999 is not a vertex of the mesh"},
+      {R"({"landmarks": [{"name": "far", "source": {"vertices": [1]}, "target": {"points": [[9, 9, 9]]}}]})", "landmark 1 ('far') (target): the point is"},
+  };
+  for (const Case& c : cases) {
+    const Run r = run_with(c.json);
+    BOOST_TEST(r.code == 1, c.json);
+    BOOST_TEST(lines(r.err) == 1u, c.json << ": " << r.err);
+    BOOST_TEST(r.err.find(f.string()) != std::string::npos, c.json << ": " << r.err);
+    BOOST_TEST(r.err.find(c.message) != std::string::npos, c.json << ": " << r.err);
+  }
+  const std::string good = R"({"landmarks": [{"source": {"vertices": [1]}, "target": {"vertices": [3]}}]})";
+  const Run both = run_with(good, " --features " + data("features/torus_elk.json"));
+  BOOST_TEST(both.code == 2, both.err);
+  BOOST_TEST(both.err.rfind("topomap: usage error: ", 0) == 0u, both.err);
+  std::ofstream(f) << good;
+  const Run open = topomap("map " + external("mannequin-devil.off") + " " + external("nefertiti.off") + " --landmarks '" + f.string() + "' -o '" +
+                           (dir / "out").string() + "'");
+  BOOST_TEST(open.code == 1, open.err);
+  BOOST_TEST(lines(open.err) == 1u, open.err);
+  BOOST_TEST(open.err.find("closed surfaces") != std::string::npos, open.err);
+  fs::remove_all(dir);
+}
+
+// --landmarks with --homotopy auto: report.json lists each landmark with its error on the
+// meta-mesh (over the target's diagonal) and every candidate's, names the file with its sha256,
+// and verify accepts the map.
+BOOST_AUTO_TEST_CASE(map_with_landmarks_reports_them_and_verifies) {
+  const fs::path dir = fs::temp_directory_path() / ("topomap_landmarks_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path f = dir / "l.json";
+  std::ofstream(f) << R"({"landmarks": [{"name": "a", "source": {"vertices": [0]}, "target": {"vertices": [0]}},
+                                         {"name": "b", "source": {"vertices": [900]}, "target": {"vertices": [1500]}},
+                                         {"source": {"vertices": [1800]}, "target": {"vertices": [2500]}}]})";
+  const Run r = topomap("map " + data("torus.off") + " " + data("bumpy_torus.off") + " --homotopy auto --landmarks '" + f.string() +
+                        "' --morph 0.5 -o '" + (dir / "out").string() + "'");
+  BOOST_TEST_REQUIRE(r.code == 0, r.err);
+  const auto j = nlohmann::json::parse(slurp(dir / "out" / "report.json"));
+  BOOST_TEST_REQUIRE(j.contains("landmarks"));
+  const auto& l = j["landmarks"];
+  BOOST_TEST(l["count"].get<int>() == 3);
+  BOOST_TEST(l["sha256"].get<std::string>().size() == 64u);
+  BOOST_TEST_REQUIRE(l["list"].size() == 3u);
+  BOOST_TEST(l["list"][1]["name"].get<std::string>() == "b");
+  BOOST_TEST(l["list"][1]["target_vertex"].get<int>() == 1500);
+  double sum = 0, worst = 0;
+  for (const auto& x : l["list"]) {
+    const double e = x["error"].get<double>();
+    BOOST_TEST((e >= 0 && e < 1));
+    sum += e;
+    worst = std::max(worst, e);
+  }
+  BOOST_TEST(std::abs(l["error_mean"].get<double>() - sum / 3) < 1e-12);
+  BOOST_TEST(l["error_max"].get<double>() == worst);
+  for (const auto& c : j["homotopy"]["candidates"]) BOOST_TEST(c.contains("landmark_error"));
+  BOOST_TEST(j["certificate"]["valid"].get<bool>());
+  const Run v = topomap("verify '" + (dir / "out").string() + "'");
+  BOOST_TEST(v.code == 0, v.out);
+  BOOST_TEST(v.out.find("every landmark's error recomputed from the meta-mesh (3 of 3 agree)") != std::string::npos, v.out);
+  // a landmark error that is not the meta-mesh's is caught
+  auto tampered = j;
+  tampered["landmarks"]["list"][2]["error"] = j["landmarks"]["list"][2]["error"].get<double>() + 1e-3;
+  std::ofstream(dir / "out" / "report.json") << tampered.dump();
+  const Run t = topomap("verify '" + (dir / "out").string() + "'");
+  BOOST_TEST(t.code != 0, t.out);
+  BOOST_TEST(t.out.find("(2 of 3 agree)") != std::string::npos, t.out);
+  fs::remove_all(dir);
+}
+
 BOOST_AUTO_TEST_CASE(basis_with_features_writes_the_cut_graph) {
   const fs::path dir = fs::temp_directory_path() / ("topomap_basis_features_" + std::to_string(::getpid()));
   fs::remove_all(dir);

@@ -1,5 +1,6 @@
 // libFuzzer target: a feature file parsed and, when it parses, resolved on a closed torus and on
-// an open square (curves, boundary markers, the cut tree), as `topomap map --features` does.
+// an open square (curves, boundary markers, the cut tree), as `topomap map --features` does; the
+// same bytes as a landmark file (`--landmarks`), parsed and resolved.
 // Any input must give curves or a FeatureError naming the problem, never a crash.
 #include "features/feature_curves.h"
 #include "mesh/load_mesh.h"
@@ -16,8 +17,30 @@ const topomap::mesh::LoadedMesh& fixture(const char* name) {
 }
 }  // namespace
 
+namespace {
+void landmarks(const std::string& text) {
+  namespace f = topomap::features;
+  std::vector<f::FeatureSpec> specs;
+  try {
+    specs = f::parse_landmarks(text, "fuzz.json");
+  } catch (const f::FeatureError& e) {
+    if (std::string(e.what()).empty()) __builtin_trap();
+    return;
+  }
+  const auto& m = fixture("torus");
+  for (bool source : {true, false}) {
+    try {
+      if (f::resolve_landmarks(m.mesh, specs, source, m.input_vertex).size() != specs.size()) __builtin_trap();
+    } catch (const f::FeatureError& e) {
+      if (std::string(e.what()).empty()) __builtin_trap();
+    }
+  }
+}
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace f = topomap::features;
+  landmarks(std::string(reinterpret_cast<const char*>(data), size));
   std::vector<f::FeatureSpec> specs;
   try {
     specs = f::parse_features(std::string(reinterpret_cast<const char*>(data), size), "fuzz.json");

@@ -109,6 +109,55 @@ BOOST_DATA_TEST_CASE(a_deformed_copy_is_recovered, bdata::make(kRecoveries), r) 
   BOOST_TEST(m.computed == m.predicted);
 }
 
+// Landmarks tell a symmetric shape's maps apart. The torus of revolution onto its deformed copy
+// (--homotopy auto): every turn about its axis is nearly as good, so the class and placement are
+// the landmarks' to choose. Three naming the truth give the truth; three naming the truth turned
+// by pi about the axis give that map instead. Either way the map is certified and each landmark
+// lands near its partner.
+BOOST_AUTO_TEST_CASE(landmarks_choose_among_symmetric_maps) {
+  const mesh::Mesh a = fixtures::load_fixture({"torus.off", false, 1});
+  const fixtures::DeformedCopy c = fixtures::deformed_copy(a, 5);
+  const std::uint32_t n = static_cast<std::uint32_t>(a.number_of_vertices());
+  const double diag = mesh::compute_topology_report(a).bbox_diagonal;
+  mesh::Vector3 centre(0, 0, 0);
+  for (mesh::Vertex v : a.vertices()) centre = centre + (a.point(v) - CGAL::ORIGIN) / n;
+  // The half turn about the axis (z, through the centre), and each A vertex's nearest image.
+  auto turned = [&](const mesh::Point3& p) { return mesh::Point3(2 * centre.x() - p.x(), 2 * centre.y() - p.y(), p.z()); };
+  auto nearest = [&](const mesh::Point3& p) {
+    mesh::Vertex best(0);
+    for (mesh::Vertex v : a.vertices())
+      if (CGAL::squared_distance(a.point(v), p) < CGAL::squared_distance(a.point(best), p)) best = v;
+    return best;
+  };
+  const std::uint32_t picked[3] = {0, n / 3, (2 * n) / 3};  // B vertices (shuffled: spread at random)
+  for (const bool symmetric : {false, true}) {
+    map::MapOptions o;
+    o.homotopy_auto = true;
+    for (std::uint32_t i : picked) {
+      const mesh::Vertex truth(c.order[i]);
+      o.relaxation.landmarks.push_back({symmetric ? nearest(turned(a.point(truth))) : truth, mesh::Vertex(i)});
+    }
+    const map::SurfaceMap m = map::map_surfaces(a, c.b, o);
+    BOOST_TEST_REQUIRE(m.certificate.valid(), m.certificate.problem);
+    BOOST_TEST(m.computed == m.predicted);
+    BOOST_TEST_REQUIRE(m.landmark_error.size() == 3u);
+    for (double e : m.landmark_error) BOOST_TEST(e <= 0.03);
+    // each B vertex against where the chosen correspondence puts it on A
+    double mean = 0, worst = 0;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const mesh::Point3 want = symmetric ? turned(a.point(mesh::Vertex(c.order[i]))) : a.point(mesh::Vertex(c.order[i]));
+      const double e = std::sqrt(CGAL::squared_distance(m.meta.mesh.point(m.meta.target_vertex_at[i]), want)) / diag;
+      mean += e / n;
+      worst = std::max(worst, e);
+    }
+    BOOST_TEST_MESSAGE("torus, landmarks " << (symmetric ? "turned by pi" : "true") << ": error mean " << mean << ", max " << worst
+                                           << ", landmarks " << m.landmark_mean() << ", symmetric Dirichlet " << m.distortion.symmetric_dirichlet.mean);
+    BOOST_TEST(mean <= 0.03);
+    BOOST_TEST(worst <= 0.08);
+    BOOST_TEST(m.distortion.symmetric_dirichlet.mean <= 1.1);
+  }
+}
+
 // Genus 0 without features, on the sphere: a deformed, shuffled copy of libcgal-demo's homer is
 // recovered within the goal, certified, and the same twice to the bit.
 // The goal; this pair (the same triangulation, deformed and shuffled) measures 0.56% and
