@@ -895,16 +895,20 @@ SurfaceMap map_searching_bases(const Mesh& source, const Mesh& target, const top
   // The best mapped in full. When it does not stand out (half the energy of the best of another
   // class), that one and the default bases' map are mapped too, so that auto never ends below a
   // plain map. The least distortion measured on the meta-mesh is kept.
-  // With landmarks, the raw map nearest them (energy between near ties) is mapped too, and the
-  // map kept is the one nearest them on its meta-mesh (relax/landmarks.h).
+  // With landmarks, the raw map nearest them is mapped too (nearest outright: raw maps are
+  // rough, their errors a few percent apart decide nothing), and the map kept is the one nearest
+  // them on its meta-mesh, energy deciding between near ties (relax/landmarks.h).
   std::size_t rival = 1;
   while (rival < listed.size() && listed[rival].homology == listed[0].homology) ++rival;
   const bool stands_out = rival >= listed.size() || tried[0].energy < 0.5 * tried[rival].energy;
   std::size_t nearest = 0;
   if (!landmarks.empty() && !tried.empty()) {
-    std::vector<std::pair<double, double>> scores;
-    for (const Tried& t : tried) scores.emplace_back(t.landmark_error, t.energy);
-    nearest = relax::choose_candidate(scores);
+    double least = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < tried.size(); ++i)
+      if (std::isfinite(tried[i].energy) && tried[i].landmark_error < least) {
+        least = tried[i].landmark_error;
+        nearest = i;
+      }
   }
   SurfaceMap out;
   bool have = false;

@@ -1366,18 +1366,41 @@ std::optional<RelaxedMap> relax_map(const param::DiskEmbedding& source, const pa
     report.status = "a target vertex cannot be placed on the source";
     return done(std::nullopt);
   }
-  {
-    Trial& chosen = trials[choose_candidate(scores)];
+  if (classes.size() > 1) {
+    // The trials that come close (within kCloseTrials of the best trial's energy, at most
+    // kFullCandidates, the chosen trial among them) are relaxed in full, then chosen among: a
+    // few trial steps can rank a start that converges slowly below one that does not.
+    constexpr double kCloseTrials = 1.05;
+    constexpr std::size_t kFullCandidates = 3;
+    const std::size_t first = choose_candidate(scores);
+    std::vector<std::size_t> order(trials.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return scores[a].second < scores[b].second; });
+    std::vector<std::size_t> full{first};
+    for (std::size_t i : order)
+      if (full.size() < kFullCandidates && i != first && scores[i].second <= kCloseTrials * scores[order[0]].second) full.push_back(i);
+    std::vector<std::pair<double, double>> finals;
+    for (std::size_t i : full) {
+      t.set_state(std::move(trials[i].state));
+      trials[i].steps += iterate(t, options);
+      trials[i].state = t.state();
+      finals.emplace_back(t.landmark_distance() / image.diagonal, t.map_energy());
+      if (trials[i].index < report.candidates.size()) {
+        report.candidates[trials[i].index].energy = t.map_energy();
+        report.candidates[trials[i].index].iterations = trials[i].steps;
+        report.candidates[trials[i].index].landmark_error = finals.back().first;
+      }
+    }
+    Trial& chosen = trials[full[choose_candidate(finals)]];
     report.iterations = chosen.steps;
     report.torus_class = classes[chosen.index];
     t.set_state(std::move(chosen.state));
     report.energy_after = t.map_energy();
-  }
-  if (classes.size() > 1) {
-    report.iterations += iterate(t, options);
+  } else {
+    report.iterations = trials[0].steps;
+    report.torus_class = classes[trials[0].index];
+    t.set_state(std::move(trials[0].state));
     report.energy_after = t.map_energy();
-    for (auto& c : report.candidates)
-      if (c.torus_class == report.torus_class) c.energy = t.map_energy();
   }
   const bool class_changed = report.torus_class != std::array<long, 4>{1, 0, 0, 1};
   report.landmark_error = t.landmark_distance() / image.diagonal;
