@@ -241,7 +241,7 @@ bool write_map_outputs(const fs::path& dir, const MapRun& run, const std::vector
                        {"torus_class", rr.torus_class},
                        {"seconds", rr.seconds}};
   }
-  if (!run.landmark_file.empty()) {
+  if (!options.relaxation.landmarks.empty()) {
     // Per landmark: where the map sends its source vertex, against its target vertex, over the
     // target's bounding-box diagonal (measured on the meta-mesh).
     const auto& landmarks = options.relaxation.landmarks;
@@ -257,12 +257,15 @@ bool write_map_outputs(const fs::path& dir, const MapRun& run, const std::vector
       if (std::isfinite(e)) worst = std::max(worst, e);
     }
     const double mean = m.landmark_mean();
-    j["landmarks"] = {{"path", run.landmark_file},
-                      {"sha256", sha256_file(run.landmark_file)},
-                      {"count", landmarks.size()},
-                      {"error_mean", std::isfinite(mean) ? json(mean) : json(nullptr)},
-                      {"error_max", m.landmark_error.empty() ? json(nullptr) : json(worst)},
-                      {"list", list}};
+    json l = {{"count", landmarks.size()},
+              {"error_mean", std::isfinite(mean) ? json(mean) : json(nullptr)},
+              {"error_max", m.landmark_error.empty() ? json(nullptr) : json(worst)},
+              {"list", list}};
+    if (!run.landmark_file.empty()) {  // (given as a file, not as arrays from Python)
+      l["path"] = run.landmark_file;
+      l["sha256"] = sha256_file(run.landmark_file);
+    }
+    j["landmarks"] = l;
   }
   if (!run.feature_file.empty())
     j["features_file"] = {{"path", run.feature_file}, {"absolute_path", fs::absolute(run.feature_file).string()}, {"sha256", sha256_file(run.feature_file)}};

@@ -27,7 +27,7 @@ struct MapRun {
   const map::SurfaceMap* map = nullptr;
   const features::FeatureMap* features = nullptr;      // a feature map (its `map` moved into *map), or null
   std::string feature_file;                            // the --features file, if one was given (report.json names it, with its sha256)
-  std::string landmark_file;                           // the --landmarks file, likewise (options->relaxation.landmarks holds them)
+  std::string landmark_file;                           // the --landmarks file, if given, likewise (options->relaxation.landmarks holds the landmarks)
   std::vector<std::string> landmark_names;             // per landmark, its name in the file (may be empty)
   double seconds = 0;                                  // end to end
 };

@@ -246,6 +246,7 @@ struct Map {
   std::optional<features::FeatureMap> fm;  // a feature map (its `map` moved into m)
   map::MapOptions options;
   std::optional<map::Matrix> wanted;
+  std::vector<std::string> landmark_names;  // per landmark (options.relaxation.landmarks), its name if given
   long genus = 0;
   std::size_t boundaries = 0;
   double seconds = 0;
@@ -490,6 +491,7 @@ struct Map {
     r.wanted = &wanted;
     r.map = &m;
     r.features = fm ? &*fm : nullptr;
+    r.landmark_names = landmark_names;
     r.seconds = seconds;
     return r;
   }
@@ -515,8 +517,40 @@ std::optional<map::Matrix> homology_matrix(const py::object& h, long genus) {
   return f;
 }
 
+// Landmarks as the file has them ({"landmarks": [...]}, as dicts and lists) or as an (n, 2)
+// array-like of (source vertex, target vertex) numbers.
+std::vector<features::FeatureSpec> landmark_specs(const py::object& landmarks) {
+  if (landmarks.is_none()) return {};
+  const std::string where = "landmarks";
+  if (py::isinstance<py::dict>(landmarks)) {
+    const std::string text = py::str(py::module_::import("json").attr("dumps")(landmarks)).cast<std::string>();
+    try {
+      return features::parse_landmarks(text, where);
+    } catch (const features::FeatureError& e) {
+      throw py::value_error(e.what());
+    }
+  }
+  std::vector<std::vector<long long>> pairs;
+  try {
+    pairs = py::module_::import("numpy").attr("asarray")(landmarks).attr("tolist")().cast<std::vector<std::vector<long long>>>();
+  } catch (const std::exception&) {
+    throw py::value_error("landmarks: expected {\"landmarks\": [...]} or an (n, 2) array of (source vertex, target vertex) numbers");
+  }
+  if (pairs.empty()) throw py::value_error("landmarks: the list is empty");
+  std::vector<features::FeatureSpec> specs;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    if (pairs[i].size() != 2 || pairs[i][0] < 0 || pairs[i][1] < 0)
+      throw py::value_error("landmarks: row " + std::to_string(i) + " is not two non-negative vertex numbers");
+    features::FeatureSpec f;
+    f.source.vertices = {static_cast<std::size_t>(pairs[i][0])};
+    f.target.vertices = {static_cast<std::size_t>(pairs[i][1])};
+    specs.push_back(std::move(f));
+  }
+  return specs;
+}
+
 Map compute_map(const py::object& va, const py::object& fa, const py::object& vb, const py::object& fb, int rotate, const py::object& homology,
-                const py::object& features, bool relax, bool homotopy_auto) {
+                const py::object& features, bool relax, bool homotopy_auto, const py::object& landmarks) {
   Map out;
   out.source = read_input(va, fa, "source");
   out.target = read_input(vb, fb, "target");
@@ -542,7 +576,18 @@ Map compute_map(const py::object& va, const py::object& fa, const py::object& vb
   if (open && rotate != 0) throw py::value_error("surfaces with boundary are mapped through the feature construction: rotate does not apply");
   if (!features.is_none() && (out.wanted || homotopy_auto))
     throw py::value_error("features map with each surface's basis routed clear of them: homology and homotopy='auto' do not combine with them yet (rotate does)");
+  if (!landmarks.is_none() && (!features.is_none() || open))
+    throw py::value_error("landmarks are soft correspondences for closed surfaces without features; give them as point features there");
+  const std::vector<features::FeatureSpec> marks = landmark_specs(landmarks);
   map::MapOptions& options = out.options;
+  try {
+    const std::vector<mesh::Vertex> s = features::resolve_landmarks(out.source.loaded.mesh, marks, true, out.source.loaded.input_vertex);
+    const std::vector<mesh::Vertex> t = features::resolve_landmarks(out.target.loaded.mesh, marks, false, out.target.loaded.input_vertex);
+    for (std::size_t i = 0; i < s.size(); ++i) options.relaxation.landmarks.push_back({s[i], t[i]});
+  } catch (const features::FeatureError& e) {
+    throw py::value_error(std::string("landmarks: ") + e.what());
+  }
+  for (const features::FeatureSpec& l : marks) out.landmark_names.push_back(l.name);
   options.rotate = rotate;
   options.relax = relax ? map::MapOptions::Relax::Always : map::MapOptions::Relax::Never;
   options.homotopy_auto = homotopy_auto;
@@ -681,6 +726,8 @@ PYBIND11_MODULE(topomap, module) {
       .def_property_readonly("distortion", [](const Map& m) { return to_python(cli::distortion_json(m.m.distortion)); },
                              "symmetric Dirichlet, conformal and area distortion (mean, p95, max) as in report.json")
       .def_property_readonly("relaxed", [](const Map& m) { return m.m.relaxation.relaxed; })
+      .def_property_readonly("landmark_error", [](const Map& m) { return py::array_t<double>(static_cast<py::ssize_t>(m.m.landmark_error.size()), m.m.landmark_error.data()); },
+                             "per landmark: the distance from the map's image of its source vertex to its target vertex, over the target's bounding-box diagonal")
       .def_property_readonly("timings", &Map::timings, "seconds per stage")
       .def("morph", &Map::morph, py::arg("t"), "meta-vertex positions at (1 - t) source + t target")
       .def("transfer", [](Map& m, const py::array_t<double, py::array::c_style | py::array::forcecast>& v) { return m.transfer(v, false); }, py::arg("values"),
@@ -697,14 +744,16 @@ PYBIND11_MODULE(topomap, module) {
   module.def(
       "map",
       [](const py::object& va, const py::object& fa, const py::object& vb, const py::object& fb, int rotate, const py::object& homology,
-         const py::object& features, bool relax, const std::string& homotopy) {
+         const py::object& features, bool relax, const std::string& homotopy, const py::object& landmarks) {
         if (homotopy != "bases" && homotopy != "auto") throw py::value_error("homotopy: expected 'bases' or 'auto', got '" + homotopy + "'");
         if (rotate < 0) throw py::value_error("rotate: expected a non-negative integer");
-        return compute_map(va, fa, vb, fb, rotate, homology, features, relax, homotopy == "auto");
+        return compute_map(va, fa, vb, fb, rotate, homology, features, relax, homotopy == "auto", landmarks);
       },
       py::arg("VA"), py::arg("FA"), py::arg("VB"), py::arg("FB"), py::kw_only(), py::arg("rotate") = 0, py::arg("homology") = py::none(),
-      py::arg("features") = py::none(), py::arg("relax") = true, py::arg("homotopy") = "bases",
+      py::arg("features") = py::none(), py::arg("relax") = true, py::arg("homotopy") = "bases", py::arg("landmarks") = py::none(),
       "Map the source (VA, FA) onto the target (VB, FB) (arrays, or file paths with FA/FB None), as `topomap map` does: "
       "rotate (K), homology (a 2g x 2g symplectic matrix), features (the feature file's structure as dicts and lists), "
-      "relax (False: the paper's construction), homotopy='auto'. Raises ValueError with the command's one-line reason.");
+      "relax (False: the paper's construction), homotopy='auto', landmarks (soft correspondences, closed surfaces: an (n, 2) "
+      "array of (source vertex, target vertex) numbers, or the landmark file's structure). Raises ValueError with the command's "
+      "one-line reason.");
 }

@@ -137,6 +137,33 @@ def test_features_as_python_structures():
         topomap.map(sphere, None, sphere, None, features={"features": [{"source": {"vertices": [99999]}, "target": {"vertices": [0]}}]})
 
 
+def test_landmarks_as_arrays_or_python_structures(tmp_path):
+    torus, bumpy = os.path.join(DATA, "torus.off"), os.path.join(DATA, "bumpy_torus.off")
+    pairs = np.array([[0, 0], [900, 1500], [1800, 2500]])
+    m = topomap.map(torus, None, bumpy, None, homotopy="auto", landmarks=pairs)
+    assert m.certificate["valid"] and m.landmark_error.shape == (3,)
+    # each error is the image of the source landmark against the target landmark, over the target's diagonal
+    vb, _ = read_off(bumpy)
+    image = m.target_positions[m.source_vertex[pairs[:, 0]]]
+    expected = np.linalg.norm(image - vb[pairs[:, 1]], axis=1) / np.linalg.norm(np.ptp(vb, axis=0))
+    assert np.allclose(m.landmark_error, expected, rtol=1e-9, atol=1e-12)
+    # the file's structure gives the same map; the report and verify see the landmarks
+    as_dict = {"landmarks": [{"source": {"vertices": [int(a)]}, "target": {"vertices": [int(b)]}} for a, b in pairs]}
+    same = topomap.map(torus, None, bumpy, None, homotopy="auto", landmarks=as_dict)
+    assert np.array_equal(same.target_positions, m.target_positions)
+    m.save(str(tmp_path / "out"), morph=[0.5])
+    report = json.load(open(tmp_path / "out" / "report.json"))
+    assert report["landmarks"]["count"] == 3 and "path" not in report["landmarks"]
+    out = subprocess.run([BINARY, "verify", str(tmp_path / "out")], capture_output=True, text=True)
+    assert out.returncode == 0 and "every landmark's error recomputed" in out.stdout, out.stdout + out.stderr
+    with pytest.raises(ValueError, match="vertex 99999 is not a vertex of the mesh"):
+        topomap.map(torus, None, bumpy, None, landmarks=[[99999, 0]])
+    with pytest.raises(ValueError, match="row 0 is not two"):
+        topomap.map(torus, None, bumpy, None, landmarks=[[1, 2, 3]])
+    with pytest.raises(ValueError, match="landmark list is empty"):
+        topomap.map(torus, None, bumpy, None, landmarks={"landmarks": []})
+
+
 def test_the_gil_is_released_while_a_map_computes():
     torus = os.path.join(DATA, "bumpy_torus.off")
     ticks = []
