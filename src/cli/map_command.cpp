@@ -162,6 +162,11 @@ int run_map(const Arguments& args) {
   if (landmark_file) {
     try {
       landmark_specs = features::read_landmark_file(*landmark_file);  // its messages name the file
+    } catch (const features::FeatureError& e) {
+      std::cerr << "topomap: error: " << e.what() << '\n';
+      return kExitInvalidInput;
+    }
+    try {
       const std::vector<mesh::Vertex> s = features::resolve_landmarks(meshes[0].mesh, landmark_specs, true, meshes[0].input_vertex);
       const std::vector<mesh::Vertex> t = features::resolve_landmarks(meshes[1].mesh, landmark_specs, false, meshes[1].input_vertex);
       for (std::size_t i = 0; i < s.size(); ++i) options.relaxation.landmarks.push_back({s[i], t[i]});

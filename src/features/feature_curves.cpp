@@ -90,6 +90,24 @@ Vertex nearest_vertex(const Mesh& m, const mesh::Point3& p) {
   return best;
 }
 
+// The "source" and "target" of a pair of single points (a boundary marker, a landmark), or a
+// FeatureError at `where` saying `what` they must be.
+void parse_point_pair(const json& f, const std::string& where, const std::string& what, FeatureSpec& s) {
+  s.source = parse_curve(f["source"], where + " source");
+  s.target = parse_curve(f["target"], where + " target");
+  if (s.source.vertices.size() + s.source.points.size() != 1 || s.target.vertices.size() + s.target.points.size() != 1)
+    throw FeatureError(where + ": " + what);
+}
+
+// The text of a feature or landmark file (`kind`), or a FeatureError naming it.
+std::string read_json_text(const std::filesystem::path& file, const std::string& kind) {
+  std::ifstream in(file);
+  if (!in) throw FeatureError(file.string() + ": cannot read the " + kind + " file");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 }  // namespace
 
 std::vector<FeatureSpec> parse_features(const std::string& text, const std::string& file) {
@@ -139,10 +157,7 @@ std::vector<FeatureSpec> parse_features(const std::string& text, const std::stri
         throw FeatureError(file + ": " + head + " needs a \"source\" and a \"target\" marker");
       if (f.contains("name") && f["name"].is_string()) s.name = f["name"].get<std::string>();
       const std::string where = file + ": " + head + (s.name.empty() ? "" : " ('" + s.name + "')");
-      s.source = parse_curve(f["source"], where + " source");
-      s.target = parse_curve(f["target"], where + " target");
-      if (s.source.vertices.size() + s.source.points.size() != 1 || s.target.vertices.size() + s.target.points.size() != 1)
-        throw FeatureError(where + ": a boundary marker is one vertex or one point");
+      parse_point_pair(f, where, "a boundary marker is one vertex or one point", s);
       out.push_back(std::move(s));
     }
   }
@@ -225,22 +240,13 @@ std::vector<FeatureSpec> parse_landmarks(const std::string& text, const std::str
       where += " ('" + s.name + "')";
     }
     if (!f.contains("source") || !f.contains("target")) throw FeatureError(where + " needs a \"source\" and a \"target\" point");
-    s.source = parse_curve(f["source"], where + " source");
-    s.target = parse_curve(f["target"], where + " target");
-    if (s.source.vertices.size() + s.source.points.size() != 1 || s.target.vertices.size() + s.target.points.size() != 1)
-      throw FeatureError(where + ": a landmark is one vertex or one point per side");
+    parse_point_pair(f, where, "a landmark is one vertex or one point per side", s);
     out.push_back(std::move(s));
   }
   return out;
 }
 
-std::vector<FeatureSpec> read_landmark_file(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw FeatureError(file.string() + ": cannot read the landmark file");
-  std::stringstream s;
-  s << in.rdbuf();
-  return parse_landmarks(s.str(), file.string());
-}
+std::vector<FeatureSpec> read_landmark_file(const std::filesystem::path& file) { return parse_landmarks(read_json_text(file, "landmark"), file.string()); }
 
 std::vector<Vertex> resolve_landmarks(const Mesh& m, const std::vector<FeatureSpec>& specs, bool source, const std::vector<std::size_t>& file_vertex,
                                       const SnapOptions& options) {
@@ -269,13 +275,7 @@ std::vector<Vertex> resolve_landmarks(const Mesh& m, const std::vector<FeatureSp
   return out;
 }
 
-std::vector<FeatureSpec> read_feature_file(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw FeatureError(file.string() + ": cannot read the feature file");
-  std::stringstream s;
-  s << in.rdbuf();
-  return parse_features(s.str(), file.string());
-}
+std::vector<FeatureSpec> read_feature_file(const std::filesystem::path& file) { return parse_features(read_json_text(file, "feature"), file.string()); }
 
 std::optional<topology::Loop> shortest_path(const Mesh& m, const std::vector<Vertex>& from, Vertex to, const std::vector<char>& blocked) {
   const std::size_t n = m.number_of_vertices();
