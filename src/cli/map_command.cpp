@@ -271,6 +271,13 @@ int run_map(const Arguments& args) {
     std::cout << "topomap map: genus " << m.genus << ", rotate " << m.rotate << ", bases " << m.source_basis << "/" << m.target_basis;
   if (options.preview) std::cout << " (preview: vertex correspondence and colours, no meta-mesh)";
   else std::cout << ": meta-mesh of " << m.meta.mesh.number_of_vertices() << " vertices, " << m.meta.mesh.number_of_faces() << " faces; certified" << (fm ? ", every feature aligned" : "");
+  if (!options.preview && std::isfinite(m.landmark_mean()))
+  {
+    std::ostringstream pct;
+    pct.precision(3);
+    pct << 100 * m.landmark_mean();
+    std::cout << "; landmarks " << pct.str() << "% of the diagonal from their partners on average";
+  }
   std::cout << "; " << total << " s; written to " << dir.string() << '\n';
   return kExitOk;
 }

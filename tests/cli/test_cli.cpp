@@ -156,6 +156,8 @@ BOOST_AUTO_TEST_CASE(outputs_are_deterministic) {
       {"basis", "basis " + data("torus.off") + " --count 2"},
       {"param", "param " + data("bumpy_torus.off")},
       {"map", "map " + data("bumpy_torus.off") + " " + data("torus.off") + " --morph 0.5"},
+      {"landmarks", "map " + data("torus.off") + " " + data("bumpy_torus.off") + " --homotopy auto --landmarks " +
+                        data("landmarks/torus_bumpy_torus.json") + " --morph 0.5"},
       {"sphere", "map " + external("cow.off") + " " + external("bull.off")},
       {"features", "map " + external("mannequin-devil.off") + " " + external("nefertiti.off") + " --features " +
                        data("features/devil_nefertiti.json")}};

@@ -24,6 +24,6 @@ foreach(ext off obj ply stl)
                      DEFINES TOPOMAP_FUZZ_EXTENSION=".${ext}" SEEDS ${mesh_seeds})
 endforeach()
 topomap_add_fuzzer(fuzz_feature_file fuzz_feature_file.cpp EXT json LIBS topomap::features topomap::mesh
-                   SEEDS ${PROJECT_SOURCE_DIR}/data/features ${CMAKE_CURRENT_SOURCE_DIR}/seeds)
+                   SEEDS ${PROJECT_SOURCE_DIR}/data/features ${PROJECT_SOURCE_DIR}/data/landmarks ${CMAKE_CURRENT_SOURCE_DIR}/seeds)
 topomap_add_fuzzer(fuzz_homology fuzz_homology.cpp EXT homology LIBS topomap_cli_lib SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/seeds)
 topomap_add_fuzzer(fuzz_metamesh_ply fuzz_metamesh_ply.cpp EXT metamesh LIBS topomap_cli_lib SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/seeds)
