@@ -175,9 +175,12 @@ int run_verify(const Arguments& args) {
   check(report["metamesh"]["vertices"].get<std::size_t>() == r.vertices && report["metamesh"]["faces"].get<std::size_t>() == r.faces,
         "counts as reported");
   const char* sides[2] = {"source", "target"};
+  mesh::LoadedMesh in[2];  // the inputs, read once
+  double diag[2] = {0, 0};
   for (int i = 0; i < 2; ++i) {
     const std::string file = report[sides[i]].value("absolute_path", report[sides[i]]["path"].get<std::string>());
-    mesh::LoadedMesh lm = mesh::load_mesh(file);
+    in[i] = mesh::load_mesh(file);
+    const mesh::LoadedMesh& lm = in[i];
     if (!lm.ok()) {
       check(false, std::string(sides[i]) + " " + file + " readable");
       continue;
@@ -185,7 +188,7 @@ int run_verify(const Arguments& args) {
     check(sha256_file(file) == report[sides[i]]["sha256"].get<std::string>(), std::string(sides[i]) + " is the file that was mapped");
     Tree tree(faces(lm.mesh).first, faces(lm.mesh).second, lm.mesh);
     tree.accelerate_distance_queries();
-    const double d = diagonal(lm.mesh);
+    const double d = diag[i] = diagonal(lm.mesh);
     const auto [worst, all] = against(lm.mesh, tree, d, (i == 0 ? ply.source : ply.target).points, 1e-9);
     std::ostringstream w;
     w << worst;
@@ -200,15 +203,8 @@ int run_verify(const Arguments& args) {
     }
   }
   // Feature curves and landmarks name input vertices by their numbers in the files.
-  const bool named_vertices = report.contains("feature_curves_list") || report.contains("landmarks");
-  mesh::LoadedMesh in[2];
   std::map<exact::Point3, std::size_t> meta_at[2];  // meta-vertex at each position, per side
-  double diag[2] = {0, 0};
-  if (named_vertices) {
-    for (int side = 0; side < 2; ++side) {
-      in[side] = mesh::load_mesh(report[sides[side]].value("absolute_path", report[sides[side]]["path"].get<std::string>()));
-      if (in[side].ok()) diag[side] = diagonal(in[side].mesh);
-    }
+  if (report.contains("feature_curves_list") || report.contains("landmarks")) {
     for (std::size_t v = 0; v < ply.source.points.size(); ++v) {
       meta_at[0].emplace(ply.source.points[v], v);
       meta_at[1].emplace(ply.target.points[v], v);
