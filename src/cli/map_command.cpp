@@ -7,6 +7,7 @@
 #include "mesh/load_mesh.h"
 #include "mesh/memory_budget.h"
 #include "mesh/topology_report.h"
+#include "relax/sphere_map.h"
 
 #include <nlohmann/json.hpp>
 
@@ -233,6 +234,9 @@ int run_map(const Arguments& args) {
     }
   } catch (const features::FeatureError& e) {
     report_input_error(feature_file.value_or(source_file), e.what());
+    return kExitInvalidInput;
+  } catch (const relax::SphereError& e) {
+    report_input_error(files[e.side], e.what());
     return kExitInvalidInput;
   } catch (const std::runtime_error& e) {
     report_input_error(source_file, e.what());

@@ -2,6 +2,7 @@
 
 #include "mesh/build_mesh.h"
 #include "relax/local_global.h"
+#include "relax/progressive_sphere.h"
 #include "topology/cut_mesh.h"
 #include "mesh/interrupt.h"
 
@@ -416,11 +417,7 @@ std::optional<Spherical> stereographic_sphere(const Mesh& m) {
   return best;
 }
 
-Spherical initial_sphere(const Mesh& m, const char* which) {
-  if (std::optional<Spherical> s = stereographic_sphere(m)) return std::move(*s);
-  throw std::runtime_error(std::string("sphere: no embedding of the ") + which +
-                           " on the sphere without a triangle turned over (a protrusion too thin for double precision)");
-}
+
 
 // --- where sphere points land on the source --------------------------------------------------
 
@@ -665,6 +662,63 @@ class SphereMover {
   }
   std::size_t faces() const { return corners_.size(); }
 
+  // Evening only: where a step cannot lower the energy (a vertex just placed beside another
+  // leaves thin triangles the step's direction runs into), each vertex of the worst stars in
+  // turn tries places towards its neighbours and their mean, keeping the best that lowers its
+  // star's energy without turning a triangle over. False when nothing got better.
+  bool polish() {
+    if (onto_) return false;
+    if (star_.empty()) {
+      star_.resize(x_.size());
+      for (std::size_t f = 0; f < corners_.size(); ++f)
+        for (Vertex v : corners_[f]) star_[v.idx()].push_back(static_cast<std::uint32_t>(f));
+    }
+    auto star_energy = [&](std::size_t v) {
+      double e = 0;
+      for (std::uint32_t f : star_[v]) {
+        const auto& c = corners_[f];
+        if (!(det3(x_[c[0].idx()], x_[c[1].idx()], x_[c[2].idx()]) > 0)) return std::numeric_limits<double>::infinity();
+        e += self_.area[f] * self_energy(x_, f);
+      }
+      return e;
+    };
+    std::vector<std::pair<double, std::size_t>> worst;
+    for (std::size_t v = 0; v < x_.size(); ++v) {
+      double mean = star_energy(v), area = 0;
+      for (std::uint32_t f : star_[v]) area += self_.area[f];
+      worst.emplace_back(-mean / std::max(1e-300, area), v);
+    }
+    std::sort(worst.begin(), worst.end());
+    worst.resize(std::max<std::size_t>(1, worst.size() / 10));
+    bool better = false;
+    for (const auto& [key, v] : worst) {
+      const Vec3 old = x_[v];
+      double best = star_energy(v);
+      Vec3 best_at = old, mean = Vec3::Zero();
+      std::vector<Vec3> ring;
+      for (std::uint32_t f : star_[v])
+        for (Vertex w : corners_[f])
+          if (w.idx() != v) {
+            ring.push_back(x_[w.idx()]);
+            mean += x_[w.idx()];
+          }
+      ring.push_back(mean.normalized());
+      for (const Vec3& w : ring)
+        for (double share : {0.5, 0.25, 0.1, 0.03}) {
+          x_[v] = ((1 - share) * old + share * w).normalized();
+          const double e = star_energy(v);
+          if (e < best) {
+            best = e;
+            best_at = x_[v];
+          }
+        }
+      x_[v] = best_at;
+      better = better || best_at != old;
+    }
+    energy_ = energy_at(x_, image_);
+    return better;
+  }
+
   bool step() {
     const std::size_t n = x_.size();
     step_.begin(n);
@@ -800,18 +854,39 @@ class SphereMover {
   double pin_weight_ = 0;
   Eigen::Matrix3d frame_ = Eigen::Matrix3d::Identity();
   LocalGlobalStep step_;
+  std::vector<std::vector<std::uint32_t>> star_;  // faces per vertex (polish)
 };
 
+// Steps until one fails or three in a row lower the energy by less than `tolerance` of it (a
+// step held short by a triangle about to turn over is not yet the minimum).
 int iterate(SphereMover& r, int max_iterations, double tolerance) {
   int done = 0;
-  while (done < max_iterations) {
+  for (int small = 0; done < max_iterations && small < 3;) {
     mesh::check_interrupt();
     const double before = r.energy();
-    if (!r.step()) break;
+    if (!r.step() && !r.polish()) break;
     ++done;
-    if (before - r.energy() < tolerance * before) break;
+    small = before - r.energy() < tolerance * before ? small + 1 : 0;
   }
   return done;
+}
+
+// Local-global steps per level of the coarse-to-fine embedding (the finest is evened by the caller).
+constexpr int kLevelIterations = 30;
+
+// Coarse to fine first, evened at every level (no crowding, and a few times faster than trying
+// poles); stereographic projection where a vertex finds no place (not seen on a valid mesh).
+Spherical initial_sphere(const Mesh& m, int side) {
+  const EvenSphere even = [](const Mesh& level, std::vector<Vec3>& x) {
+    SphereMover mover(level, x);
+    mover.aim(nullptr);
+    iterate(mover, kLevelIterations, 1e-4);
+    x = mover.positions();
+  };
+  if (std::optional<std::vector<Vec3>> x = progressive_sphere(m, even)) return Spherical{std::move(*x), 0};
+  if (std::optional<Spherical> s = stereographic_sphere(m)) return std::move(*s);
+  throw SphereError(std::string("sphere: no embedding of the ") + (side == 0 ? "source" : "target") +
+                           " on the sphere without a triangle turned over (neither built up coarse to fine nor projected)", side);
 }
 
 // --- 3. rotations ------------------------------------------------------------------------------
@@ -1273,7 +1348,7 @@ std::vector<std::pair<double, Eigen::Matrix3d>> rotations(const SphereMover& mt,
 
 SphereMap map_spheres(const mesh::Mesh& source, const mesh::Mesh& target, const SphereOptions& options, SphereReport& report) {
   const auto t0 = std::chrono::steady_clock::now();
-  SphereMover ms(source, initial_sphere(source, "source").x), mt(target, initial_sphere(target, "target").x);
+  SphereMover ms(source, initial_sphere(source, 0).x), mt(target, initial_sphere(target, 1).x);
   ms.aim(nullptr);
   mt.aim(nullptr);
   report.source_iterations = iterate(ms, options.max_iterations, options.tolerance);
@@ -1299,22 +1374,27 @@ SphereMap map_spheres(const mesh::Mesh& source, const mesh::Mesh& target, const 
     }
   const double pull = goals.empty() ? kLandmarkPull / 4 : kPinWeight;
   const std::vector<std::pair<double, Eigen::Matrix3d>> candidates = rotations(mt, goals.empty() ? soft : goals, options.rotation_candidates);
-  std::optional<SphereMover> best;
-  double best_energy = std::numeric_limits<double>::infinity();
+  std::vector<SphereMover> trials;
+  std::vector<std::pair<double, int>> trial_start;  // energy before, iterations done
   for (const auto& [e, r] : candidates) {
     SphereMover trial = mt;
     trial.turn(r);
     trial.pin(goals.empty() ? soft : goals, pull);
     if (!trial.aim(&image)) continue;
     const double before = trial.map_energy();
-    int done = options.relax ? iterate(trial, options.trial_iterations, options.tolerance) : 0;
-    if (trial.map_energy() < best_energy) {
-      best_energy = trial.map_energy();
-      report.energy_before = before;
-      report.iterations = done;
-      best = std::move(trial);
-    }
+    const int done = options.relax ? iterate(trial, options.trial_iterations, options.tolerance) : 0;
+    trials.push_back(std::move(trial));
+    trial_start.emplace_back(before, done);
   }
+  std::optional<SphereMover> best;
+  double best_energy = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < trials.size(); ++i)
+    if (trials[i].map_energy() < best_energy) {
+      best_energy = trials[i].map_energy();
+      report.energy_before = trial_start[i].first;
+      report.iterations = trial_start[i].second;
+      best = std::move(trials[i]);
+    }
   if (!best) throw std::runtime_error("sphere: no rotation gave the target images on the source");
   // Pinned points still away from their partners: dragged there by smooth fields on the sphere
   // (no triangle turning over), the map relaxed between drags with the pins held; after the full

@@ -2,15 +2,16 @@
 // Maps between two closed genus-0 surfaces with no feature to constrain them: both meshes move
 // on the unit sphere, where nothing is cut, and the map between them is relaxed there.
 //
-// 1. Each mesh gets a bijective embedding on the sphere: without the star of one vertex (the
-//    pole), it is mapped into the unit disk with positive weights (cotangent weights kept
-//    positive, so an embedding in the plane), reweighted a few times by each edge's area on
-//    the sphere against the surface's (stretch minimization: conformal maps crowd protrusions
-//    into areas too small for double precision), and sent onto the sphere by inverse
-//    stereographic projection, the pole at the top. The few triangles the projection turns
-//    over are repaired by moving vertices towards their neighbours' mean where that helps.
-//    Several poles are tried (the vertex of highest degree, farthest-point samples; uniform
-//    weights last); the least spread area distortion is kept.
+// 1. Each mesh gets a bijective embedding on the sphere, built coarse to fine
+//    (relax/progressive_sphere.h): simplified by edge collapses to a tetrahedron, the
+//    tetrahedron on the sphere, the collapses undone one by one, each restored vertex placed
+//    inside its star's kernel, every level evened out as in 2 (long protrusions open up before
+//    their fine vertices arrive). Where that finds no place for a vertex, the older way: without
+//    the star of one vertex (the pole), the mesh is mapped into the unit disk with positive
+//    weights, reweighted a few times by each edge's area on the sphere against the surface's,
+//    and sent onto the sphere by inverse stereographic projection (several poles tried; the
+//    triangles the projection turns over repaired locally). That way crowds long protrusions
+//    exponentially, beyond double precision on libcgal-demo's cow remeshed.
 // 2. Each embedding is evened out: its own symmetric Dirichlet energy (mesh triangle against
 //    its gnomonic image on the plane tangent at its centroid, which flattens exactly when the
 //    triangle turns over on the sphere: a barrier a chord triangle lacks) is lowered by the local-global steps of
@@ -44,6 +45,7 @@
 #include "param/disk_embedding.h"
 #include "relax/landmarks.h"
 
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -79,8 +81,15 @@ struct SphereMap {
   param::DiskEmbedding source, target;  // on the same hexagon; input_location onto each input mesh
 };
 
-// \pre both closed, connected, oriented, genus 0. Throws std::runtime_error naming the stage
-// that failed.
+// A mesh that cannot be embedded on the sphere: `side` 0 is the source, 1 the target.
+class SphereError : public std::runtime_error {
+ public:
+  SphereError(const std::string& what, int side_) : std::runtime_error(what), side(side_) {}
+  int side;
+};
+
+// \pre both closed, connected, oriented, genus 0. Throws SphereError when one mesh has no
+// embedding, std::runtime_error naming the stage that failed otherwise.
 SphereMap map_spheres(const mesh::Mesh& source, const mesh::Mesh& target, const SphereOptions& options, SphereReport& report);
 
 }  // namespace topomap::relax
