@@ -162,8 +162,8 @@ BOOST_AUTO_TEST_CASE(landmarks_choose_among_symmetric_maps) {
 
 // Genus 0 without features, on the sphere: a deformed, shuffled copy of libcgal-demo's homer is
 // recovered within the goal, certified, and the same twice to the bit.
-// The goal; this pair (the same triangulation, deformed and shuffled) measures 0.56% and
-// 2.7%, symmetric Dirichlet 1.046. Remeshed (quality_bench) it is 1.8% and 9.8%.
+// The goal; this pair (the same triangulation, deformed and shuffled) measures 0.26% and
+// 1.3%, symmetric Dirichlet 1.028. Remeshed (quality_bench) it is 0.59% and 4.5%.
 constexpr double kGenusZeroMean = 0.01, kGenusZeroWorst = 0.05;
 BOOST_AUTO_TEST_CASE(a_genus_zero_deformed_copy_is_recovered_on_the_sphere) {
   const mesh::Mesh a = fixtures::load_fixture({"homer.off", true, 0});
