@@ -51,7 +51,7 @@ topomap_add_test(test_slice_basis SOURCES param/test_slice_basis.cpp LIBS topoma
 topomap_add_test(test_disk_embedding SOURCES param/test_disk_embedding.cpp LIBS topomap::param LABELS "param;real-data")
 topomap_add_test(test_surface_map SOURCES map/test_surface_map.cpp LIBS topomap::map CGAL::CGAL LABELS "map;real-data")
 topomap_add_test(test_base_search SOURCES map/test_base_search.cpp LIBS topomap::map CGAL::CGAL Eigen3::Eigen LABELS "map;real-data")
-topomap_add_test(test_relax_map SOURCES relax/test_relax_map.cpp LIBS topomap::map CGAL::CGAL LABELS "relax;real-data")
+topomap_add_test(test_relax_map SOURCES relax/test_relax_map.cpp LIBS topomap::map CGAL::CGAL Eigen3::Eigen LABELS "relax;real-data")
 topomap_add_test(test_feature_curves SOURCES features/test_feature_curves.cpp LIBS topomap::features LABELS "features;real-data")
 topomap_add_test(test_feature_map SOURCES features/test_feature_map.cpp LIBS topomap::features CGAL::CGAL LABELS "features;real-data")
 topomap_add_test(test_point_features SOURCES features/test_point_features.cpp LIBS topomap::features CGAL::CGAL LABELS "features;real-data")

@@ -1446,4 +1446,10 @@ SphereMap map_spheres(const mesh::Mesh& source, const mesh::Mesh& target, const 
   throw std::runtime_error("sphere: no tetrahedron cut both embeddings into certified disks (last: " + why + ")");
 }
 
+std::vector<std::array<double, 3>> sphere_embedding(const mesh::Mesh& m) {
+  std::vector<std::array<double, 3>> out;
+  for (const Vec3& x : initial_sphere(m, 0).x) out.push_back({x[0], x[1], x[2]});
+  return out;
+}
+
 }  // namespace topomap::relax

@@ -45,6 +45,7 @@
 #include "param/disk_embedding.h"
 #include "relax/landmarks.h"
 
+#include <array>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -91,5 +92,10 @@ class SphereError : public std::runtime_error {
 // \pre both closed, connected, oriented, genus 0. Throws SphereError when one mesh has no
 // embedding, std::runtime_error naming the stage that failed otherwise.
 SphereMap map_spheres(const mesh::Mesh& source, const mesh::Mesh& target, const SphereOptions& options, SphereReport& report);
+
+// Stage 1 alone: a mesh's bijective embedding on the unit sphere, one unit vector per vertex,
+// every triangle positively oriented (det > 0), before evening out. \pre closed, connected,
+// oriented, genus 0. Throws SphereError (side 0) when none is found.
+std::vector<std::array<double, 3>> sphere_embedding(const mesh::Mesh& m);
 
 }  // namespace topomap::relax

@@ -6,13 +6,14 @@
 #include "map/surface_map.h"
 #include "mesh/build_mesh.h"
 #include "mesh/topology_report.h"
+#include "relax/progressive_sphere.h"
+#include "relax/sphere_map.h"
 #include "support/deformed_copy.h"
 #include "support/ground_truth.h"
 #include "support/mesh_fixtures.h"
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <random>
 
 using namespace topomap;
@@ -183,56 +184,47 @@ BOOST_AUTO_TEST_CASE(a_genus_zero_deformed_copy_is_recovered_on_the_sphere) {
   BOOST_TEST((again.meta.target_position == m.meta.target_position));
 }
 
-// A capsule about forty times as long as it is wide: one linear solve projected
-// stereographically crowds one end (or both) by about e^-20 in length or more, beyond double
-// precision, from any pole. Built up coarse to fine it embeds, and its map onto a deformed copy
-// is certified.
-// It narrows towards one end and bulges to one side (no rotation lays it onto itself).
-mesh::Mesh capsule(double length, int segments) {
-  std::vector<mesh::Point3> points{{0, 0, -1}};
-  const double step = 2 * std::numbers::pi / segments;
-  const int rings = static_cast<int>(std::ceil(length / step)) + 1;
-  for (int r = 0; r < rings; ++r)
-    for (int s = 0; s < segments; ++s) {
-      const double a = step * (s + 0.5 * (r % 2));
-      const double t = static_cast<double>(r) / (rings - 1), radius = (1 - 0.4 * t) * (1 + 0.3 * std::cos(a));
-      points.emplace_back(radius * std::cos(a), radius * std::sin(a), length * t);
-    }
-  points.emplace_back(0, 0, length + 0.6);
-  std::vector<std::array<std::uint32_t, 3>> triangles;
-  auto at = [&](int r, int s) { return static_cast<std::uint32_t>(1 + r * segments + (s % segments + segments) % segments); };
-  for (int s = 0; s < segments; ++s) triangles.push_back({0, at(0, s + 1), at(0, s)});
-  for (int r = 0; r + 1 < rings; ++r)
-    for (int s = 0; s < segments; ++s) {
-      // ring r + 1 is turned half a segment on when r is even, back when odd
-      const int o = r % 2 == 0 ? 0 : 1;
-      triangles.push_back({at(r, s), at(r, s + 1), at(r + 1, s + 1 - o)});
-      triangles.push_back({at(r, s), at(r + 1, s + 1 - o), at(r + 1, s - o)});
-    }
-  const std::uint32_t top = static_cast<std::uint32_t>(points.size() - 1);
-  for (int s = 0; s < segments; ++s) triangles.push_back({at(rings - 1, s), at(rings - 1, s + 1), top});
-  mesh::BuiltMesh b = mesh::build_manifold_mesh(points, triangles);
-  BOOST_TEST_REQUIRE(b.ok(), b.problem);
-  return std::move(b.mesh);
-}
-
-BOOST_AUTO_TEST_CASE(a_long_thin_capsule_embeds_on_the_sphere) {
-  const mesh::Mesh a = capsule(40, 12);
-  BOOST_TEST_REQUIRE(mesh::compute_topology_report(a).genus == 0);
-  const fixtures::DeformedCopy c = fixtures::deformed_copy(a, 5);
-  const map::SurfaceMap m = map::map_surfaces(a, c.b);
+// data/cow_remeshed.off is libcgal-demo's cow deformed and remeshed (quality_bench's cow B): the
+// stereographic embedding crowds a horn below double precision from every pole tried and was
+// refused; coarse to fine it embeds, and the cow maps onto it, certified.
+BOOST_AUTO_TEST_CASE(the_remeshed_cow_embeds_and_maps) {
+  const mesh::Mesh cow = fixtures::load_fixture({"cow.off", true, 0}), remeshed = fixtures::load_fixture({"cow_remeshed.off", false, 0});
+  const map::SurfaceMap m = map::map_surfaces(cow, remeshed);
   BOOST_TEST_REQUIRE(m.certificate.valid(), m.certificate.problem);
   BOOST_TEST_REQUIRE(m.sphere.has_value());
-  const auto [mean, worst] = fixtures::ground_truth_error(m, a, c);
-  BOOST_TEST_MESSAGE("capsule: ground-truth error mean " << mean << ", max " << worst << ", symmetric Dirichlet " << m.distortion.symmetric_dirichlet.mean
-                                                        << " (evened in " << m.sphere->source_iterations << " and " << m.sphere->target_iterations << " steps, map energy "
-                                                        << m.sphere->energy_before << " -> " << m.sphere->energy_after << " in " << m.sphere->iterations << ")");
-  // Embedded and certified (before the coarse-to-fine embedding this was refused). Not asserted:
-  // the truth, which this shape does not give away (the map found lays the capsule end to end
-  // reversed, about 48% of the diagonal from the truth; the README says so).
   BOOST_TEST(m.sphere->energy_after <= m.sphere->energy_before);
-  BOOST_TEST(m.meta.source_vertex_at.size() >= a.number_of_vertices());
-  BOOST_TEST(m.meta.target_vertex_at.size() >= c.b.number_of_vertices());
+  BOOST_TEST(m.meta.source_vertex_at.size() >= cow.number_of_vertices());
+  BOOST_TEST(m.meta.target_vertex_at.size() >= remeshed.number_of_vertices());
+  BOOST_TEST_MESSAGE("cow -> cow remeshed: symmetric Dirichlet " << m.distortion.symmetric_dirichlet.mean << " (map energy "
+                                                                 << m.sphere->energy_before << " -> " << m.sphere->energy_after << ")");
+}
+
+// The sphere embedding alone (coarse to fine, each level evened): every triangle of the remeshed
+// cow, of homer and of a tetrahedron comes out positive on the sphere; a torus, which no collapses
+// take down to a tetrahedron, is refused by the coarse-to-fine stage.
+BOOST_AUTO_TEST_CASE(the_sphere_embedding_turns_no_triangle_over) {
+  auto turned = [](const mesh::Mesh& m, const std::vector<std::array<double, 3>>& x) {
+    std::size_t bad = 0;
+    for (mesh::Face f : m.faces()) {
+      std::vector<Eigen::Vector3d> c;
+      for (mesh::Halfedge h : m.halfedges_around_face(m.halfedge(f))) {
+        const auto& p = x[m.target(h).idx()];
+        c.emplace_back(p[0], p[1], p[2]);
+      }
+      bad += c[0].dot(c[1].cross(c[2])) > 0 ? 0 : 1;
+    }
+    return bad;
+  };
+  const mesh::BuiltMesh tetra = mesh::build_manifold_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}});
+  BOOST_TEST_REQUIRE(tetra.ok(), tetra.problem);
+  for (const mesh::Mesh& m : {fixtures::load_fixture({"cow_remeshed.off", false, 0}), fixtures::load_fixture({"homer.off", true, 0}), tetra.mesh}) {
+    const std::vector<std::array<double, 3>> x = relax::sphere_embedding(m);
+    BOOST_TEST_REQUIRE(x.size() == m.number_of_vertices());
+    for (const auto& p : x) BOOST_TEST(std::abs(std::hypot(p[0], p[1], p[2]) - 1) < 1e-12);
+    BOOST_TEST(turned(m, x) == 0u);
+  }
+  const relax::EvenSphere nothing = [](const mesh::Mesh&, std::vector<Eigen::Vector3d>&) {};
+  BOOST_TEST(!relax::progressive_sphere(fixtures::load_fixture({"torus.off", false, 1}), nothing).has_value());
 }
 
 // The same inputs give the same map twice, to the bit (torus and, over the hyperbolic polygon,
