@@ -417,8 +417,6 @@ std::optional<Spherical> stereographic_sphere(const Mesh& m) {
   return best;
 }
 
-
-
 // --- where sphere points land on the source --------------------------------------------------
 
 class SourceSphere {
@@ -1374,27 +1372,22 @@ SphereMap map_spheres(const mesh::Mesh& source, const mesh::Mesh& target, const 
     }
   const double pull = goals.empty() ? kLandmarkPull / 4 : kPinWeight;
   const std::vector<std::pair<double, Eigen::Matrix3d>> candidates = rotations(mt, goals.empty() ? soft : goals, options.rotation_candidates);
-  std::vector<SphereMover> trials;
-  std::vector<std::pair<double, int>> trial_start;  // energy before, iterations done
+  std::optional<SphereMover> best;
+  double best_energy = std::numeric_limits<double>::infinity();
   for (const auto& [e, r] : candidates) {
     SphereMover trial = mt;
     trial.turn(r);
     trial.pin(goals.empty() ? soft : goals, pull);
     if (!trial.aim(&image)) continue;
     const double before = trial.map_energy();
-    const int done = options.relax ? iterate(trial, options.trial_iterations, options.tolerance) : 0;
-    trials.push_back(std::move(trial));
-    trial_start.emplace_back(before, done);
-  }
-  std::optional<SphereMover> best;
-  double best_energy = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < trials.size(); ++i)
-    if (trials[i].map_energy() < best_energy) {
-      best_energy = trials[i].map_energy();
-      report.energy_before = trial_start[i].first;
-      report.iterations = trial_start[i].second;
-      best = std::move(trials[i]);
+    int done = options.relax ? iterate(trial, options.trial_iterations, options.tolerance) : 0;
+    if (trial.map_energy() < best_energy) {
+      best_energy = trial.map_energy();
+      report.energy_before = before;
+      report.iterations = done;
+      best = std::move(trial);
     }
+  }
   if (!best) throw std::runtime_error("sphere: no rotation gave the target images on the source");
   // Pinned points still away from their partners: dragged there by smooth fields on the sphere
   // (no triangle turning over), the map relaxed between drags with the pins held; after the full
