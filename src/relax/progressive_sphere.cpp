@@ -81,7 +81,7 @@ class Hierarchy {
   }
 
   // The tetrahedron on the sphere, then every collapse undone, `even` run each time the
-  // vertex count has grown by half.
+  // vertex count has grown by a quarter (not on the full mesh: the caller evens that).
   std::optional<std::vector<Vec3>> refine(const EvenSphere& even) {
     x_.assign(p_.size(), Vec3::Zero());
     const std::array<Vec3, 4> tetra{Vec3(1, 1, 1), Vec3(1, -1, -1), Vec3(-1, 1, -1), Vec3(-1, -1, 1)};
