@@ -277,7 +277,14 @@ bool write_map_outputs(const fs::path& dir, const MapRun& run, const std::vector
     j["genus_after_features"] = fa.expected_doubled_genus;
     j["genus_after_features_measured"] = {{"source", fa.doubled_genus_source ? json(*fa.doubled_genus_source) : json(nullptr)},
                                           {"target", fa.doubled_genus_target ? json(*fa.doubled_genus_target) : json(nullptr)}};
-    j["tethers"] = {{"count", fa.tethers}, {"source_edges", fa.source_tether_edges}, {"target_edges", fa.target_tether_edges}};
+    j["tethers"] = {{"count", fa.tethers}, {"source_edges", fa.source_tether_edges}, {"target_edges", fa.target_tether_edges},
+                    {"guided", fa.tethers_guided}};
+    if (!fa.guide_status.empty()) j["tethers"]["guide_status"] = fa.guide_status;
+    if (fa.guide_seconds > 0) j["tethers"]["guide_seconds"] = fa.guide_seconds;
+    if (fa.tether_energies.size() == 2) {
+      auto e = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+      j["tethers"]["energies"] = {{"unguided", e(fa.tether_energies[0])}, {"guided", e(fa.tether_energies[1])}};
+    }
     j["polygon_sides"] = fa.word.size();
     json list = json::array();
     for (std::size_t i = 0; i < fm->source_curves.size(); ++i) {

@@ -277,7 +277,8 @@ std::vector<Vertex> resolve_landmarks(const Mesh& m, const std::vector<FeatureSp
 
 std::vector<FeatureSpec> read_feature_file(const std::filesystem::path& file) { return parse_features(read_json_text(file, "feature"), file.string()); }
 
-std::optional<topology::Loop> shortest_path(const Mesh& m, const std::vector<Vertex>& from, Vertex to, const std::vector<char>& blocked) {
+std::optional<topology::Loop> shortest_path(const Mesh& m, const std::vector<Vertex>& from, Vertex to, const std::vector<char>& blocked,
+                                            const std::vector<double>* penalty) {
   const std::size_t n = m.number_of_vertices();
   std::vector<double> dist(n, 1e300);
   std::vector<Halfedge> via(n, Mesh::null_halfedge());
@@ -298,7 +299,7 @@ std::optional<topology::Loop> shortest_path(const Mesh& m, const std::vector<Ver
       const Halfedge h = m.opposite(in);  // u -> w
       const Vertex w = m.target(h);
       if (blocked[w.idx()] && w != to) continue;
-      const double e = d + edge_length(m, h);
+      const double e = d + edge_length(m, h) * (penalty ? 1 + ((*penalty)[u] + (*penalty)[w.idx()]) / 2 : 1.0);
       if (e < dist[w.idx()]) {
         dist[w.idx()] = e;
         via[w.idx()] = h;
@@ -402,7 +403,36 @@ topology::Loop boundary_walk(const Mesh& m, Vertex x) {
   return loop;
 }
 
-CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves, const std::vector<Vertex>& markers, const std::vector<double>& disc_corners) {
+namespace {
+
+// How hard a guided tether is held to its polyline: an edge a mean edge length off costs
+// 1 + kGuidePull times its length.
+constexpr double kGuidePull = 4.0;
+
+// Per vertex: kGuidePull (distance to the polyline / scale)^2.
+std::vector<double> polyline_penalty(const Mesh& m, const std::vector<Point3>& line, double scale) {
+  std::vector<double> out(m.number_of_vertices(), 0.0);
+  if (line.empty()) return out;
+  for (Vertex v : m.vertices()) {
+    const Point3& p = m.point(v);
+    double best = CGAL::squared_distance(p, line.front());
+    for (std::size_t i = 0; i + 1 < line.size(); ++i)
+      if (line[i] != line[i + 1]) best = std::min(best, CGAL::squared_distance(p, mesh::Kernel::Segment_3(line[i], line[i + 1])));
+    out[v.idx()] = kGuidePull * best / (scale * scale);
+  }
+  return out;
+}
+
+double mean_edge_length(const Mesh& m) {
+  double sum = 0;
+  for (auto e : m.edges()) sum += edge_length(m, m.halfedge(e));
+  return m.number_of_edges() ? sum / static_cast<double>(m.number_of_edges()) : 1.0;
+}
+
+}  // namespace
+
+CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves, const std::vector<Vertex>& markers, const std::vector<double>& disc_corners,
+                 const TetherGuide* guide) {
   const mesh::TopologyReport report = mesh::compute_topology_report(m);
   const std::size_t b = report.boundary_loops.size();
   if (curves.empty() && b == 0) throw FeatureError("no feature curves");
@@ -425,8 +455,12 @@ CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves, const s
       rim.push_back(v);
     }
   CutTree t;
+  const double scale = guide ? mean_edge_length(m) : 1.0;
   auto add_tether = [&](const std::vector<Vertex>& from, Vertex to, const std::string& what) {
-    const std::optional<topology::Loop> p = shortest_path(m, from, to, blocked);
+    const std::size_t k = t.tether_count();
+    std::vector<double> penalty;
+    if (guide && k < guide->size()) penalty = polyline_penalty(m, (*guide)[k], scale);
+    const std::optional<topology::Loop> p = shortest_path(m, from, to, blocked, penalty.empty() ? nullptr : &penalty);
     if (!p || p->empty()) throw FeatureError("cannot join " + what + " by an edge path that avoids the other features");
     for (Halfedge h : *p) blocked[m.target(h).idx()] = 1;
     blocked[m.source(p->front()).idx()] = 1;
@@ -501,6 +535,7 @@ CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves, const s
     const auto mid = whole.begin() + static_cast<std::ptrdiff_t>(whole.size() / 2);
     t.paths = {topology::Loop(whole.begin(), mid), topology::Loop(mid, whole.end())};
     t.role = {t.role.front(), t.role.front()};
+    t.split = true;
   }
   return t;
 }

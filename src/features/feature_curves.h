@@ -15,6 +15,7 @@
 #include "mesh/mesh_types.h"
 #include "topology/tree_cotree.h"
 
+#include <algorithm>
 #include <array>
 #include <filesystem>
 #include <optional>
@@ -26,6 +27,7 @@ namespace topomap::features {
 
 using mesh::Halfedge;
 using mesh::Mesh;
+using mesh::Point3;
 using mesh::Vertex;
 
 // A feature file or a curve that cannot be used; what() is one line naming the curve.
@@ -97,9 +99,10 @@ std::vector<Vertex> resolve_boundaries(const Mesh& mesh, const std::vector<Featu
                                        const std::vector<std::size_t>& file_vertex = {}, const SnapOptions& options = {});
 
 // The shortest edge path (by edge length) from any vertex of `from` to `to` through vertices not
-// `blocked` (the ends may be blocked); nullopt if there is none.
+// `blocked` (the ends may be blocked); nullopt if there is none. With `penalty` (per vertex, >= 0)
+// an edge u w costs its length times 1 + (penalty[u] + penalty[w]) / 2.
 std::optional<topology::Loop> shortest_path(const Mesh& mesh, const std::vector<Vertex>& from, Vertex to,
-                                            const std::vector<char>& blocked);
+                                            const std::vector<char>& blocked, const std::vector<double>* penalty = nullptr);
 
 // The boundary loop through boundary vertex x as a walk of interior halfedges from x round to x
 // (interior on the left). \pre x on the boundary; throws std::logic_error otherwise.
@@ -118,6 +121,10 @@ struct CutTree {
   // boundary whole (from where the tree meets them), a middle one in two pieces.
   std::vector<topology::Loop> boundaries;
   std::size_t tether_edges = 0;
+  // Two features on a closed genus-0 surface: the one tether between them split at its middle
+  // vertex into two paths (a polygon needs three sides); it was routed (and guided) as one.
+  bool split = false;
+  std::size_t tether_count() const { return static_cast<std::size_t>(std::count(role.begin(), role.end(), -1)); }
   std::vector<double> disc_corners;     // a disc without features: where its sides meet, as shares of its boundary's length
 };
 
@@ -127,8 +134,15 @@ struct CutTree {
 // surface into a polygon (fewer than two features on a closed genus-0 surface).
 // A disc without features (one boundary, no curve) is no tree: its boundary, from the marker,
 // in three sides cut near `disc_corners` (shares of its length; thirds when empty).
+//
+// `guide`: per tether routed (in the tree's order; a split tether is one), a polyline on `mesh` the tether should follow
+// (the image of the partner surface's tether under a map made without the tree): each tether is
+// then the shortest path under lengths that grow with the squared distance from its polyline, in
+// units of the mean edge length, so it runs beside the polyline wherever the other features
+// leave room. The tree's shape and validity are those of the unguided tree.
+using TetherGuide = std::vector<std::vector<Point3>>;
 CutTree cut_tree(const Mesh& mesh, const std::vector<FeatureCurve>& curves, const std::vector<Vertex>& boundary_markers = {},
-                 const std::vector<double>& disc_corners = {});
+                 const std::vector<double>& disc_corners = {}, const TetherGuide* guide = nullptr);
 
 // The genus of the double cover the paper builds (section 3.4): the surface cut along every
 // feature curve (point features excepted), glued to its mirror image along all boundaries. For a

@@ -354,6 +354,85 @@ bool map_points_on_sphere(const Mesh& source, const Mesh& target, const std::vec
   return false;
 }
 
+// The map the target's tethers follow (genus 0, relaxing): one made without the cut tree, so
+// that its images of the source's tethers are where the target's should run. A disc: the
+// featureless disc map (its boundary's start searched, relaxed); closed: the sphere map with
+// the features as landmarks (each point, each curve's ends and quarters). nullopt, `why` saying
+// so, when there is none or it failed: the tethers are then shortest paths on each side alone.
+std::optional<map::SurfaceMap> guide_map(const Mesh& source, const Mesh& target, const std::vector<FeatureCurve>& sc,
+                                         const std::vector<FeatureCurve>& tc, std::size_t boundaries,
+                                         const FeatureMapOptions& options, std::string& why);
+
+// Per tether of `tree` (on the source), the polyline its vertices' images under `guide` make on
+// the target.
+TetherGuide tether_images(const Mesh& source, const CutTree& tree, const map::SurfaceMap& guide) {
+  // the guide's surface may have more vertices than the input (cuts, refinement): each input
+  // vertex is the surface vertex located at it alone
+  std::vector<std::uint32_t> surface_vertex(source.number_of_vertices(), UINT32_MAX);
+  for (std::size_t s = 0; s < guide.source_input.size(); ++s)
+    if (guide.source_input[s].size() == 1 && guide.source_input[s].front().second == 1.0)
+      surface_vertex.at(guide.source_input[s].front().first.idx()) = static_cast<std::uint32_t>(s);
+  auto image = [&](Vertex v) {
+    const std::uint32_t s = surface_vertex[v.idx()];
+    if (s == UINT32_MAX || s >= guide.meta.source_vertex_at.size()) throw std::logic_error("tether_images: an input vertex is no surface vertex");
+    return guide.meta.target_position[guide.meta.source_vertex_at[s].idx()];
+  };
+  TetherGuide out;
+  for (std::size_t i = 0; i < tree.paths.size(); ++i) {
+    if (tree.role[i] >= 0) continue;
+    std::vector<Point3> line{image(source.source(tree.paths[i].front()))};
+    for (Halfedge h : tree.paths[i]) line.push_back(image(source.target(h)));
+    out.push_back(std::move(line));
+  }
+  if (tree.split && out.size() == 2) {  // routed as one path
+    out[0].insert(out[0].end(), out[1].begin() + 1, out[1].end());
+    out.pop_back();
+  }
+  return out;
+}
+
+std::optional<map::SurfaceMap> guide_map(const Mesh& source, const Mesh& target, const std::vector<FeatureCurve>& sc,
+                                         const std::vector<FeatureCurve>& tc, std::size_t boundaries,
+                                         const FeatureMapOptions& options, std::string& why) {
+  try {
+    std::optional<map::SurfaceMap> g;
+    if (boundaries == 1) {
+      g = map_disc_searching_start(source, target, {}, {}, options).map;
+    } else if (boundaries == 0) {
+      map::MapOptions mo;
+      mo.embed = options.embed;
+      // the vertex at arc-length share t of a curve
+      auto at_share = [](const Mesh& m, const FeatureCurve& c, double t) {
+        std::vector<double> run{0};
+        for (std::size_t k = 0; k + 1 < c.vertices.size(); ++k)
+          run.push_back(run.back() + std::sqrt(CGAL::squared_distance(m.point(c.vertices[k]), m.point(c.vertices[k + 1]))));
+        std::size_t k = 0;
+        while (k + 1 < run.size() && std::abs(run[k + 1] - t * run.back()) <= std::abs(run[k] - t * run.back())) ++k;
+        return c.vertices[k];
+      };
+      for (std::size_t i = 0; i < sc.size(); ++i) {
+        const int samples = sc[i].is_point() ? 1 : 5;
+        for (int k = 0; k < samples; ++k) {
+          const double t = samples == 1 ? 0.0 : static_cast<double>(k) / (samples - 1);
+          mo.relaxation.landmarks.push_back({at_share(source, sc[i], t), at_share(target, tc[i], t)});
+        }
+      }
+      g = map::map_surfaces(source, target, mo);
+    } else {
+      why = "no guide for " + std::to_string(boundaries) + " boundary loops";
+      return std::nullopt;
+    }
+    if (!g->certificate.valid()) {
+      why = "the guide map did not certify: " + g->certificate.problem;
+      return std::nullopt;
+    }
+    return g;
+  } catch (const std::exception& e) {
+    why = std::string("the guide map failed: ") + e.what();
+    return std::nullopt;
+  }
+}
+
 // Everything but the features moves: both disks evened out, then the target over the source,
 // side vertices sliding along their sides (relax/disk_relax.h), certified again. The relaxed
 // map is kept only if its meta-mesh is less distorted than the raw map's (the relaxation
@@ -394,54 +473,13 @@ std::unique_ptr<map::GluedOverlay> relax_and_overlay(map::SurfaceMap& m, const F
   return glued;
 }
 
-}  // namespace
-
-FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::vector<FeatureCurve>& sc,
-                             const std::vector<FeatureCurve>& tc, const FeatureMapOptions& options) {
-  return map_with_features(source, target, sc, tc, {}, {}, options);
-}
-
-FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::vector<FeatureCurve>& sc,
-                             const std::vector<FeatureCurve>& tc, const std::vector<Vertex>& sb, const std::vector<Vertex>& tb,
-                             const FeatureMapOptions& options) {
-  const auto t_start = std::chrono::steady_clock::now();
-  const mesh::TopologyReport rs = mesh::compute_topology_report(source), rt = mesh::compute_topology_report(target);
-  if (rs.genus != rt.genus)
-    throw FeatureError("genus differs: source " + std::to_string(rs.genus) + ", target " + std::to_string(rt.genus));
-  if (options.rotate != 0 && rs.genus == 0) throw FeatureError("a rotation tau needs genus >= 1 (genus-0 feature maps have no polygon to rotate)");
-  if (rs.genus != 0 && !rs.boundary_loops.empty())
-    throw FeatureError("feature maps of genus-" + std::to_string(rs.genus) +
-                       " surfaces with boundary are not supported yet (genus 0 with one boundary, and closed surfaces, are)");
-  if (rs.boundary_loops.size() != rt.boundary_loops.size())
-    throw FeatureError("boundary loops differ: source " + std::to_string(rs.boundary_loops.size()) + ", target " +
-                       std::to_string(rt.boundary_loops.size()));
-  if (sc.size() != tc.size()) throw FeatureError("unequal numbers of feature curves on the two sides");
-  for (std::size_t i = 0; i < sc.size(); ++i)
-    if (sc[i].is_point() != tc[i].is_point())
-      throw FeatureError("feature " + std::to_string(i + 1) + (sc[i].name.empty() ? "" : " ('" + sc[i].name + "')") + " is a " +
-                         (sc[i].is_point() ? "point" : "curve") + " on the source but a " + (tc[i].is_point() ? "point" : "curve") +
-                         " on the target");
-
-  FeatureMap out;
-  out.source_curves = sc;
-  out.target_curves = tc;
+// The map along one cut tree per surface (ts on the source, tt on the target; genus >= 1 builds
+// its own with the bases), certified; `out` comes with the features' counts filled in.
+FeatureMap map_along_trees(const Mesh& source, const Mesh& target, const std::vector<FeatureCurve>& sc, const std::vector<FeatureCurve>& tc,
+                           const std::vector<Vertex>& sb, const std::vector<Vertex>& tb, const mesh::TopologyReport& rs, const CutTree& ts,
+                           const CutTree& tt, const FeatureMapOptions& options, FeatureMap out,
+                           std::chrono::steady_clock::time_point t_start) {
   FeatureAlignment& fa = out.features;
-  for (const FeatureCurve& c : sc) (c.is_point() ? fa.points : fa.curves) += 1;
-  fa.boundaries = rs.boundary_loops.size();
-  // (points add no handle: with no curve and no boundary the surface is not doubled, g' = g)
-  fa.expected_doubled_genus = fa.curves + fa.boundaries == 0 ? rs.genus : 2 * rs.genus + static_cast<long>(fa.curves + fa.boundaries) - 1;
-  fa.doubled_genus_source = doubled_genus(source, sc);
-  fa.doubled_genus_target = doubled_genus(target, tc);
-  if (sb.size() != tb.size()) throw FeatureError("unequal numbers of boundary markers on the two sides");
-  if (sc.empty() && fa.boundaries == 1 && sb.empty() && !options.preview) return map_disc_searching_start(source, target, sc, tc, options);
-  // Closed genus 0 with only point features: mapped on the sphere with the points pinned
-  // (relax/sphere_map.h), relaxed; the cut tree only where that is asked for (--no-relax with
-  // two or more points, the paper's construction) or the sphere fails.
-  const bool only_points = std::all_of(sc.begin(), sc.end(), [](const FeatureCurve& c) { return c.is_point(); });
-  if (rs.genus == 0 && fa.boundaries == 0 && only_points && !sc.empty() && (options.relax || sc.size() == 1) &&
-      map_points_on_sphere(source, target, sc, tc, options, seconds_since(t_start), out))
-    return out;
-  const CutTree ts = cut_tree(source, sc, sb), tt = cut_tree(target, tc, tb, ts.disc_corners);
   if (ts.role != tt.role) throw std::logic_error("map_with_features: the two cut trees differ in shape");
   for (int r : ts.role) fa.tethers += r < 0 ? 1 : 0;
   fa.source_tether_edges = ts.tether_edges;
@@ -581,6 +619,92 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
   if (!all && m.certificate.problem.empty()) m.certificate.problem = "a feature curve is not mapped onto its partner";
   m.timings.homology += seconds_since(t0);
   return out;
+}
+
+}  // namespace
+
+FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::vector<FeatureCurve>& sc,
+                             const std::vector<FeatureCurve>& tc, const FeatureMapOptions& options) {
+  return map_with_features(source, target, sc, tc, {}, {}, options);
+}
+
+FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::vector<FeatureCurve>& sc,
+                             const std::vector<FeatureCurve>& tc, const std::vector<Vertex>& sb, const std::vector<Vertex>& tb,
+                             const FeatureMapOptions& options) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const mesh::TopologyReport rs = mesh::compute_topology_report(source), rt = mesh::compute_topology_report(target);
+  if (rs.genus != rt.genus)
+    throw FeatureError("genus differs: source " + std::to_string(rs.genus) + ", target " + std::to_string(rt.genus));
+  if (options.rotate != 0 && rs.genus == 0) throw FeatureError("a rotation tau needs genus >= 1 (genus-0 feature maps have no polygon to rotate)");
+  if (rs.genus != 0 && !rs.boundary_loops.empty())
+    throw FeatureError("feature maps of genus-" + std::to_string(rs.genus) +
+                       " surfaces with boundary are not supported yet (genus 0 with one boundary, and closed surfaces, are)");
+  if (rs.boundary_loops.size() != rt.boundary_loops.size())
+    throw FeatureError("boundary loops differ: source " + std::to_string(rs.boundary_loops.size()) + ", target " +
+                       std::to_string(rt.boundary_loops.size()));
+  if (sc.size() != tc.size()) throw FeatureError("unequal numbers of feature curves on the two sides");
+  for (std::size_t i = 0; i < sc.size(); ++i)
+    if (sc[i].is_point() != tc[i].is_point())
+      throw FeatureError("feature " + std::to_string(i + 1) + (sc[i].name.empty() ? "" : " ('" + sc[i].name + "')") + " is a " +
+                         (sc[i].is_point() ? "point" : "curve") + " on the source but a " + (tc[i].is_point() ? "point" : "curve") +
+                         " on the target");
+
+  FeatureMap out;
+  out.source_curves = sc;
+  out.target_curves = tc;
+  FeatureAlignment& fa = out.features;
+  for (const FeatureCurve& c : sc) (c.is_point() ? fa.points : fa.curves) += 1;
+  fa.boundaries = rs.boundary_loops.size();
+  // (points add no handle: with no curve and no boundary the surface is not doubled, g' = g)
+  fa.expected_doubled_genus = fa.curves + fa.boundaries == 0 ? rs.genus : 2 * rs.genus + static_cast<long>(fa.curves + fa.boundaries) - 1;
+  fa.doubled_genus_source = doubled_genus(source, sc);
+  fa.doubled_genus_target = doubled_genus(target, tc);
+  if (sb.size() != tb.size()) throw FeatureError("unequal numbers of boundary markers on the two sides");
+  if (sc.empty() && fa.boundaries == 1 && sb.empty() && !options.preview) return map_disc_searching_start(source, target, sc, tc, options);
+  // Closed genus 0 with only point features: mapped on the sphere with the points pinned
+  // (relax/sphere_map.h), relaxed; the cut tree only where that is asked for (--no-relax with
+  // two or more points, the paper's construction) or the sphere fails.
+  const bool only_points = std::all_of(sc.begin(), sc.end(), [](const FeatureCurve& c) { return c.is_point(); });
+  if (rs.genus == 0 && fa.boundaries == 0 && only_points && !sc.empty() && (options.relax || sc.size() == 1) &&
+      map_points_on_sphere(source, target, sc, tc, options, seconds_since(t_start), out))
+    return out;
+  const CutTree ts = cut_tree(source, sc, sb);
+  // Relaxing genus 0: the target's tethers follow the source's images under a map made without
+  // the tree (the tree's sides only slide while relaxing, so tethers chosen on each side alone
+  // would force one shortest path onto another).
+  std::optional<TetherGuide> guide;
+  if (rs.genus == 0 && options.relax && !options.preview && ts.tether_count() > 0) {
+    const auto tg = std::chrono::steady_clock::now();
+    if (const std::optional<map::SurfaceMap> g = guide_map(source, target, sc, tc, fa.boundaries, options, fa.guide_status))
+      try {
+        guide = tether_images(source, ts, *g);
+      } catch (const std::logic_error& e) {
+        fa.guide_status = e.what();
+      }
+    fa.guide_seconds = seconds_since(tg);
+  }
+  // Both trees' maps are made (the guide can be poor where its own map is) and the less
+  // distorted kept.
+  const CutTree tt = cut_tree(target, tc, tb, ts.disc_corners);
+  FeatureMap plain = map_along_trees(source, target, sc, tc, sb, tb, rs, ts, tt, options, out, t_start);
+  if (!guide) return plain;
+  auto energy = [](const FeatureMap& f) {
+    return f.map.certificate.valid() ? f.map.distortion.symmetric_dirichlet.mean : std::numeric_limits<double>::infinity();
+  };
+  std::optional<FeatureMap> guided;
+  try {
+    // the guided routing can leave a later tether no way through where the plain one did not
+    const CutTree tg = cut_tree(target, tc, tb, ts.disc_corners, &*guide);
+    guided = tg.paths == tt.paths ? plain : map_along_trees(source, target, sc, tc, sb, tb, rs, ts, tg, options, out, t_start);
+  } catch (const std::exception& e) {
+    plain.features.guide_status = std::string("the guided tethers failed: ") + e.what();
+    return plain;
+  }
+  const double e_plain = energy(plain), e_guided = energy(*guided);
+  FeatureMap& kept = e_guided <= e_plain ? *guided : plain;
+  kept.features.tethers_guided = &kept == &*guided;
+  kept.features.tether_energies = {e_plain, e_guided};
+  return std::move(kept);
 }
 
 }  // namespace topomap::features

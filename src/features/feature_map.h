@@ -10,7 +10,9 @@
 // the two copies), so feature alignment there is up to homotopy. topomap aligns exactly by taking
 // what that construction does on one copy directly: every surface is cut along one tree made of
 // the feature curves joined in the user's order by tethers (shortest paths avoiding the other
-// features; a first tether to the boundary loop, which is itself a feature), which opens it into
+// features; a first tether to the boundary loop, which is itself a feature; relaxing genus 0,
+// the target's tethers also routed beside the images of the source's under a map made without
+// the tree, and the less distorted of the two maps kept), which opens it into
 // a disk whose boundary reads C1 T1 C2 ... Cn Cn^-1 ... T1^-1 C1^-1 (plus one unpaired boundary
 // side). Both surfaces go onto the same regular polygon for that word (param::word_domain) with
 // matching letters, are overlaid exactly and glued back along partner sides, which sews every
@@ -57,6 +59,14 @@ struct FeatureAlignment {
   long expected_doubled_genus = 0;         // 2g + n + b - 1 (n curves, b boundaries)
   std::optional<long> doubled_genus_source, doubled_genus_target;  // measured on each double cover
   std::size_t tethers = 0, source_tether_edges = 0, target_tether_edges = 0;
+  // Genus 0, relaxed: the target's tethers routed beside the source's images under a map made
+  // without the tree as well as on their own, the map with the lower mean symmetric Dirichlet
+  // kept: whether that was the guided one, both energies (unguided, guided; infinite: not
+  // certified), why there was no guide (empty: there was one, or none was tried) and its time.
+  bool tethers_guided = false;
+  std::vector<double> tether_energies;
+  std::string guide_status;
+  double guide_seconds = 0;
   std::vector<int> word;                   // the polygon's side letters
   std::size_t refinements = 0;             // midpoint refinements the genus >= 1 cut needed
   std::vector<bool> aligned;               // per feature

@@ -7,6 +7,7 @@
 #include "support/mesh_fixtures.h"
 
 #include <functional>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -188,6 +189,74 @@ BOOST_AUTO_TEST_CASE(cut_trees_open_the_surface_into_one_polygon) {
   // Too few features on a closed sphere.
   const std::string e = error_of([&] { cut_tree(cow, {curves[0]}); });
   BOOST_TEST(contains(e, "at least two features"));
+}
+
+// A guided tether runs beside its polyline, even where that is a detour: two points on the cow
+// joined through a third vertex ten edges off their shortest path.
+BOOST_AUTO_TEST_CASE(guided_tethers_follow_their_polyline) {
+  const mesh::Mesh cow = fixtures::load_fixture(kCow);
+  const std::vector<FeatureCurve> curves = resolve_curves(cow, specs_of({{10}, {1800}}), true);
+  CutTree plain = cut_tree(cow, curves);
+  // two points: their one tether, split in two at its middle
+  BOOST_TEST_REQUIRE(plain.tether_count() == 2u);
+  BOOST_TEST_REQUIRE(plain.split);
+  auto joined = [](CutTree& t) { t.paths.front().insert(t.paths.front().end(), t.paths[1].begin(), t.paths[1].end()); };
+  joined(plain);
+  // the detour: through the vertex farthest from the plain tether
+  const std::vector<char> none(cow.number_of_vertices(), 0);
+  auto distance_to = [&](const mesh::Point3& p, const std::vector<mesh::Point3>& line) {
+    double d = std::sqrt(CGAL::squared_distance(p, line.front()));
+    for (std::size_t i = 0; i + 1 < line.size(); ++i)
+      d = std::min(d, std::sqrt(CGAL::squared_distance(p, mesh::Kernel::Segment_3(line[i], line[i + 1]))));
+    return d;
+  };
+  auto points_of = [&](const topology::Loop& path) {
+    std::vector<mesh::Point3> line{cow.point(cow.source(path.front()))};
+    for (mesh::Halfedge h : path) line.push_back(cow.point(cow.target(h)));
+    return line;
+  };
+  const std::vector<mesh::Point3> plain_line = points_of(plain.paths.front());
+  double mean_edge = 0;
+  for (auto e : cow.edges()) mean_edge += std::sqrt(CGAL::squared_distance(cow.point(cow.vertex(e, 0)), cow.point(cow.vertex(e, 1))));
+  mean_edge /= static_cast<double>(cow.number_of_edges());
+  // a vertex about ten edges off the plain tether, as far from one point as from the other (so
+  // the detour's two legs arrive from different sides and do not run over each other)
+  const mesh::Point3 &pa = cow.point(curves[0].vertices.front()), &pb = cow.point(curves[1].vertices.front());
+  mesh::Vertex far = curves[0].vertices.front();
+  double best = std::numeric_limits<double>::infinity();
+  for (mesh::Vertex v : cow.vertices()) {
+    const mesh::Point3& p = cow.point(v);
+    const double score = std::abs(distance_to(p, plain_line) - 10 * mean_edge) +
+                         std::abs(std::sqrt(CGAL::squared_distance(p, pa)) - std::sqrt(CGAL::squared_distance(p, pb)));
+    if (score < best) {
+      best = score;
+      far = v;
+    }
+  }
+  const auto leg1 = shortest_path(cow, {curves[0].vertices.front()}, far, none), leg2 = shortest_path(cow, {far}, curves[1].vertices.front(), none);
+  BOOST_TEST_REQUIRE((leg1 && leg2));
+  std::vector<mesh::Point3> detour = points_of(*leg1);
+  const std::vector<mesh::Point3> second = points_of(*leg2);
+  detour.insert(detour.end(), second.begin() + 1, second.end());
+  const TetherGuide guide{detour};
+  CutTree guided = cut_tree(cow, curves, {}, {}, &guide);
+  BOOST_TEST((guided.role == plain.role));
+  joined(guided);
+  // every vertex of the guided tether near the detour, and the detour's far vertex near the tether
+  const std::vector<mesh::Point3> guided_line = points_of(guided.paths.front());
+  double worst = 0;
+  for (const mesh::Point3& p : guided_line) worst = std::max(worst, distance_to(p, detour));
+  BOOST_TEST_MESSAGE("guided tether: " << guided.paths.front().size() << " edges (plain " << plain.paths.front().size() << "), at most "
+                                       << worst / mean_edge << " mean edges from its polyline; the plain one passes "
+                                       << distance_to(cow.point(far), plain_line) / mean_edge << " from the far vertex");
+  BOOST_TEST(worst <= 2 * mean_edge);
+  BOOST_TEST(distance_to(cow.point(far), guided_line) <= 2 * mean_edge);
+  BOOST_TEST(distance_to(cow.point(far), plain_line) > 8 * mean_edge);
+  // the tree is still one simple path from the first point to the second
+  std::set<std::uint32_t> seen{cow.source(guided.paths.front().front()).idx()};
+  for (mesh::Halfedge h : guided.paths.front()) BOOST_TEST(seen.insert(cow.target(h).idx()).second);
+  BOOST_TEST((cow.source(guided.paths.front().front()) == curves[0].vertices.front()));
+  BOOST_TEST((cow.target(guided.paths.front().back()) == curves[1].vertices.front()));
 }
 
 BOOST_AUTO_TEST_CASE(a_boundary_joins_the_tree_as_one_unpaired_side) {

@@ -93,4 +93,41 @@ BOOST_AUTO_TEST_CASE(cow_onto_bull_with_eight_points) {
   BOOST_TEST(fm.map.distortion.symmetric_dirichlet.p95 < 30.0);
 }
 
+// A disc (nefertiti, one boundary) onto its deformed, shuffled copy with three points: the cut
+// tree's tethers on the target run beside the images of the source's under the featureless
+// disc map, so the relaxed map lands as near the truth as that map does (independent tethers
+// forced one shortest path onto another: 4x the error on the benchmark's devil).
+BOOST_AUTO_TEST_CASE(a_disc_with_three_points_follows_the_featureless_map) {
+  const mesh::Mesh a = fixtures::load_fixture({"nefertiti.off", true, 0});
+  const fixtures::DeformedCopy c = fixtures::deformed_copy(a, 5);
+  std::vector<std::uint32_t> in_b(c.order.size());
+  for (std::uint32_t i = 0; i < c.order.size(); ++i) in_b[c.order[i]] = i;
+  std::vector<FeatureCurve> sc, tc;
+  // interior vertices spread over the face
+  std::vector<std::uint32_t> interior;
+  for (mesh::Vertex v : a.vertices())
+    if (!a.is_border(v)) interior.push_back(v.idx());
+  for (std::size_t k : {interior.size() / 5, interior.size() / 2, 4 * interior.size() / 5}) {
+    sc.push_back(point_at(mesh::Vertex(interior[k])));
+    tc.push_back(point_at(mesh::Vertex(in_b[interior[k]])));
+  }
+  const FeatureMap featureless = map_with_features(a, c.b, {}, {});
+  const FeatureMap fm = map_with_features(a, c.b, sc, tc);
+  BOOST_TEST_REQUIRE(fm.map.certificate.valid(), fm.map.certificate.problem);
+  BOOST_TEST(fm.features.tethers_guided, fm.features.guide_status);
+  BOOST_TEST(fm.features.tethers == 3u);
+  BOOST_TEST(fm.features.boundaries_aligned.size() == 1u);
+  BOOST_TEST(fm.features.boundaries_aligned[0]);
+  check_points(fm, a, c.b);
+  const auto [mean, worst] = fixtures::ground_truth_error(fm.map, a, c);
+  const auto [mean0, worst0] = fixtures::ground_truth_error(featureless.map, a, c);
+  BOOST_TEST_MESSAGE("nefertiti, 3 points: ground-truth error mean " << mean << ", max " << worst << ", symmetric Dirichlet "
+                     << fm.map.distortion.symmetric_dirichlet.mean << " (no feature: " << mean0 << ", " << worst0 << ", "
+                     << featureless.map.distortion.symmetric_dirichlet.mean << ")");
+  BOOST_TEST(fm.map.relaxation.relaxed, fm.map.relaxation.status);
+  BOOST_TEST(mean <= std::max(0.01, 1.25 * mean0));
+  BOOST_TEST(worst <= std::max(0.05, 1.25 * worst0));
+  BOOST_TEST(fm.map.distortion.symmetric_dirichlet.mean <= 1.1);
+}
+
 BOOST_AUTO_TEST_SUITE_END()
