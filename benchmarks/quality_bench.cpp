@@ -22,7 +22,7 @@
 // bumpy torus at ~25k + ~25k vertices (the speed goal's size). Closed pairs are also mapped with
 // the same three spread points as landmarks (soft, relax/landmarks.h): auto-3lm (--homotopy auto
 // --landmarks) for genus >= 1, 3lm (--landmarks) for closed genus 0.
-// Usage: quality_bench [--csv FILE] [--work DIR] [--topomap PATH] [--only NAME]
+// Usage: quality_bench [--csv FILE] [--work DIR] [--topomap PATH] [--only NAME] [--modes M1,M2,...]
 #include "map/shape_alignment.h"
 #include "mesh/distortion.h"
 #include "mesh/load_mesh.h"
@@ -279,7 +279,7 @@ double truth_energy(const Pair& p) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string csv = "quality_bench.csv", only;
+  std::string csv = "quality_bench.csv", only, modes;
   fs::path work = fs::temp_directory_path() / "topomap_quality_bench";
   std::string topomap_binary = TOPOMAP_BINARY;
   for (int i = 1; i < argc; ++i) {
@@ -288,6 +288,7 @@ int main(int argc, char** argv) {
     else if (i + 1 < argc && a == "--work") work = argv[++i];
     else if (i + 1 < argc && a == "--topomap") topomap_binary = argv[++i];
     else if (i + 1 < argc && a == "--only") only = argv[++i];
+    else if (i + 1 < argc && a == "--modes") modes = "," + std::string(argv[++i]) + ",";
     else {
       std::cerr << "quality_bench: unknown argument " << a << '\n';
       return 2;
@@ -435,6 +436,7 @@ int main(int argc, char** argv) {
       std::ofstream(curves) << nlohmann::json{{"features", f}}.dump(1) << '\n';
     }
     for (const std::string mode : {"raw", "relaxed", "auto", "auto-3lm", "3lm", "3pt-raw", "3pt-rel", "6c-raw", "6c-rel"}) {
+      if (!modes.empty() && modes.find("," + mode + ",") == std::string::npos) continue;
       if (mode.starts_with("auto") && s.genus_zero) continue;  // genus 0 has one class
       if (mode == "3lm" && (!s.genus_zero || open)) continue;  // (landmarks are for closed surfaces)
       if ((mode.starts_with("3pt") || mode.starts_with("6c")) && !s.genus_zero) continue;
