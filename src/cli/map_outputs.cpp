@@ -240,6 +240,13 @@ bool write_map_outputs(const fs::path& dir, const MapRun& run, const std::vector
                        {"seam_crossings", {{"source", rr.source_seam_crossings}, {"target", rr.seam_crossings}}},
                        {"torus_class", rr.torus_class},
                        {"seconds", rr.seconds}};
+    if (m.sphere && rr.relaxed) {
+      auto e = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+      j["relaxation"]["sphere_start"] = {{"chosen", m.sphere->start},
+                                         {"energies", {{"own sphere", e(m.sphere->start_energies.own)},
+                                                       {"coarse to fine", e(m.sphere->start_energies.coarse_to_fine)}}},
+                                         {"both_relaxed", m.sphere->start_energies.both_relaxed}};
+    }
   }
   if (!options.relaxation.landmarks.empty()) {
     // Per landmark: where the map sends its source vertex, against its target vertex, over the
@@ -279,8 +286,10 @@ bool write_map_outputs(const fs::path& dir, const MapRun& run, const std::vector
                                           {"target", fa.doubled_genus_target ? json(*fa.doubled_genus_target) : json(nullptr)}};
     j["tethers"] = {{"count", fa.tethers}, {"source_edges", fa.source_tether_edges}, {"target_edges", fa.target_tether_edges},
                     {"guided", fa.tethers_guided}};
-    if (!fa.guide_status.empty()) j["tethers"]["guide_status"] = fa.guide_status;
-    if (fa.guide_seconds > 0) j["tethers"]["guide_seconds"] = fa.guide_seconds;
+    if (!fa.guide_status.empty() || fa.guide_seconds > 0) {
+      j["tethers"]["guide"] = {{"seconds", fa.guide_seconds}};
+      if (!fa.guide_status.empty()) j["tethers"]["guide"]["status"] = fa.guide_status;
+    }
     if (fa.tether_energies.size() == 2) {
       auto e = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
       j["tethers"]["energies"] = {{"unguided", e(fa.tether_energies[0])}, {"guided", e(fa.tether_energies[1])}};

@@ -274,7 +274,7 @@ class Hierarchy {
     if (!level.ok()) return false;
     std::vector<Vec3> x;
     for (std::uint32_t v : original) x.push_back(x_[v]);
-    even(level.mesh, x);
+    even(level.mesh, original, x);
     for (std::size_t i = 0; i < original.size(); ++i) x_[original[i]] = x[i];
     return orientation() > 0;
   }

@@ -11,6 +11,7 @@
 
 #include <Eigen/Dense>
 
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <vector>
@@ -18,8 +19,10 @@
 namespace topomap::relax {
 
 // Evens out `x` (unit vectors, one per vertex of `level`, no triangle turned over) in place and
-// must leave every triangle positive.
-using EvenSphere = std::function<void(const mesh::Mesh& level, std::vector<Eigen::Vector3d>& x)>;
+// must leave every triangle positive. `original[i]` is the vertex of the full mesh that level
+// vertex i is. (The caller may also move the level towards another surface: relax/sphere_map.h
+// relaxes the target's levels as maps onto the source.)
+using EvenSphere = std::function<void(const mesh::Mesh& level, const std::vector<std::uint32_t>& original, std::vector<Eigen::Vector3d>& x)>;
 
 // Positions on the unit sphere, one per vertex of `m`, every triangle positively oriented
 // (det(x_a, x_b, x_c) > 0 in the mesh's orientation); nullopt when the mesh cannot be collapsed

@@ -875,7 +875,7 @@ constexpr int kLevelIterations = 30;
 // Coarse to fine first, evened at every level (no crowding, and a few times faster than trying
 // poles); stereographic projection where a vertex finds no place (not seen on a valid mesh).
 Spherical initial_sphere(const Mesh& m, int side) {
-  const EvenSphere even = [](const Mesh& level, std::vector<Vec3>& x) {
+  const EvenSphere even = [](const Mesh& level, const std::vector<std::uint32_t>&, std::vector<Vec3>& x) {
     SphereMover mover(level, x);
     mover.aim(nullptr);
     iterate(mover, kLevelIterations, 1e-4);
@@ -1342,17 +1342,114 @@ std::vector<std::pair<double, Eigen::Matrix3d>> rotations(const SphereMover& mt,
   return candidates;
 }
 
+// The inverse map's energy: each source triangle against the triangle its corners' images on the
+// target span (both at unit area), area weighted, each capped at kInverseCap. It sees what the
+// map's own energy (target triangles against their corners' images) cannot: a protrusion of the
+// source swallowed inside one target triangle. Infinite when an image cannot be found.
+constexpr double kInverseCap = 1e3;
+double inverse_energy(const Mesh& source, const std::vector<Vec3>& xs, const Mesh& target, const SphereMover& mt) {
+  std::vector<Vec3> xt;  // in the source's frame (only to locate points)
+  for (const Vec3& x : mt.positions()) xt.push_back(mt.frame() * x);
+  const SourceSphere on_target(target, xt, 1 / std::sqrt(surface_area(target)));
+  const std::vector<std::array<Vertex, 3>> corners = face_corners(source);
+  const RestShapes rest = rest_shapes(source, corners, std::sqrt(1 / surface_area(source)));
+  std::vector<Point3> y(xs.size());
+  std::uint32_t hint = UINT32_MAX;
+  for (std::size_t v = 0; v < xs.size(); ++v) {
+    Vec3 q = Vec3::Zero();
+    if (!on_target.at(xs[v], hint, q)) return std::numeric_limits<double>::infinity();
+    y[v] = point(q);
+  }
+  double sum = 0, weight = 0;
+  for (std::size_t f = 0; f < corners.size(); ++f) {
+    const double e = face_energy(rest, f, y[corners[f][0].idx()], y[corners[f][1].idx()], y[corners[f][2].idx()]);
+    sum += rest.area[f] * std::min(kInverseCap, std::isfinite(e) ? e : kInverseCap);
+    weight += rest.area[f];
+  }
+  return sum / weight;
+}
+
+// The level at which the target's coarse-to-fine embedding stops evening itself out and becomes
+// a map onto the source: its rotation chosen there, every finer level relaxed as a map.
+constexpr std::size_t kMapLevelVertices = 1000;
+
+// The target built up coarse to fine as a map onto the source (in the manner of Praun and Hoppe
+// 2003): below kMapLevelVertices each level is evened on its own; at the first level above, the
+// rotation is chosen (candidates relaxed briefly, the least map energy kept); from then on every
+// level is relaxed against the source, so the map's large moves (a leg, a head) are made while
+// they involve few vertices. The pins / landmarks pull the level vertices that are already there.
+// nullopt when the target is too small for it, or an image cannot be found: the caller then turns
+// the target's own evened sphere into place instead.
+std::optional<SphereMover> map_coarse_to_fine(const Mesh& target, const SourceSphere& image, const std::vector<std::pair<std::uint32_t, Vec3>>& goals,
+                                              double pull, const SphereOptions& options, SphereReport& report) {
+  if (target.number_of_vertices() <= kMapLevelVertices * 5 / 4) return std::nullopt;
+  std::optional<Eigen::Matrix3d> frame;
+  bool failed = false;
+  int iterations = 0;
+  const EvenSphere even = [&](const Mesh& level, const std::vector<std::uint32_t>& original, std::vector<Vec3>& x) {
+    SphereMover mover(level, x);
+    auto evened = [&] {
+      mover.aim(nullptr);
+      iterate(mover, kLevelIterations, 1e-4);
+      x = mover.positions();
+    };
+    if (failed || (!frame && level.number_of_vertices() < kMapLevelVertices)) return evened();
+    std::vector<std::uint32_t> at(target.number_of_vertices(), UINT32_MAX);
+    for (std::size_t i = 0; i < original.size(); ++i) at[original[i]] = static_cast<std::uint32_t>(i);
+    std::vector<std::pair<std::uint32_t, Vec3>> level_goals;
+    for (const auto& [v, goal] : goals)
+      if (at[v] != UINT32_MAX) level_goals.emplace_back(at[v], goal);
+    if (!frame) {
+      evened();
+      if (!mover.aim(&image)) {
+        failed = true;
+        return;
+      }
+      std::optional<SphereMover> pick;
+      for (const auto& [e, r] : rotations(mover, {}, options.rotation_candidates)) {
+        SphereMover trial = mover;
+        trial.turn(r);
+        trial.pin(level_goals, pull);
+        if (!trial.aim(&image)) continue;
+        iterations += iterate(trial, kLevelIterations, options.tolerance);
+        if (!pick || trial.map_energy() < pick->map_energy()) pick = std::move(trial);
+      }
+      if (!pick) {
+        failed = true;
+        return;
+      }
+      frame = pick->frame();
+      x = pick->positions();
+      return;
+    }
+    mover.turn(*frame);
+    mover.pin(level_goals, pull);
+    if (!mover.aim(&image)) {
+      failed = true;
+      return evened();
+    }
+    iterations += iterate(mover, kLevelIterations, options.tolerance);
+    x = mover.positions();
+  };
+  std::optional<std::vector<Vec3>> x = progressive_sphere(target, even);
+  if (!x || failed || !frame) return std::nullopt;
+  SphereMover mt(target, std::move(*x));
+  mt.turn(*frame);
+  mt.pin(goals, pull);
+  if (!mt.aim(&image)) return std::nullopt;
+  report.energy_before = mt.map_energy();
+  report.iterations = iterations;
+  return mt;
+}
+
 }  // namespace
 
 SphereMap map_spheres(const mesh::Mesh& source, const mesh::Mesh& target, const SphereOptions& options, SphereReport& report) {
   const auto t0 = std::chrono::steady_clock::now();
-  SphereMover ms(source, initial_sphere(source, 0).x), mt(target, initial_sphere(target, 1).x);
+  SphereMover ms(source, initial_sphere(source, 0).x);
   ms.aim(nullptr);
-  mt.aim(nullptr);
   report.source_iterations = iterate(ms, options.max_iterations, options.tolerance);
-  report.target_iterations = iterate(mt, options.max_iterations, options.tolerance);
   const SourceSphere image(source, ms.positions(), 1 / std::sqrt(surface_area(source)));
-  if (!mt.aim(&image)) throw std::runtime_error("sphere: the target's images cannot be found on the source");
 
   // Pinned points: target vertex, and its partner's place on the source's sphere.
   std::vector<std::pair<std::uint32_t, Vec3>> goals;
@@ -1371,24 +1468,45 @@ SphereMap map_spheres(const mesh::Mesh& source, const mesh::Mesh& target, const 
       soft.emplace_back(l.target.idx(), ms.positions()[l.source.idx()]);
     }
   const double pull = goals.empty() ? kLandmarkPull / 4 : kPinWeight;
-  const std::vector<std::pair<double, Eigen::Matrix3d>> candidates = rotations(mt, goals.empty() ? soft : goals, options.rotation_candidates);
-  std::optional<SphereMover> best;
-  double best_energy = std::numeric_limits<double>::infinity();
-  for (const auto& [e, r] : candidates) {
-    SphereMover trial = mt;
-    trial.turn(r);
-    trial.pin(goals.empty() ? soft : goals, pull);
-    if (!trial.aim(&image)) continue;
-    const double before = trial.map_energy();
-    int done = options.relax ? iterate(trial, options.trial_iterations, options.tolerance) : 0;
-    if (trial.map_energy() < best_energy) {
-      best_energy = trial.map_energy();
-      report.energy_before = before;
-      report.iterations = done;
-      best = std::move(trial);
+  // Two starts: the target's own evened sphere turned into place (the rotation candidates
+  // relaxed briefly, the best kept) and, relaxing, the target built up coarse to fine as a map
+  // onto the source (given as many full-level steps); the lower map energy goes on. The first
+  // is the better where both spheres even out alike, the second where they sit in different
+  // minima (a leg of one where the other has a flank).
+  std::optional<SphereMover> best, coarse;
+  int coarse_iterations = 0;
+  double coarse_before = 0;
+  {
+    SphereMover mt(target, initial_sphere(target, 1).x);
+    mt.aim(nullptr);
+    report.target_iterations = iterate(mt, options.max_iterations, options.tolerance);
+    if (!mt.aim(&image)) throw std::runtime_error("sphere: the target's images cannot be found on the source");
+    const std::vector<std::pair<double, Eigen::Matrix3d>> candidates = rotations(mt, goals.empty() ? soft : goals, options.rotation_candidates);
+    double best_energy = std::numeric_limits<double>::infinity();
+    for (const auto& [e, r] : candidates) {
+      SphereMover trial = mt;
+      trial.turn(r);
+      trial.pin(goals.empty() ? soft : goals, pull);
+      if (!trial.aim(&image)) continue;
+      const double before = trial.map_energy();
+      int done = options.relax ? iterate(trial, options.trial_iterations, options.tolerance) : 0;
+      if (trial.map_energy() < best_energy) {
+        best_energy = trial.map_energy();
+        report.energy_before = before;
+        report.iterations = done;
+        best = std::move(trial);
+      }
     }
   }
-  if (!best) throw std::runtime_error("sphere: no rotation gave the target images on the source");
+  if (options.relax) {
+    SphereReport c;
+    coarse = map_coarse_to_fine(target, image, goals.empty() ? soft : goals, pull, options, c);
+    if (coarse) {
+      coarse_iterations = c.iterations + iterate(*coarse, options.trial_iterations, options.tolerance);
+      coarse_before = c.energy_before;
+    }
+  }
+  if (!best && !coarse) throw std::runtime_error("sphere: no rotation gave the target images on the source");
   // Pinned points still away from their partners: dragged there by smooth fields on the sphere
   // (no triangle turning over), the map relaxed between drags with the pins held; after the full
   // relaxation (which holds them only nearly) dragged back, then put there exactly.
@@ -1397,18 +1515,59 @@ SphereMap map_spheres(const mesh::Mesh& source, const mesh::Mesh& target, const 
   double width = 1.0;  // radians; the pins' nearest pair apart at most
   for (std::size_t i = 0; i < goals.size(); ++i)
     for (std::size_t j = 0; j < i; ++j) width = std::min(width, 0.6 * std::atan2(places[i].cross(places[j]).norm(), places[i].dot(places[j])));
-  auto drag_pins = [&](int relaxing) {
-    for (int round = 0; !goals.empty() && round < 40 && best->pin_residual() > 1e-12; ++round, ++report.pin_rounds) {
-      best->pin(goals, kHoldWeight);
-      if (best->drag(places, width) == 0) break;
-      best->hold_pins();
-      if (options.relax && relaxing > 0) report.iterations += iterate(*best, relaxing, options.tolerance);
+  auto drag_pins = [&](SphereMover& m, int relaxing, int& iterations, int& rounds) {
+    for (int round = 0; !goals.empty() && round < 40 && m.pin_residual() > 1e-12; ++round, ++rounds) {
+      m.pin(goals, kHoldWeight);
+      if (m.drag(places, width) == 0) break;
+      m.hold_pins();
+      if (options.relax && relaxing > 0) iterations += iterate(m, relaxing, options.tolerance);
     }
-    best->pin(goals, kHoldWeight);
+    m.pin(goals, kHoldWeight);
   };
-  if (!goals.empty()) drag_pins(kIterationsPerDrag);
-  if (options.relax) report.iterations += iterate(*best, options.max_iterations, options.tolerance);
-  if (!goals.empty()) drag_pins(0);
+  auto finish = [&](SphereMover& m, int& iterations, int& rounds) {
+    if (!goals.empty()) drag_pins(m, kIterationsPerDrag, iterations, rounds);
+    if (options.relax) iterations += iterate(m, options.max_iterations, options.tolerance);
+    if (!goals.empty()) drag_pins(m, 0, iterations, rounds);
+  };
+  // Both starts relaxed to the end when their energies are this close (which is the lower after
+  // a few steps does not tell which ends lower); else the lower one alone.
+  constexpr double kCloseStarts = 0.05;
+  // Judged both ways: the map's energy and its inverse's (which sees what the first cannot).
+  auto judged = [&](const SphereMover& m) { return (m.map_energy() + inverse_energy(source, ms.positions(), target, m)) / 2; };
+  if (best && coarse) {
+    const double e_own = judged(*best), e_coarse = judged(*coarse);
+    report.start_energies.own = e_own;
+    report.start_energies.coarse_to_fine = e_coarse;
+    if (std::abs(e_own - e_coarse) <= kCloseStarts * std::min(e_own, e_coarse)) {
+      int rounds = 0;
+      finish(*coarse, coarse_iterations, rounds);
+      finish(*best, report.iterations, report.pin_rounds);
+      report.start_energies.both_relaxed = true;
+      if (judged(*coarse) < judged(*best)) {
+        best = std::move(coarse);
+        report.iterations = coarse_iterations;
+        report.energy_before = coarse_before;
+        report.pin_rounds = rounds;
+        report.start = "coarse to fine";
+      }
+    } else {
+      if (e_coarse < e_own) {
+        best = std::move(coarse);
+        report.iterations = coarse_iterations;
+        report.energy_before = coarse_before;
+        report.start = "coarse to fine";
+      }
+      finish(*best, report.iterations, report.pin_rounds);
+    }
+  } else {
+    if (!best) {
+      best = std::move(coarse);
+      report.iterations = coarse_iterations;
+      report.energy_before = coarse_before;
+      report.start = "coarse to fine";
+    }
+    finish(*best, report.iterations, report.pin_rounds);
+  }
   report.pin_residual = goals.empty() ? 0 : best->pin_residual();
   if (!goals.empty() && !best->snap_pins())
     throw std::runtime_error("sphere: a point feature cannot be put onto its partner without a triangle turning over (" +

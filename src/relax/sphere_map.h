@@ -22,6 +22,16 @@
 //    SO(3), each judged by the map's energy on sampled target triangles (each against the
 //    triangle its corners' images span on the source, capped), the best few refined, relaxed
 //    briefly, and the best relaxed on.
+//    Relaxing, a second start: the target built up coarse to fine again, evened on its own up
+//    to 1000 vertices, its rotation chosen there the same way, and every finer level relaxed as
+//    a map onto the source as in 4 (large moves, a leg of one onto a leg of the other, made while
+//    few vertices take part). Both starts get the same few full-level steps and are judged by the
+//    mean of the map's energy and its inverse's (each source triangle against its corners' images
+//    on the target, which sees a protrusion swallowed inside one target triangle); the lower goes
+//    on, or, within 5% of each other, both are relaxed to the end and the lower kept. The first
+//    start is the better where both spheres even out alike (homer), the second where they settle
+//    in different minima (libcgal-demo's cow against its remeshed copy: 8.9% -> 1.1% of the
+//    diagonal from the truth).
 // 4. The map is relaxed: the target's vertices move on the source's sphere, each target
 //    triangle measured against its images' chord triangle on the source (both at unit area),
 //    plus a small share of its own sphere energy as a barrier, never letting a triangle turn.
@@ -46,6 +56,7 @@
 #include "relax/landmarks.h"
 
 #include <array>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -75,6 +86,16 @@ struct SphereReport {
   double energy_after = 0;
   int pin_rounds = 0;         // drags that took the pins to their partners
   double pin_residual = 0;    // the largest angle (on the sphere) from a pin to its partner before it was put there
+  // The start the map was relaxed from: "own sphere" (the target's evened sphere turned into
+  // place) or "coarse to fine" (the target built up as a map onto the source), each one's energy
+  // after the same few steps (the mean of the map's and its inverse's symmetric Dirichlet; NaN
+  // for both when only one start was made: not relaxing, or a target too small), and whether both were relaxed to the end (they were that close; the lower final
+  // energy kept).
+  std::string start = "own sphere";
+  struct {
+    double own = std::numeric_limits<double>::quiet_NaN(), coarse_to_fine = std::numeric_limits<double>::quiet_NaN();
+    bool both_relaxed = false;
+  } start_energies;
   double seconds = 0;
 };
 

@@ -13,6 +13,10 @@
 #include "support/mesh_fixtures.h"
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
 #include <cmath>
 #include <random>
 
@@ -195,8 +199,35 @@ BOOST_AUTO_TEST_CASE(the_remeshed_cow_embeds_and_maps) {
   BOOST_TEST(m.sphere->energy_after <= m.sphere->energy_before);
   BOOST_TEST(m.meta.source_vertex_at.size() >= cow.number_of_vertices());
   BOOST_TEST(m.meta.target_vertex_at.size() >= remeshed.number_of_vertices());
-  BOOST_TEST_MESSAGE("cow -> cow remeshed: symmetric Dirichlet " << m.distortion.symmetric_dirichlet.mean << " (map energy "
-                                                                 << m.sphere->energy_before << " -> " << m.sphere->energy_after << ")");
+  // Against the truth (data/cow_remeshed_truth.csv, quality_bench's: each remeshed vertex's true
+  // preimage on the cow): the two evened spheres sit in different minima, so the target's own
+  // sphere turned into place relaxed to 8.9% of the diagonal; built up coarse to fine as a map
+  // onto the cow it lands 1.1% (the bench's figure, measured on the target).
+  std::ifstream truth(std::filesystem::path(TOPOMAP_DATA_DIR) / "cow_remeshed_truth.csv");
+  BOOST_TEST_REQUIRE(truth.good());
+  std::string line;
+  std::getline(truth, line);  // header
+  const double diagonal = mesh::compute_topology_report(cow).bbox_diagonal;
+  double mean = 0, worst = 0;
+  std::size_t n = 0;
+  while (std::getline(truth, line)) {
+    std::istringstream row(line);
+    std::string field[4];
+    for (std::string& f : field) std::getline(row, f, ',');
+    const mesh::Vertex mv = m.meta.target_vertex_at.at(std::stoul(field[0]));
+    const double e = std::sqrt(CGAL::squared_distance(m.meta.mesh.point(mv), mesh::Point3(std::stod(field[1]), std::stod(field[2]), std::stod(field[3])))) / diagonal;
+    mean += e;
+    worst = std::max(worst, e);
+    ++n;
+  }
+  BOOST_TEST_REQUIRE(n == remeshed.number_of_vertices());
+  mean /= static_cast<double>(n);
+  BOOST_TEST_MESSAGE("cow -> cow remeshed: ground-truth error mean " << mean << ", max " << worst << "; symmetric Dirichlet "
+                     << m.distortion.symmetric_dirichlet.mean << " (map energy " << m.sphere->energy_before << " -> "
+                     << m.sphere->energy_after << "), start " << m.sphere->start);
+  BOOST_TEST(m.sphere->start == "coarse to fine");
+  BOOST_TEST(mean <= 0.02);
+  BOOST_TEST(worst <= 0.2);
 }
 
 // The sphere embedding alone (coarse to fine, each level evened): every triangle of the remeshed
@@ -223,7 +254,7 @@ BOOST_AUTO_TEST_CASE(the_sphere_embedding_turns_no_triangle_over) {
     for (const auto& p : x) BOOST_TEST(std::abs(std::hypot(p[0], p[1], p[2]) - 1) < 1e-12);
     BOOST_TEST(turned(m, x) == 0u);
   }
-  const relax::EvenSphere nothing = [](const mesh::Mesh&, std::vector<Eigen::Vector3d>&) {};
+  const relax::EvenSphere nothing = [](const mesh::Mesh&, const std::vector<std::uint32_t>&, std::vector<Eigen::Vector3d>&) {};
   BOOST_TEST(!relax::progressive_sphere(fixtures::load_fixture({"torus.off", false, 1}), nothing).has_value());
 }
 
