@@ -1470,9 +1470,9 @@ SphereMap map_spheres(const mesh::Mesh& source, const mesh::Mesh& target, const 
   const double pull = goals.empty() ? kLandmarkPull / 4 : kPinWeight;
   // Two starts: the target's own evened sphere turned into place (the rotation candidates
   // relaxed briefly, the best kept) and, relaxing, the target built up coarse to fine as a map
-  // onto the source (given as many full-level steps); the lower map energy goes on. The first
-  // is the better where both spheres even out alike, the second where they sit in different
-  // minima (a leg of one where the other has a flank).
+  // onto the source (given as many full-level steps), judged below. The first is the better
+  // where both spheres even out alike, the second where they sit in different minima (a leg of
+  // one where the other has a flank).
   std::optional<SphereMover> best, coarse;
   int coarse_iterations = 0;
   double coarse_before = 0;
