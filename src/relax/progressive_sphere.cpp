@@ -2,6 +2,7 @@
 
 #include "mesh/build_mesh.h"
 #include "mesh/interrupt.h"
+#include "relax/sphere_vectors.h"
 
 #include <algorithm>
 #include <array>
@@ -13,11 +14,10 @@
 namespace topomap::relax {
 namespace {
 
-using Vec3 = Eigen::Vector3d;
+using sphere::det3;
+using sphere::Vec3;
+using sphere::vec;
 using Corners = std::array<std::uint32_t, 3>;
-
-double det3(const Vec3& a, const Vec3& b, const Vec3& c) { return a.dot(b.cross(c)); }
-Vec3 vec(const mesh::Point3& p) { return {p.x(), p.y(), p.z()}; }
 
 // One half-edge collapse u -> v: the two faces on the edge die, u's other faces take v instead.
 struct Collapse {

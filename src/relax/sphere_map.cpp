@@ -3,6 +3,7 @@
 #include "mesh/build_mesh.h"
 #include "relax/local_global.h"
 #include "relax/progressive_sphere.h"
+#include "relax/sphere_vectors.h"
 #include "topology/cut_mesh.h"
 #include "mesh/interrupt.h"
 
@@ -25,12 +26,11 @@ using mesh::Halfedge;
 using mesh::Mesh;
 using mesh::Point3;
 using mesh::Vertex;
-using Vec3 = Eigen::Vector3d;
 using Location = topology::InputLocation;
-
-double det3(const Vec3& a, const Vec3& b, const Vec3& c) { return a.dot(b.cross(c)); }
-Vec3 vec(const Point3& p) { return {p.x(), p.y(), p.z()}; }
-Point3 point(const Vec3& v) { return Point3(v[0], v[1], v[2]); }
+using sphere::det3;
+using sphere::point;
+using sphere::Vec3;
+using sphere::vec;
 
 std::vector<std::array<Vertex, 3>> face_corners(const Mesh& m) {
   std::vector<std::array<Vertex, 3>> c(m.number_of_faces());
@@ -693,12 +693,16 @@ class SphereMover {
       const Vec3 old = x_[v];
       double best = star_energy(v);
       Vec3 best_at = old, mean = Vec3::Zero();
+      // the ring's vertices once each (every one is in two star faces), then their mean
+      std::vector<std::uint32_t> seen;
       std::vector<Vec3> ring;
       for (std::uint32_t f : star_[v])
         for (Vertex w : corners_[f])
           if (w.idx() != v) {
-            ring.push_back(x_[w.idx()]);
             mean += x_[w.idx()];
+            if (std::find(seen.begin(), seen.end(), w.idx()) != seen.end()) continue;
+            seen.push_back(w.idx());
+            ring.push_back(x_[w.idx()]);
           }
       ring.push_back(mean.normalized());
       for (const Vec3& w : ring)
