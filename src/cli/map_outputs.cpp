@@ -236,10 +236,14 @@ bool write_map_outputs(const fs::path& dir, const MapRun& run, const std::vector
                        {"energy_relaxed", rr.relaxed ? json(rr.energy_after) : json(nullptr)},
                        {"source_evened", rr.source_relaxed},
                        {"source_status", rr.source_relaxed ? std::string("evened") : rr.source_status},
-                       {"iterations", {{"source", rr.source_iterations}, {"target", rr.target_iterations}, {"map", rr.iterations}}},
+                       {"iterations", {{"source", rr.source_iterations}, {"target", rr.target_iterations}, {"map", rr.iterations}, {"back", rr.back_iterations}}},
                        {"seam_crossings", {{"source", rr.source_seam_crossings}, {"target", rr.seam_crossings}}},
                        {"torus_class", rr.torus_class},
                        {"seconds", rr.seconds}};
+    if (rr.relaxed && rr.energy_symmetric_before > 0)  // (genus >= 1 on its polygon: relax_map stage 4)
+      j["relaxation"]["back"] = {{"source_moved", rr.source_moved},
+                                 {"status", rr.source_moved ? std::string("moved") : rr.back_status},
+                                 {"energy_symmetric", {{"before", rr.energy_symmetric_before}, {"after", rr.energy_symmetric_after}}}};
     if (m.sphere && rr.relaxed) {
       auto e = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
       j["relaxation"]["sphere_start"] = {{"chosen", m.sphere->start},

@@ -557,9 +557,11 @@ struct RawEmbeddings {
 };
 
 // Stages 2 and 2b: both embeddings, tau, the relaxation and the predicted f*. When `raw` is
-// given and the map was relaxed in the raw map's class, the raw embeddings are kept there.
+// given and the map was relaxed in the raw map's class, the raw embeddings are kept there; when
+// `unmoved` is given and the relaxation moved the source against the relaxed target, the source
+// before that is kept there.
 SurfaceMap embed_and_relax(const topology::BasisSet& ss, const topology::BasisSet& ts, const MapOptions& options,
-                           std::optional<RawEmbeddings>* raw = nullptr) {
+                           std::optional<RawEmbeddings>* raw = nullptr, std::optional<param::DiskEmbedding>* unmoved = nullptr) {
   SurfaceMap out;
   out.genus = static_cast<int>(ss.bases.at(0).loops.size() / 2);
   if (static_cast<int>(ts.bases.at(0).loops.size() / 2) != out.genus) throw std::invalid_argument("genus differs");
@@ -584,6 +586,7 @@ SurfaceMap embed_and_relax(const topology::BasisSet& ss, const topology::BasisSe
     t0 = std::chrono::steady_clock::now();
     if (std::optional<relax::RelaxedMap> relaxed = relax::relax_map(out.source, out.target, options.relaxation, out.relaxation)) {
       if (raw && out.relaxation.torus_class == std::array<long, 4>{1, 0, 0, 1}) *raw = RawEmbeddings{std::move(out.source), std::move(out.target)};
+      if (unmoved && relaxed->unmoved_source) *unmoved = std::move(relaxed->unmoved_source);
       out.source = std::move(relaxed->source);
       out.target = std::move(relaxed->target);
       out.certificate.source_embedding_injective = out.source.certificate.valid();
@@ -620,6 +623,7 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
   const int genus = static_cast<int>(ss.bases.at(0).loops.size() / 2);
   SurfaceMap out;
   std::optional<RawEmbeddings> raw;
+  std::optional<param::DiskEmbedding> unmoved;
   if (options.homotopy_auto && genus >= 2) {
     // Every rotation of the default bases (relaxed if asked); the least energy kept (landmarks
     // first, when given).
@@ -640,7 +644,7 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
   } else {
     MapOptions o = options;
     if (options.homotopy_auto && genus == 1) o.relaxation.choose_torus_class = true;
-    out = embed_and_relax(ss, ts, o, options.preview ? nullptr : &raw);
+    out = embed_and_relax(ss, ts, o, options.preview ? nullptr : &raw, options.preview ? nullptr : &unmoved);
     for (const relax::RelaxReport::Candidate& c : out.relaxation.candidates) {
       const auto& a = c.torus_class;
       out.candidates.push_back({Matrix{{a[3], -a[2]}, {-a[1], a[0]}}, c.energy, true});
@@ -653,16 +657,19 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
     GluedOverlay glued_overlay;
     if (overlay_and_glue(out, glued_overlay, 0)) measure_homology(out, glued_overlay, ss, ts);
   }
-  if (raw) {
-    // The relaxation lowers its own energy; the raw map of the same class stays when the
-    // distortion measured on its meta-mesh is lower still (or the relaxed map failed).
+  // The relaxation lowers its own energies, which see the map at the vertices only. The maps
+  // of the same class it passed through are measured on their meta-meshes too, and the lowest
+  // distortion stays (landmarks first, when given; a certified map before one that is not):
+  // the relaxed map without its last stage (the source moved against the relaxed target), then
+  // the raw map.
+  auto measured = [&](param::DiskEmbedding source, param::DiskEmbedding target) {
     SurfaceMap alt;
     alt.genus = out.genus;
     alt.rotate = out.rotate;
     alt.source_basis = out.source_basis;
     alt.target_basis = out.target_basis;
-    alt.source = std::move(raw->source);
-    alt.target = std::move(raw->target);
+    alt.source = std::move(source);
+    alt.target = std::move(target);
     alt.source_input = alt.source.sliced.input_location;
     alt.target_input = alt.target.sliced.input_location;
     alt.predicted = out.predicted;
@@ -670,27 +677,47 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
     alt.certificate.target_embedding_injective = alt.target.certificate.valid();
     alt.timings = out.timings;
     alt.relaxation = out.relaxation;
-    raw.reset();
+    alt.candidates = out.candidates;
     GluedOverlay glued_overlay;
     if (overlay_and_glue(alt, glued_overlay, 0)) measure_homology(alt, glued_overlay, ss, ts);
-    const double relaxed = out.distortion.symmetric_dirichlet.mean, kept = alt.distortion.symmetric_dirichlet.mean;
-    // (with landmarks, the relaxed map also stays when it is clearly nearer them)
+    return alt;
+  };
+  // Keeps alt instead of out when it measures better (the status then says why); both
+  // overlays' times are counted either way.
+  auto keep_better = [&](SurfaceMap alt, const std::string& what, const std::string& rival) -> std::optional<std::string> {
+    const double current = out.distortion.symmetric_dirichlet.mean, other = alt.distortion.symmetric_dirichlet.mean;
     measure_landmarks(out, options.relaxation.landmarks);
     measure_landmarks(alt, options.relaxation.landmarks);
-    const bool raw_wins = relax::choose_candidate({{out.landmark_mean(), relaxed}, {alt.landmark_mean(), kept}}) == 1 || kept == relaxed;
-    if (alt.certificate.valid() && (!out.certificate.valid() || raw_wins)) {
-      alt.relaxation.relaxed = false;
-      alt.relaxation.status = out.certificate.valid() ? "raw kept: its measured symmetric Dirichlet energy (" + std::to_string(kept) +
-                                                            ") is below the relaxed map's (" + std::to_string(relaxed) + ")"
-                                                      : "raw kept: the relaxed map failed its certificate (" + out.certificate.problem + ")";
-      alt.timings.overlay += out.timings.overlay;
-      alt.timings.metamesh += out.timings.metamesh;
-      alt.timings.homology += out.timings.homology;
-      out = std::move(alt);
-    } else {
-      out.timings.overlay += alt.timings.overlay;
-      out.timings.metamesh += alt.timings.metamesh;
-      out.timings.homology += alt.timings.homology;
+    const bool wins = relax::choose_candidate({{out.landmark_mean(), current}, {alt.landmark_mean(), other}}) == 1 || other == current;
+    const bool keep = alt.certificate.valid() && (!out.certificate.valid() || wins);
+    SurfaceMap& kept = keep ? alt : out;
+    const SurfaceMap& dropped = keep ? out : alt;
+    kept.timings.overlay += dropped.timings.overlay;
+    kept.timings.metamesh += dropped.timings.metamesh;
+    kept.timings.homology += dropped.timings.homology;
+    if (!keep) return std::nullopt;
+    const std::string why = out.certificate.valid() ? what + " kept: its measured symmetric Dirichlet energy (" + std::to_string(other) +
+                                                          ") is below " + rival + "'s (" + std::to_string(current) + ")"
+                                                    : what + " kept: " + rival + " failed its certificate (" + out.certificate.problem + ")";
+    out = std::move(alt);
+    return why;
+  };
+  if (unmoved) {
+    param::DiskEmbedding target = out.target;
+    SurfaceMap before_back = measured(std::move(*unmoved), std::move(target));
+    unmoved.reset();
+    if (std::optional<std::string> why = keep_better(std::move(before_back), "the map before the source moved back", "the map after")) {
+      out.relaxation.source_moved = false;
+      out.relaxation.energy_symmetric_after = out.relaxation.energy_symmetric_before;
+      out.relaxation.back_status = *why;
+    }
+  }
+  if (raw) {
+    RawEmbeddings r = std::move(*raw);
+    raw.reset();
+    if (std::optional<std::string> why = keep_better(measured(std::move(r.source), std::move(r.target)), "raw", "the relaxed map")) {
+      out.relaxation.relaxed = false;
+      out.relaxation.status = *why;
     }
   }
   return out;

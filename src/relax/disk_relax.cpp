@@ -412,7 +412,7 @@ std::optional<RelaxedMap> relax_disk_map(const param::DiskEmbedding& source, con
   report.energy_after = m ? after : report.energy_before;
   if (!m) return done(std::nullopt, "not relaxed: " + why);
   if (!(after < report.energy_before)) return done(std::nullopt, "not relaxed: relaxing did not lower the energy of the raw map");
-  return done(RelaxedMap{s ? std::move(*s) : source, std::move(*m)}, {});
+  return done(RelaxedMap{s ? std::move(*s) : source, std::move(*m), std::nullopt}, {});
 }
 
 }  // namespace topomap::relax

@@ -1209,6 +1209,10 @@ MapMeasure measure_map(const param::DiskEmbedding& source, const param::DiskEmbe
 
 double map_energy(const param::DiskEmbedding& source, const param::DiskEmbedding& target) { return measure_map(source, target, {}).energy; }
 
+double symmetric_energy(const param::DiskEmbedding& source, const param::DiskEmbedding& target) {
+  return (map_energy(source, target) + map_energy(target, source)) / 2;
+}
+
 std::optional<RelaxedMap> relax_map(const param::DiskEmbedding& source, const param::DiskEmbedding& target, const RelaxOptions& options,
                                     RelaxReport& report) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -1237,23 +1241,22 @@ std::optional<RelaxedMap> relax_map(const param::DiskEmbedding& source, const pa
   std::optional<param::DiskEmbedding> even_source;
   Eigen::Matrix2d source_metric = Eigen::Matrix2d::Identity();
   std::vector<double> source_field(32 * 32, 0.0);
-  {
-    Relaxation s(source);
-    if (s.initialize().empty()) {
-      report.source_iterations = iterate(s, options);
-      if (source.domain.genus == 1) {
-        source_metric = s.flat_metric();
-        s.aim(nullptr);  // (the rest shapes at unit area for the field)
-        source_field = s.area_field(32);
-      }
-      std::string why;
-      if (report.source_iterations > 0) {
-        s.keep_off_seams();
-        even_source = s.cut(why, report.source_seam_crossings);
-      }
-      report.source_relaxed = even_source.has_value();
-      if (!even_source) report.source_status = why.empty() ? "no lower energy" : why;
+  Relaxation s(source);  // (kept: it moves again in stage 4)
+  const bool source_moves = s.initialize().empty();
+  if (source_moves) {
+    report.source_iterations = iterate(s, options);
+    if (source.domain.genus == 1) {
+      source_metric = s.flat_metric();
+      s.aim(nullptr);  // (the rest shapes at unit area for the field)
+      source_field = s.area_field(32);
     }
+    std::string why;
+    if (report.source_iterations > 0) {
+      s.keep_off_seams();
+      even_source = s.cut(why, report.source_seam_crossings);
+    }
+    report.source_relaxed = even_source.has_value();
+    if (!even_source) report.source_status = why.empty() ? "no lower energy" : why;
   }
   const param::DiskEmbedding& src = even_source ? *even_source : source;
   // 2. The target: first the same against the polygon (a good start), then against the source.
@@ -1418,7 +1421,48 @@ std::optional<RelaxedMap> relax_map(const param::DiskEmbedding& source, const pa
     report.landmark_error = raw_landmark_error;
     return done(std::nullopt);
   }
-  return done(RelaxedMap{even_source ? std::move(*even_source) : source, std::move(*cut)});
+  RelaxedMap out{even_source ? std::move(*even_source) : source, std::move(*cut), std::nullopt};
+  // 4. The source relaxed against the relaxed target: the same map seen from the other side,
+  //    its energy measured on the source's triangles (each against the triangle its vertices'
+  //    images span on the target). The target's triangles alone see the map only at the target's
+  //    vertices; between them the source's parameterization bends it, which its own triangles
+  //    see. Kept when the two sides' mean energy goes down.
+  const double both_before = symmetric_energy(out.source, out.target);
+  report.energy_symmetric_before = report.energy_symmetric_after = both_before;
+  {
+    Relaxation& back = s;  // where the source's evening left it (one cut of the source, not two)
+    const SourceImage onto(out.target, scale_to_unit_area(out.target));
+    if (source_moves && back.aim(&onto)) {
+      std::vector<Landmark> swapped;
+      for (const Landmark& l : options.landmarks) swapped.push_back({l.target, l.source});
+      std::vector<std::pair<std::uint32_t, Point3>> back_pulled;
+      if (landmarks && resolve_landmarks(swapped, out.target, source, scale_to_unit_area(out.target), back_pulled)) {
+        back.pull(std::move(back_pulled), kLandmarkPull / (onto.diagonal * onto.diagonal));
+        back.aim(&onto);
+      }
+      report.back_iterations = iterate(back, options);
+      std::string why;
+      std::size_t crossings = 0;
+      std::optional<param::DiskEmbedding> moved;
+      if (report.back_iterations > 0) {
+        back.keep_off_seams();
+        moved = back.cut(why, crossings);
+      }
+      const double both_after = moved ? symmetric_energy(*moved, out.target) : both_before;
+      if (report.back_iterations == 0) report.back_status = "no lower energy";
+      else if (!moved) report.back_status = why;
+      else if (!(both_after < both_before)) report.back_status = "both sides' energy at the vertices did not go down";
+      else {
+        out.unmoved_source = std::move(out.source);
+        out.source = std::move(*moved);
+        report.energy_symmetric_after = both_after;
+        report.source_moved = true;
+      }
+    } else {
+      report.back_status = "the source could not be placed on the relaxed target";
+    }
+  }
+  return done(std::move(out));
 }
 
 }  // namespace topomap::relax

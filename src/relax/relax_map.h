@@ -14,14 +14,19 @@
 // by the boost that takes it to the disk's centre, where Klein's metric is Euclidean to first
 // order), so no chart and no seam is preferred.
 //
-// Three stages, each minimizing a symmetric Dirichlet energy by local-global steps (Rabinovich
+// Four stages, each minimizing a symmetric Dirichlet energy by local-global steps (Rabinovich
 // et al., "Scalable locally injective mappings", 2017) with a line search that stops short of
 // the first chart triangle to flip (Smith and Schaefer 2015) and accepts a step only when the
 // energy goes down: the source's parameterization onto the polygon is evened out, then the
 // target's, then the map itself (each target triangle against the triangle its vertices' images
 // span on the source, both at unit area, the images found by point location in the source's
 // embedding, plus a small share of the target parameterization's energy as a barrier against
-// chart triangles the chords do not see flatten). Floating point: nothing here decides topology.
+// chart triangles the chords do not see flatten), then the same map from the other side: the source moves against the
+// relaxed target, each source triangle against its vertices' images there. The target's
+// triangles see the map only at the target's vertices; between them the source's
+// parameterization bends it, which the source's triangles see. The last stage is kept when the
+// mean of both sides' energies (symmetric_energy) goes down, and both maps are handed back for
+// the caller to measure on their meta-meshes. Floating point: nothing here decides topology.
 //
 // The results are cut again along the polygon's sides: every edge the seams cross gets a vertex
 // there (on the edge, so the geometry is unchanged), the polygon's corner point becomes a vertex
@@ -65,6 +70,10 @@ struct RelaxReport {
   double energy_before = 0;      // symmetric Dirichlet of the raw map (target triangles against their images' chords on the source)
   double energy_after = 0;       // the same for the relaxed map
   int source_iterations = 0, target_iterations = 0, iterations = 0;  // source evened, target evened, map relaxed
+  int back_iterations = 0;       // the source relaxed against the relaxed target
+  bool source_moved = false;     // ... and kept
+  std::string back_status;       // why not, when not
+  double energy_symmetric_before = 0, energy_symmetric_after = 0;  // symmetric_energy before and after that
   bool source_relaxed = false;   // the source's embedding was evened out (else the raw one is used)
   std::string source_status;     // why not, when not
   std::size_t source_seam_crossings = 0, seam_crossings = 0;  // edges split where the seams now cross them
@@ -83,6 +92,9 @@ struct RelaxReport {
 
 struct RelaxedMap {
   param::DiskEmbedding source, target;
+  // When stage 4 moved the source: the source as it was before (evened, or the raw one), for
+  // the caller to measure both on their meta-meshes (the energies here see the map at vertices).
+  std::optional<param::DiskEmbedding> unmoved_source;
 };
 
 // \pre source and target embedded (certified) on the same canonical polygon of genus >= 1, both
@@ -97,6 +109,10 @@ std::optional<RelaxedMap> relax_map(const param::DiskEmbedding& source, const pa
 // The energy above of a map as it stands (the target's embedding against the source's, both
 // unchanged), or NaN when a target vertex cannot be placed on the source.
 double map_energy(const param::DiskEmbedding& source, const param::DiskEmbedding& target);
+
+// The mean of map_energy both ways: the target's triangles against their images on the source,
+// and the source's against theirs on the target.
+double symmetric_energy(const param::DiskEmbedding& source, const param::DiskEmbedding& target);
 
 // The same, and the landmarks' mean error: each target landmark's image on the source against
 // its partner, over the source's bounding-box diagonal (NaN without landmarks, or when one is not

@@ -59,6 +59,14 @@ BOOST_DATA_TEST_CASE(relaxed_torus_maps_keep_certificate_and_class, bdata::make(
   // What is returned never measures worse than the raw map (the raw map stays otherwise).
   BOOST_TEST(relaxed.distortion.symmetric_dirichlet.mean <= raw.distortion.symmetric_dirichlet.mean);
   BOOST_TEST(relaxed.distortion.collapsed == 0u);
+  // The source moved against the relaxed target (stage 4) only where both sides' energy fell.
+  const relax::RelaxReport& rr = relaxed.relaxation;
+  if (rr.relaxed) {
+    BOOST_TEST(rr.energy_symmetric_before > 0);
+    BOOST_TEST(rr.energy_symmetric_after <= rr.energy_symmetric_before);
+    if (rr.source_moved) BOOST_TEST(rr.energy_symmetric_after < rr.energy_symmetric_before);
+    else BOOST_TEST(rr.energy_symmetric_after == rr.energy_symmetric_before);
+  }
   BOOST_TEST_MESSAGE(pair << ": " << (relaxed.relaxation.relaxed ? "relaxed" : relaxed.relaxation.status) << ", symmetric Dirichlet "
                           << raw.distortion.symmetric_dirichlet.mean << " -> " << relaxed.distortion.symmetric_dirichlet.mean);
   // Every vertex of both inputs is still a meta-vertex (the refined surfaces start with them).
@@ -90,8 +98,9 @@ struct Recovery {
   double mean, worst;  // ground-truth error bounds, over the diagonal
 };
 std::ostream& operator<<(std::ostream& o, const Recovery& r) { return o << r.mesh.file; }
-// The goal is a mean of 1% and a maximum of 5%; these pairs measure 1.7% / 4.7% (genus 1)
-// and 1.7% / 6.1% (genus 2): the energy's minimum is not exactly the truth. The test holds on to that.
+// The goal is a mean of 1% and a maximum of 5%; these pairs measure 1.6% / 4.8% (genus 1)
+// and 1.5% / 5.4% (genus 2; 1.7% / 6.1% before the source moved back against the relaxed
+// target): the energy's minimum is not exactly the truth. The test holds on to that.
 const Recovery kRecoveries[] = {{{"bumpy_torus.off", false, 1}, 0.02, 0.05}, {{"bumpy_double_torus.off", false, 2}, 0.02, 0.07}};
 
 BOOST_DATA_TEST_CASE(a_deformed_copy_is_recovered, bdata::make(kRecoveries), r) {
@@ -106,7 +115,9 @@ BOOST_DATA_TEST_CASE(a_deformed_copy_is_recovered, bdata::make(kRecoveries), r) 
   BOOST_TEST_REQUIRE(m.relaxation.relaxed, m.relaxation.status);
   BOOST_TEST(m.candidates.size() >= 2u);
   const auto [mean, worst] = fixtures::ground_truth_error(m, a, c);
-  BOOST_TEST_MESSAGE(r << ": ground-truth error mean " << mean << ", max " << worst << ", symmetric Dirichlet " << m.distortion.symmetric_dirichlet.mean);
+  BOOST_TEST_MESSAGE(r << ": ground-truth error mean " << mean << ", max " << worst << ", symmetric Dirichlet " << m.distortion.symmetric_dirichlet.mean
+                       << "; the source moved back: " << m.relaxation.source_moved << " (" << m.relaxation.energy_symmetric_before << " -> "
+                       << m.relaxation.energy_symmetric_after << ")");
   BOOST_TEST(mean <= r.mean);
   BOOST_TEST(worst <= r.worst);
   BOOST_TEST(m.distortion.symmetric_dirichlet.mean <= 1.05);
