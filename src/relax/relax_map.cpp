@@ -1429,10 +1429,14 @@ std::optional<RelaxedMap> relax_map(const param::DiskEmbedding& source, const pa
   //    see. Kept when the two sides' mean energy goes down.
   const double both_before = symmetric_energy(out.source, out.target);
   report.energy_symmetric_before = report.energy_symmetric_after = both_before;
-  {
+  if (!options.move_source_back) {
+    report.back_status = "not asked";
+  } else if (!source_moves) {
+    report.back_status = "the source's relaxation could not start";
+  } else {
     Relaxation& back = s;  // where the source's evening left it (one cut of the source, not two)
     const SourceImage onto(out.target, scale_to_unit_area(out.target));
-    if (source_moves && back.aim(&onto)) {
+    if (back.aim(&onto)) {
       std::vector<Landmark> swapped;
       for (const Landmark& l : options.landmarks) swapped.push_back({l.target, l.source});
       std::vector<std::pair<std::uint32_t, Point3>> back_pulled;

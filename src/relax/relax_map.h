@@ -21,12 +21,13 @@
 // target's, then the map itself (each target triangle against the triangle its vertices' images
 // span on the source, both at unit area, the images found by point location in the source's
 // embedding, plus a small share of the target parameterization's energy as a barrier against
-// chart triangles the chords do not see flatten), then the same map from the other side: the source moves against the
-// relaxed target, each source triangle against its vertices' images there. The target's
-// triangles see the map only at the target's vertices; between them the source's
-// parameterization bends it, which the source's triangles see. The last stage is kept when the
-// mean of both sides' energies (symmetric_energy) goes down, and both maps are handed back for
-// the caller to measure on their meta-meshes. Floating point: nothing here decides topology.
+// chart triangles the chords do not see flatten), then the same map from the other side: the
+// source moves against the relaxed target, each source triangle against its vertices' images
+// there. The target's triangles see the map only at the target's vertices; between them the
+// source's parameterization bends it, which the source's triangles see. The last stage is kept
+// when the mean of both sides' energies (symmetric_energy) goes down, and both maps are handed
+// back for the caller to measure on their meta-meshes. Floating point: nothing here decides
+// topology.
 //
 // The results are cut again along the polygon's sides: every edge the seams cross gets a vertex
 // there (on the edge, so the geometry is unchanged), the polygon's corner point becomes a vertex
@@ -59,6 +60,7 @@ struct RelaxOptions {
   bool choose_torus_class = false;
   int class_candidates = 4;
   int trial_iterations = 12;  // per candidate before the best goes on
+  bool move_source_back = true;  // stage 4 (above); off: the map as the target's relaxation leaves it
   // Soft correspondences (above): on the torus they also place the target (the translation of
   // the flat torus, which keeps the class) and, when the class is chosen, rank the candidates.
   std::vector<Landmark> landmarks;

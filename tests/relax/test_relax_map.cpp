@@ -59,16 +59,19 @@ BOOST_DATA_TEST_CASE(relaxed_torus_maps_keep_certificate_and_class, bdata::make(
   // What is returned never measures worse than the raw map (the raw map stays otherwise).
   BOOST_TEST(relaxed.distortion.symmetric_dirichlet.mean <= raw.distortion.symmetric_dirichlet.mean);
   BOOST_TEST(relaxed.distortion.collapsed == 0u);
-  // The source moved against the relaxed target (stage 4) only where both sides' energy fell.
-  const relax::RelaxReport& rr = relaxed.relaxation;
-  if (rr.relaxed) {
-    BOOST_TEST(rr.energy_symmetric_before > 0);
-    BOOST_TEST(rr.energy_symmetric_after <= rr.energy_symmetric_before);
-    if (rr.source_moved) BOOST_TEST(rr.energy_symmetric_after < rr.energy_symmetric_before);
-    else BOOST_TEST(rr.energy_symmetric_after == rr.energy_symmetric_before);
-  }
+  // Moving the source back against the relaxed target (stage 4) never leaves a map that measures
+  // worse on its meta-mesh than the same relaxation without it (torus -> elk: its vertex
+  // energies fall, the meta-mesh measures worse, so the map before the move is kept).
+  map::MapOptions without = options(map::MapOptions::Relax::Always);
+  without.relaxation.move_source_back = false;
+  const map::SurfaceMap front = map::map_surfaces(source, target, without);
+  BOOST_TEST_REQUIRE(front.certificate.valid(), front.certificate.problem);
+  BOOST_TEST(front.relaxation.back_iterations == 0);
+  BOOST_TEST(relaxed.distortion.symmetric_dirichlet.mean <= front.distortion.symmetric_dirichlet.mean);
   BOOST_TEST_MESSAGE(pair << ": " << (relaxed.relaxation.relaxed ? "relaxed" : relaxed.relaxation.status) << ", symmetric Dirichlet "
-                          << raw.distortion.symmetric_dirichlet.mean << " -> " << relaxed.distortion.symmetric_dirichlet.mean);
+                          << raw.distortion.symmetric_dirichlet.mean << " -> " << relaxed.distortion.symmetric_dirichlet.mean
+                          << " (without moving the source back " << front.distortion.symmetric_dirichlet.mean << "; "
+                          << (relaxed.relaxation.source_moved ? std::string("moved") : relaxed.relaxation.back_status) << ")");
   // Every vertex of both inputs is still a meta-vertex (the refined surfaces start with them).
   BOOST_TEST(relaxed.meta.source_vertex_at.size() >= source.number_of_vertices());
   BOOST_TEST(relaxed.meta.target_vertex_at.size() >= target.number_of_vertices());
