@@ -18,6 +18,7 @@
 #include <Eigen/SparseCholesky>
 
 #include <array>
+#include <utility>
 #include <vector>
 
 namespace topomap::relax {
@@ -57,6 +58,9 @@ class LocalGlobalStep {
   LocalGlobalStep& operator=(const LocalGlobalStep&) {
     analyzed_ = false;
     last_.resize(0);
+    keys_.clear();
+    slot_.clear();
+    pattern_.resize(0, 0);
     return *this;
   }
   // Starts a step for `vertices` moving vertices (2 unknowns each).
@@ -84,6 +88,11 @@ class LocalGlobalStep {
   bool analyzed_ = false;
   Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> iterative_;
   Eigen::VectorXd last_;
+  // the matrix's pattern, kept while the triplets' (row, column) sequence stays the same
+  std::vector<std::pair<int, int>> keys_;
+  std::vector<std::size_t> slot_;
+  Eigen::SparseMatrix<double> pattern_;
+  void assemble(Eigen::SparseMatrix<double>& A);
 };
 
 }  // namespace topomap::relax
