@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -132,9 +133,11 @@ bool is_index(const std::string& tok, long long& out) {
   return true;
 }
 
-// The tokens of the next non-blank line (comments removed); false at end of file.
-bool next_line_tokens(std::istream& in, std::vector<std::string>& out, std::size_t& line_no) {
-  std::string line;
+// The tokens of the next non-blank line (comments removed; the line as written in `raw`); false
+// at end of file.
+bool next_line_tokens(std::istream& in, std::vector<std::string>& out, std::size_t& line_no, std::string* raw = nullptr) {
+  std::string scratch;
+  std::string& line = raw ? *raw : scratch;
   while (std::getline(in, line)) {
     ++line_no;
     std::istringstream ls(line.substr(0, line.find('#')));
@@ -169,8 +172,15 @@ Prescan prescan_off(const std::filesystem::path& file, std::uintmax_t size) {
   auto malformed = [&](const std::string& why) {
     return Prescan{MeshIssue{Status::FileMalformed, "line " + std::to_string(line_no) + ": " + why}, {}};
   };
-  if (!next_line_tokens(in, t, line_no)) return malformed("no OFF header");
+  std::string header;
+  if (!next_line_tokens(in, t, line_no, &header)) return malformed("no OFF header");
   const std::optional<OffVariant> variant = parse_off_keyword(t[0]);
+  // CGAL's reader ends the keyword at its first non-alphanumeric character and drops that
+  // character: "OFF#3 1 0" is a comment to this scan but counts to CGAL, which then read other
+  // numbers as faces (a negative vertex count, undefined behaviour the fuzzer found).
+  const std::size_t keyword_end = header.find(t[0]) + t[0].size();
+  if (variant && keyword_end < header.size() && header[keyword_end] == '#')
+    return malformed("'" + t[0] + "' is followed by '#' without a space (a comment must be set apart from the keyword)");
   // CGAL's reader takes other first lines too, and then converts negative indices to unsigned
   // ones (undefined behaviour the fuzzer found): only the variants checked below go on.
   if (!variant)
@@ -244,20 +254,95 @@ std::size_t ply_type_size(const std::string& t) {
   if (t == "double" || t == "float64") return 8;
   return 0;
 }
+bool ply_signed(const std::string& t) { return t == "char" || t == "int8" || t == "short" || t == "int16" || t == "int" || t == "int32"; }
+
+struct PlyProperty {
+  bool list = false;
+  std::string type;       // the value's type, or a list's count type
+  std::string item_type;  // a list's item type
+};
+struct PlyElement {
+  std::string name;
+  unsigned long long count = 0;
+  std::vector<PlyProperty> properties;
+  std::size_t min_record = 0;  // bytes (binary) or numbers (ASCII) per record, at least
+};
+
+// A binary list count: `bytes` bytes in the file's byte order, signed or not; -1 when it is negative.
+long long binary_count(const unsigned char* b, std::size_t bytes, bool big_endian, bool is_signed) {
+  unsigned long long u = 0;
+  for (std::size_t i = 0; i < bytes; ++i) u |= static_cast<unsigned long long>(b[big_endian ? bytes - 1 - i : i]) << (8 * i);
+  if (is_signed && (u >> (8 * bytes - 1)) & 1) return -1;
+  return static_cast<long long>(u);
+}
+
+// Walks a PLY body record by record: CGAL's reader sizes each list by its count before reading
+// it (a count of 1.7e9 in a small file is an allocation of gigabytes, which the fuzzer found), so
+// every list count must be a non-negative integer the rest of the file can hold. ASCII bodies
+// also get their number of values counted (`body`).
+std::optional<MeshIssue> walk_ply_body(std::istream& in, const std::vector<PlyElement>& elements, bool ascii, bool big_endian,
+                                       std::uintmax_t size, unsigned long long& body) {
+  auto bad_list = [](const PlyElement& e, unsigned long long r, const std::string& why) {
+    return MeshIssue{Status::FileMalformed, "PLY " + e.name.substr(0, 32) + " " + std::to_string(r) + ": " + why};
+  };
+  body = 0;
+  if (ascii) {
+    Tokens tokens(in);
+    std::string tok;
+    bool more = true;
+    for (const PlyElement& e : elements)
+      for (unsigned long long r = 0; r < e.count && more && !e.properties.empty(); ++r)
+        for (const PlyProperty& p : e.properties) {
+          if (!(more = tokens.next(tok))) break;
+          ++body;
+          if (!p.list) continue;
+          unsigned long long n = 0;
+          if (!parse_count(tok, n) || n > size / 2)
+            return bad_list(e, r, "list size '" + tok.substr(0, 32) + "' is not a count the file can hold");
+          for (unsigned long long i = 0; i < n && (more = tokens.next(tok)); ++i) ++body;
+          if (!more) break;
+        }
+    while (tokens.next(tok)) ++body;
+    return std::nullopt;
+  }
+  std::uintmax_t at = static_cast<std::uintmax_t>(in.tellg()), skip = 0;  // read up to `at`, then `skip` bytes to pass over
+  unsigned char buf[8];
+  for (const PlyElement& e : elements) {
+    if (std::none_of(e.properties.begin(), e.properties.end(), [](const PlyProperty& p) { return p.list; })) {
+      skip += e.count * e.min_record;  // fixed-size records: sized against the file already
+      continue;
+    }
+    for (unsigned long long r = 0; r < e.count; ++r)
+      for (const PlyProperty& p : e.properties) {
+        const std::size_t bytes = ply_type_size(p.type);
+        if (!p.list) {
+          skip += bytes;
+          continue;
+        }
+        if (at + skip + bytes > size || !in.ignore(static_cast<std::streamsize>(skip)) ||
+            !in.read(reinterpret_cast<char*>(buf), static_cast<std::streamsize>(bytes)))
+          return MeshIssue{Status::FileTruncated, "the file ends inside PLY " + e.name.substr(0, 32) + " " + std::to_string(r)};
+        at += skip + bytes;
+        skip = 0;
+        const long long n = binary_count(buf, bytes, big_endian, ply_signed(p.type));
+        const std::uintmax_t item = ply_type_size(p.item_type);
+        if (n < 0 || static_cast<std::uintmax_t>(n) > (size - at) / item)
+          return bad_list(e, r, "list size " + std::to_string(n) + " does not fit in the " + std::to_string(size - at) + " bytes left");
+        skip = static_cast<std::uintmax_t>(n) * item;
+      }
+  }
+  return std::nullopt;
+}
 }  // namespace
 
-// PLY: the declared elements against the file size (binary) or the body's number count (ASCII).
+// PLY: the declared elements against the file size (binary) or the body's number count (ASCII),
+// then the body walked record by record (list sizes).
 Prescan prescan_ply(const std::filesystem::path& file, std::uintmax_t size) {
   std::ifstream in(file, std::ios::binary);
   std::string line;
   if (!std::getline(in, line) || line.rfind("ply", 0) != 0) return {};
-  bool ascii = false;
-  struct Element {
-    std::string name;
-    unsigned long long count = 0;
-    std::size_t min_record = 0;  // bytes (binary) or numbers (ASCII) per record, at least
-  };
-  std::vector<Element> elements;
+  bool ascii = false, big_endian = false;
+  std::vector<PlyElement> elements;
   bool ended = false;
   // CGAL's PLY reader trusts the header (a property before any element crashes it), so the
   // header is checked line by line here first.
@@ -277,9 +362,10 @@ Prescan prescan_ply(const std::filesystem::path& file, std::uintmax_t size) {
       if (f != "ascii" && f != "binary_little_endian" && f != "binary_big_endian")
         return malformed(n, "unknown format '" + f + "'");
       ascii = f == "ascii";
+      big_endian = f == "binary_big_endian";
       has_format = true;
     } else if (kw == "element") {
-      Element e;
+      PlyElement e;
       std::string count;
       ls >> e.name >> count;
       if (e.name.empty() || !parse_count(count, e.count))
@@ -294,6 +380,9 @@ Prescan prescan_ply(const std::filesystem::path& file, std::uintmax_t size) {
         ls >> count_type >> item_type >> prop;
         if (!ply_type_size(count_type) || !ply_type_size(item_type) || prop.empty())
           return malformed(n, "bad list property");
+        if (count_type.find("float") != std::string::npos || count_type == "double")
+          return malformed(n, "list '" + prop.substr(0, 32) + "' has a non-integer size type '" + count_type + "'");
+        elements.back().properties.push_back({true, count_type, item_type});
         // A face needs at least 3 indices; other lists may be empty.
         const std::size_t items = elements.back().name == "face" ? 3 : 0;
         elements.back().min_record +=
@@ -301,6 +390,7 @@ Prescan prescan_ply(const std::filesystem::path& file, std::uintmax_t size) {
       } else {
         ls >> prop;
         if (!ply_type_size(type) || prop.empty()) return malformed(n, "bad property '" + type + "'");
+        elements.back().properties.push_back({false, type, {}});
         elements.back().min_record += ascii ? 1 : ply_type_size(type);
       }
     } else if (kw == "end_header") {
@@ -313,25 +403,27 @@ Prescan prescan_ply(const std::filesystem::path& file, std::uintmax_t size) {
   if (ended && !has_format) return malformed(1, "no format line");
   if (!ended) return {MeshIssue{Status::FileTruncated, "PLY header has no end_header line"}, {}};
   unsigned long long nv = 0, nf = 0, need = 0;
-  for (const Element& e : elements) {
+  for (const PlyElement& e : elements) {
     if (e.name == "vertex") nv = e.count;
     if (e.name == "face") nf = e.count;
-    need += e.count * e.min_record;
+    if (e.min_record && e.count > (std::numeric_limits<unsigned long long>::max() / 2) / e.min_record)
+      return {MeshIssue{Status::FileTruncated, "PLY " + e.name.substr(0, 32) + " declares " + std::to_string(e.count) + " records, more than any file holds"}, {}};
+    need = std::min<unsigned long long>(need + e.count * e.min_record, size + 1);  // more than the file is all that matters
   }
   if (!ascii) {
     const auto header = static_cast<std::uintmax_t>(in.tellg());
     if (header + need > size)
       return {MeshIssue{Status::FileTruncated, counts_text(nv, nf) + " but has only " +
                                                    std::to_string(size - header) + " bytes after the header"}, {}};
+    unsigned long long unused = 0;
+    if (auto issue = walk_ply_body(in, elements, false, big_endian, size, unused)) return {issue, {}};
     return {};
   }
   if (2 * need > size)
     return {MeshIssue{Status::FileTruncated, counts_text(nv, nf) + " but has only " +
                                                  std::to_string(size) + " bytes"}, {}};
-  Tokens tokens(in);
-  std::string tok;
   unsigned long long body = 0;
-  while (tokens.next(tok)) ++body;
+  if (auto issue = walk_ply_body(in, elements, true, big_endian, size, body)) return {issue, {}};
   Prescan out;
   if (body < need)
     out.if_reader_fails = MeshIssue{Status::FileTruncated, counts_text(nv, nf) + " but holds only " +

@@ -14,7 +14,10 @@ function(topomap_add_fuzzer name source)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.sh $<TARGET_FILE:${name}>
                    ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name} ${TOPOMAP_FUZZ_RUNS} ${F_EXT} ${F_SEEDS}
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(${name} PROPERTIES LABELS fuzz TIMEOUT 1200)
+  # About 100 inputs a second on the slowest target under the sanitizers, with room to spare: the
+  # documented long run (10^6 inputs) gets hours, not the CI run's twenty minutes.
+  math(EXPR timeout "1200 + ${TOPOMAP_FUZZ_RUNS} / 50")
+  set_tests_properties(${name} PROPERTIES LABELS fuzz TIMEOUT ${timeout})
 endfunction()
 
 set(mesh_seeds ${PROJECT_SOURCE_DIR}/data ${PROJECT_SOURCE_DIR}/data/bad ${PROJECT_SOURCE_DIR}/data/edge_cases
