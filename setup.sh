@@ -67,6 +67,7 @@ if ((sanitize)); then
   # -O1 keeps the sanitized suite fast enough; any report stops the program (TOPOMAP_SANITIZE).
   CC=clang-16 CXX=clang++-16 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" -DTOPOMAP_SANITIZE=ON -DTOPOMAP_FUZZ=ON \
+    "-DTOPOMAP_REFERENCE_BUILD=$(cd "$build" && pwd)" \
     -DTOPOMAP_BUILD_BENCHMARKS=OFF >/dev/null
   install_web_packages build-sanitize
   cmake --build build-sanitize -j2

@@ -27,6 +27,12 @@ topomap_add_test(test_write_mesh SOURCES mesh/test_write_mesh.cpp LIBS topomap::
 topomap_add_test(test_distortion SOURCES mesh/test_distortion.cpp LIBS topomap::mesh LABELS mesh)
 topomap_add_test(test_cli SOURCES cli/test_cli.cpp LIBS nlohmann_json::nlohmann_json LABELS cli)
 add_dependencies(test_cli topomap)
+# Another build whose outputs this one's must match byte for byte (test_cli's
+# outputs_agree_across_builds); setup.sh --sanitize points the sanitized build at the Release one.
+set(TOPOMAP_REFERENCE_BUILD "" CACHE PATH "A build folder whose topomap this build's outputs are compared with")
+if(TOPOMAP_REFERENCE_BUILD)
+  target_compile_definitions(test_cli PRIVATE TOPOMAP_REFERENCE_BINARY="${TOPOMAP_REFERENCE_BUILD}/topomap")
+endif()
 
 topomap_add_test(test_overlay SOURCES exact/test_overlay.cpp
                  LIBS topomap::exact_reference topomap_planar_fixtures LABELS exact)

@@ -32,19 +32,20 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-// Runs the topomap binary with the given argument string (already shell-quoted).
-Run topomap(const std::string& args) {
+// Runs a topomap binary with the given argument string (already shell-quoted).
+Run run_binary(const std::string& binary, const std::string& args) {
   const fs::path dir = fs::temp_directory_path();
   const std::string tag = std::to_string(::getpid());
   const fs::path out = dir / ("topomap_cli_out_" + tag), err = dir / ("topomap_cli_err_" + tag);
-  const std::string cmd = std::string("'") + TOPOMAP_BINARY + "' " + args + " >'" + out.string() + "' 2>'" +
-                          err.string() + "' </dev/null";
+  const std::string cmd = "'" + binary + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "' </dev/null";
   const int status = std::system(cmd.c_str());
   Run r{WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(out), slurp(err)};
   fs::remove(out);
   fs::remove(err);
   return r;
 }
+// Runs this build's topomap.
+Run topomap(const std::string& args) { return run_binary(TOPOMAP_BINARY, args); }
 
 std::string external(const std::string& rel) { return "'" + (fs::path(TOPOMAP_EXTERNAL_DATA_DIR) / rel).string() + "'"; }
 std::string data(const std::string& rel) { return "'" + (fs::path(TOPOMAP_DATA_DIR) / rel).string() + "'"; }
@@ -147,6 +148,37 @@ BOOST_AUTO_TEST_CASE(demo_summarizes_the_bundled_meshes) {
   BOOST_TEST(missing.code == 1);
 }
 
+namespace {
+// Checks that two runs' output folders hold the same files, byte for byte; report.json,
+// basis.json and domain.json may differ only in what measures time (timings_s, seconds).
+void expect_same_outputs(const fs::path& a_dir, const fs::path& b_dir, const std::string& name) {
+  std::function<void(nlohmann::json&)> untimed = [&](nlohmann::json& j) {
+    if (!j.is_object() && !j.is_array()) return;
+    if (j.is_object()) {
+      j.erase("timings_s");
+      j.erase("seconds");
+    }
+    for (auto& x : j) untimed(x);
+  };
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(a_dir)) {
+    const fs::path other = b_dir / e.path().filename();
+    BOOST_TEST_REQUIRE(fs::exists(other), name << ": " << other);
+    ++files;
+    if (e.path().filename() == "report.json" || e.path().filename() == "basis.json" || e.path().filename() == "domain.json") {
+      auto a = nlohmann::json::parse(slurp(e.path())), b = nlohmann::json::parse(slurp(other));
+      untimed(a);
+      untimed(b);
+      BOOST_TEST(a.dump() == b.dump(), name << ": " << e.path().filename());
+    } else {
+      BOOST_TEST(slurp(e.path()) == slurp(other), name << ": " << e.path().filename() << " differs");
+    }
+  }
+  BOOST_TEST(files == static_cast<std::size_t>(std::distance(fs::directory_iterator(b_dir), fs::directory_iterator())), name);
+  BOOST_TEST(files >= 2u, name);
+}
+}  // namespace
+
 // The same inputs and options give byte-identical outputs: every file of basis, param, map and
 // map --features, twice. report.json may differ only in its timings.
 BOOST_AUTO_TEST_CASE(outputs_are_deterministic) {
@@ -161,38 +193,65 @@ BOOST_AUTO_TEST_CASE(outputs_are_deterministic) {
       {"sphere", "map " + external("cow.off") + " " + external("bull.off")},
       {"features", "map " + external("mannequin-devil.off") + " " + external("nefertiti.off") + " --features " +
                        data("features/devil_nefertiti.json")}};
-  // Drops what measures time (timings_s, seconds) from a report.
-  std::function<void(nlohmann::json&)> untimed = [&](nlohmann::json& j) {
-    if (!j.is_object() && !j.is_array()) return;
-    if (j.is_object()) {
-      j.erase("timings_s");
-      j.erase("seconds");
-    }
-    for (auto& x : j) untimed(x);
-  };
   for (const auto& [name, args] : jobs) {
     for (int run = 0; run < 2; ++run) {
       const Run r = topomap(args + " -o '" + (dir / name / std::to_string(run)).string() + "'");
       BOOST_TEST_REQUIRE(r.code == 0, name << ": " << r.err);
     }
-    std::size_t files = 0;
-    for (const auto& e : fs::directory_iterator(dir / name / "0")) {
-      const fs::path other = dir / name / "1" / e.path().filename();
-      BOOST_TEST_REQUIRE(fs::exists(other), name << ": " << other);
-      ++files;
-      if (e.path().filename() == "report.json" || e.path().filename() == "basis.json" || e.path().filename() == "domain.json") {
-        auto a = nlohmann::json::parse(slurp(e.path())), b = nlohmann::json::parse(slurp(other));
-        untimed(a);
-        untimed(b);
-        BOOST_TEST(a.dump() == b.dump(), name << ": " << e.path().filename());
-      } else {
-        BOOST_TEST(slurp(e.path()) == slurp(other), name << ": " << e.path().filename() << " differs between two runs");
-      }
-    }
-    BOOST_TEST(files >= 2u, name);
+    expect_same_outputs(dir / name / "0", dir / name / "1", name);
   }
   fs::remove_all(dir);
 }
+
+#ifdef TOPOMAP_REFERENCE_BINARY
+// Across builds: this build (in CI the sanitized one: clang 16, -O1, ASan + UBSan) and another
+// (TOPOMAP_REFERENCE_BUILD; in CI the Release one: GCC, -O2) write the same files, byte for byte:
+// basis, param, a raw map with a morph, a map relaxed on the glued polygon with the class chosen
+// (two small generated tori, so it stays quick under the sanitizers) and a relaxed feature map.
+BOOST_AUTO_TEST_CASE(outputs_agree_across_builds, *boost::unit_test::label("quick")) {
+  BOOST_TEST_REQUIRE(fs::exists(TOPOMAP_REFERENCE_BINARY), TOPOMAP_REFERENCE_BINARY);
+  const fs::path dir = fs::temp_directory_path() / ("topomap_builds_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // A plain torus (16 x 8) and a bumpy, stretched one (20 x 11): different meshes of genus 1.
+  auto write_torus = [&](const fs::path& file, int nu, int nv, double bump, double stretch) {
+    std::ofstream off(file);
+    off.precision(17);
+    off << "OFF\n" << nu * nv << ' ' << 2 * nu * nv << " 0\n";
+    const double pi = 3.14159265358979323846;
+    for (int i = 0; i < nu; ++i)
+      for (int k = 0; k < nv; ++k) {
+        const double u = 2 * pi * i / nu, v = 2 * pi * k / nv;
+        const double r = 0.7 * (1 + bump * std::sin(3 * u) * std::cos(v)), rr = 2 + r * std::cos(v);
+        off << stretch * rr * std::cos(u) << ' ' << rr * std::sin(u) << ' ' << r * std::sin(v) << '\n';
+      }
+    for (int i = 0; i < nu; ++i)
+      for (int k = 0; k < nv; ++k) {
+        const int a = i * nv + k, b = ((i + 1) % nu) * nv + k, c = ((i + 1) % nu) * nv + (k + 1) % nv, d = i * nv + (k + 1) % nv;
+        off << "3 " << a << ' ' << b << ' ' << c << "\n3 " << a << ' ' << c << ' ' << d << '\n';
+      }
+  };
+  const fs::path a = dir / "plain.off", b = dir / "bumpy.off";
+  write_torus(a, 16, 8, 0, 1);
+  write_torus(b, 20, 11, 0.15, 1.2);
+  const std::vector<std::pair<std::string, std::string>> jobs = {
+      {"basis", "basis " + data("torus.off") + " --count 2"},
+      {"param", "param " + data("bumpy_torus.off")},
+      {"map", "map " + data("bumpy_torus.off") + " " + data("torus.off") + " --no-relax --morph 0.5"},
+      {"relaxed", "map '" + a.string() + "' '" + b.string() + "' --homotopy auto"},
+      {"features", "map " + data("torus.off") + " " + external("elk.off") + " --features " + data("features/torus_elk.json")}};
+  for (const auto& [name, args] : jobs) {
+    const Run here = topomap(args + " -o '" + (dir / name / "here").string() + "'");
+    BOOST_TEST_REQUIRE(here.code == 0, name << ": " << here.err);
+    const Run there = run_binary(TOPOMAP_REFERENCE_BINARY, args + " -o '" + (dir / name / "reference").string() + "'");
+    BOOST_TEST_REQUIRE(there.code == 0, name << ": " << there.err);
+    expect_same_outputs(dir / name / "here", dir / name / "reference", name);
+  }
+  const auto report = nlohmann::json::parse(slurp(dir / "relaxed" / "here" / "report.json"));
+  BOOST_TEST(report["relaxation"]["relaxed"].get<bool>(), report["relaxation"].dump());  // the relaxed path was compared
+  fs::remove_all(dir);
+}
+#endif
 
 BOOST_AUTO_TEST_SUITE_END()
 
