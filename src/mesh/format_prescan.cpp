@@ -192,6 +192,12 @@ Prescan prescan_off(const std::filesystem::path& file, std::uintmax_t size) {
   if (counts.size() < 2 || !parse_count(counts[0], nv) || !parse_count(counts[1], nf) ||
       (counts.size() > 2 && !parse_count(counts[2], ne)))
     return malformed("header does not give vertex and face counts");
+  // CGAL reads the three counts as a stream and the records line by line: with two counts, or
+  // more than three values, the two readers disagree on which line is which record (a colour
+  // read out of bounds, which the fuzzer found).
+  if (counts.size() != 3)
+    return malformed("the counts line has " + std::to_string(counts.size()) +
+                     " values, expected 3: vertices, faces and edges (the edge count may be 0)");
   // A vertex takes at least 6 bytes ("0 0 0\n"), a face at least 6 ("2 0 1\n").
   if (6ull * nv + 6ull * nf > size)
     return {MeshIssue{Status::FileTruncated, counts_text(nv, nf) + " but has only " + std::to_string(size) + " bytes"}, {}};
@@ -340,7 +346,12 @@ std::optional<MeshIssue> walk_ply_body(std::istream& in, const std::vector<PlyEl
 Prescan prescan_ply(const std::filesystem::path& file, std::uintmax_t size) {
   std::ifstream in(file, std::ios::binary);
   std::string line;
-  if (!std::getline(in, line) || line.rfind("ply", 0) != 0) return {};
+  if (!std::getline(in, line)) return {};
+  // CGAL's reader also takes a first line with other text around "ply" (and then crashes on
+  // the header after it, which the fuzzer found): the first line is "ply" alone.
+  while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.pop_back();
+  if (line != "ply")
+    return {MeshIssue{Status::FileMalformed, "the first line is '" + line.substr(0, 32) + "', not 'ply'"}, {}};
   bool ascii = false, big_endian = false;
   std::vector<PlyElement> elements;
   bool ended = false;

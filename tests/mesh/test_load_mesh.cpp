@@ -40,6 +40,8 @@ const BadFile kBadFiles[] = {
     {"garbage.off", Status::FileMalformed, "'zero' is not a number"},
     {"not_a_mesh.off", Status::FileMalformed, "is not an OFF header"},
     {"keyword_comment.off", Status::FileMalformed, "'OFF' is followed by '#'"},
+    {"counts_extra_values.off", Status::FileMalformed, "line 2: the counts line has 7 values, expected 3"},
+    {"first_line_not_ply.ply", Status::FileMalformed, "the first line is ' ply', not 'ply'"},
     {"huge_list.ply", Status::FileMalformed, "PLY face 3: list size '1700000000'"},
     {"huge_list_binary.ply", Status::FileMalformed, "PLY face 3: list size 2000000000 does not fit"},
     {"colour_out_of_range.off", Status::FileMalformed, "vertex 1: colour values out of range"},
