@@ -224,6 +224,7 @@ Prescan prescan_off(const std::filesystem::path& file, std::uintmax_t size) {
     if (t.size() > fixed && !colour_in_range(t, colour_at, t.size() - fixed))
       return malformed("vertex " + std::to_string(v) + ": colour values out of range (one index 0..255, or 0..255 integers, or 0..1)");
   }
+  std::optional<unsigned long long> coloured_face;
   for (unsigned long long f = 0; f < nf; ++f) {
     if (!next_line_tokens(in, t, line_no))
       return {MeshIssue{Status::FileTruncated, counts_text(nv, nf) + " but ends after " + std::to_string(f) + " faces"}, {}};
@@ -241,10 +242,16 @@ Prescan prescan_off(const std::filesystem::path& file, std::uintmax_t size) {
         return malformed("face " + std::to_string(f) + ": colour value '" + t[i].substr(0, 32) + "' is not a number");
       }
     }
-    // A face's colour too is read as one value or three whatever the line holds.
+    // A face's colour too is read as one value or three whatever the line holds, and in a
+    // coloured OFF, once one face has a colour, for every face after it (reading a face without
+    // one out of the last line's values, which the fuzzer found).
     const std::size_t face_colour = t.size() - 1 - static_cast<std::size_t>(k);
     if (face_colour == 2)
       return malformed("face " + std::to_string(f) + " has 2 colour values, expected 1, 3 or 4");
+    if (variant->colour && face_colour == 0 && coloured_face)
+      return malformed("face " + std::to_string(f) + " has no colour, but face " + std::to_string(*coloured_face) +
+                       " before it has one (in a coloured OFF, every face after a coloured one needs a colour)");
+    if (face_colour > 0 && !coloured_face) coloured_face = f;
     if (face_colour > 0 && !colour_in_range(t, 1 + k, face_colour))
       return malformed("face " + std::to_string(f) + ": colour values out of range (one index 0..255, or 0..255 integers, or 0..1)");
   }
