@@ -120,7 +120,7 @@ std::optional<OffVariant> parse_off_keyword(const std::string& k) {
 bool is_number(const std::string& tok) {
   char* end = nullptr;
   std::strtod(tok.c_str(), &end);
-  return end != tok.c_str() && *end == '\0';
+  return end != tok.c_str() && end == tok.c_str() + tok.size();  // all of it (a NUL inside is not the end)
 }
 
 bool is_index(const std::string& tok, long long& out) {
@@ -140,6 +140,9 @@ bool next_line_tokens(std::istream& in, std::vector<std::string>& out, std::size
   std::string& line = raw ? *raw : scratch;
   while (std::getline(in, line)) {
     ++line_no;
+    // CGAL's reader stops a number at a NUL byte (and then reads past the line's values, which
+    // the fuzzer found); no ASCII mesh holds one: such a line gives a token that is no number (shown with a ? for it).
+    std::replace(line.begin(), line.end(), '\0', '?');
     std::istringstream ls(line.substr(0, line.find('#')));
     out.clear();
     for (std::string t; ls >> t;) out.push_back(t);
@@ -419,6 +422,11 @@ Prescan prescan_ply(const std::filesystem::path& file, std::uintmax_t size) {
     }
   }
   if (ended && !has_format) return malformed(1, "no format line");
+  // An element of records with nothing in them: CGAL's reader counts through them all (a
+  // 4 * 10^17 count took it forever, which the fuzzer found).
+  for (const PlyElement& e : elements)
+    if (e.count > 0 && e.properties.empty())
+      return {MeshIssue{Status::FileMalformed, "PLY element '" + e.name.substr(0, 32) + "' declares " + std::to_string(e.count) + " records but no properties"}, {}};
   if (!ended) return {MeshIssue{Status::FileTruncated, "PLY header has no end_header line"}, {}};
   unsigned long long nv = 0, nf = 0, need = 0;
   for (const PlyElement& e : elements) {

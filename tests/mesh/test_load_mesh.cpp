@@ -47,6 +47,8 @@ const BadFile kBadFiles[] = {
     {"colour_out_of_range.off", Status::FileMalformed, "vertex 1: colour values out of range"},
     {"face_two_colour_values.off", Status::FileMalformed, "face 0 has 2 colour values"},
     {"face_colour_missing.off", Status::FileMalformed, "face 1 has no colour, but face 0 before it has one"},
+    {"nul_byte.off", Status::FileMalformed, "vertex 1: '0"},
+    {"element_without_properties.ply", Status::FileMalformed, "PLY element 'vertex' declares 432769999399999999 records but no properties"},
     {"points_only.off", Status::NoFaces, "4 vertices, 0 faces"},
     {"bad_index.off", Status::InvalidVertexIndex, "face 3 uses vertex 7"},
     {"bad_index.obj", Status::InvalidVertexIndex, "face 3 uses vertex 8"},
