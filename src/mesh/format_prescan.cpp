@@ -382,6 +382,9 @@ Prescan prescan_ply(const std::filesystem::path& file, std::uintmax_t size) {
       ls >> f >> version;
       if (f != "ascii" && f != "binary_little_endian" && f != "binary_big_endian")
         return malformed(n, "unknown format '" + f + "'");
+      // CGAL's reader and this scan would read a body by different format lines (binary
+      // counts out of ASCII text, which took the reader forever: the fuzzer found it).
+      if (has_format) return malformed(n, "a second format line");
       ascii = f == "ascii";
       big_endian = f == "binary_big_endian";
       has_format = true;
@@ -391,6 +394,8 @@ Prescan prescan_ply(const std::filesystem::path& file, std::uintmax_t size) {
       ls >> e.name >> count;
       if (e.name.empty() || !parse_count(count, e.count))
         return malformed(n, "element '" + e.name + "' has no valid count");
+      if (std::any_of(elements.begin(), elements.end(), [&](const PlyElement& o) { return o.name == e.name; }))
+        return malformed(n, "element '" + e.name.substr(0, 32) + "' declared twice");
       elements.push_back(e);
     } else if (kw == "property") {
       if (elements.empty()) return malformed(n, "property before any element");
