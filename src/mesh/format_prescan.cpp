@@ -141,7 +141,8 @@ bool next_line_tokens(std::istream& in, std::vector<std::string>& out, std::size
   while (std::getline(in, line)) {
     ++line_no;
     // CGAL's reader stops a number at a NUL byte (and then reads past the line's values, which
-    // the fuzzer found); no ASCII mesh holds one: such a line gives a token that is no number (shown with a ? for it).
+    // the fuzzer found); no ASCII mesh holds one: such a line gives a token that is no number
+    // (shown with a '?' for the byte).
     std::replace(line.begin(), line.end(), '\0', '?');
     std::istringstream ls(line.substr(0, line.find('#')));
     out.clear();
@@ -385,6 +386,7 @@ Prescan prescan_ply(const std::filesystem::path& file, std::uintmax_t size) {
       // CGAL's reader and this scan would read a body by different format lines (binary
       // counts out of ASCII text, which took the reader forever: the fuzzer found it).
       if (has_format) return malformed(n, "a second format line");
+      if (!elements.empty()) return malformed(n, "the format line comes after an element");  // records are sized by it
       ascii = f == "ascii";
       big_endian = f == "binary_big_endian";
       has_format = true;
