@@ -189,7 +189,10 @@ Prescan prescan_off(const std::filesystem::path& file, std::uintmax_t size) {
   // ones (undefined behaviour the fuzzer found): only the variants checked below go on.
   if (!variant)
     return malformed("'" + t[0].substr(0, 32) + "' is not an OFF header (OFF, COFF, NOFF, STOFF, 4OFF and their combinations)");
-  if (t.size() > 1 && t[1] == "BINARY") return {};  // binary OFF: sized by the reader
+  // CGAL's binary OFF reader trusts its counts (a count of 3.6 * 10^9 overflowed its
+  // estimate of the halfedges, undefined behaviour the fuzzer found; a face's vertex count sizes
+  // an allocation before it is read), and no mesh here or in the libcgal-demo set is one.
+  if (t.size() > 1 && t[1] == "BINARY") return malformed("binary OFF is not read: write it as ASCII OFF, or as PLY (ASCII or binary)");
   std::vector<std::string> counts(t.begin() + 1, t.end());
   if (counts.empty() && !next_line_tokens(in, counts, line_no)) return malformed("no vertex and face counts");
   unsigned long long nv = 0, nf = 0, ne = 0;

@@ -47,6 +47,7 @@ const BadFile kBadFiles[] = {
     {"colour_out_of_range.off", Status::FileMalformed, "vertex 1: colour values out of range"},
     {"face_two_colour_values.off", Status::FileMalformed, "face 0 has 2 colour values"},
     {"face_colour_missing.off", Status::FileMalformed, "face 1 has no colour, but face 0 before it has one"},
+    {"binary.off", Status::FileMalformed, "binary OFF is not read"},
     {"nul_byte.off", Status::FileMalformed, "vertex 1: '0"},
     {"two_format_lines.ply", Status::FileMalformed, "PLY header line 3: a second format line"},
     {"element_without_properties.ply", Status::FileMalformed, "PLY element 'vertex' declares 432769999399999999 records but no properties"},
