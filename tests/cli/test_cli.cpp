@@ -3,6 +3,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/torus_off.h"
+
 #include <array>
 #include <cmath>
 #include <cstdlib>
@@ -215,21 +217,10 @@ BOOST_AUTO_TEST_CASE(outputs_agree_across_builds, *boost::unit_test::label("quic
   fs::create_directories(dir);
   // A plain torus (16 x 8) and a bumpy, stretched one (20 x 11): different meshes of genus 1.
   auto write_torus = [&](const fs::path& file, int nu, int nv, double bump, double stretch) {
-    std::ofstream off(file);
-    off.precision(17);
-    off << "OFF\n" << nu * nv << ' ' << 2 * nu * nv << " 0\n";
-    const double pi = 3.14159265358979323846;
-    for (int i = 0; i < nu; ++i)
-      for (int k = 0; k < nv; ++k) {
-        const double u = 2 * pi * i / nu, v = 2 * pi * k / nv;
-        const double r = 0.7 * (1 + bump * std::sin(3 * u) * std::cos(v)), rr = 2 + r * std::cos(v);
-        off << stretch * rr * std::cos(u) << ' ' << rr * std::sin(u) << ' ' << r * std::sin(v) << '\n';
-      }
-    for (int i = 0; i < nu; ++i)
-      for (int k = 0; k < nv; ++k) {
-        const int a = i * nv + k, b = ((i + 1) % nu) * nv + k, c = ((i + 1) % nu) * nv + (k + 1) % nv, d = i * nv + (k + 1) % nv;
-        off << "3 " << a << ' ' << b << ' ' << c << "\n3 " << a << ' ' << c << ' ' << d << '\n';
-      }
+    test_support::write_grid_torus(file, nu, nv, [&](double u, double v) {
+      const double r = 0.7 * (1 + bump * std::sin(3 * u) * std::cos(v)), rr = 2 + r * std::cos(v);
+      return std::array<double, 3>{stretch * rr * std::cos(u), rr * std::sin(u), r * std::sin(v)};
+    });
   };
   const fs::path a = dir / "plain.off", b = dir / "bumpy.off";
   write_torus(a, 16, 8, 0, 1);

@@ -1,6 +1,7 @@
 #define BOOST_TEST_MODULE view_server
 #include <boost/test/unit_test.hpp>
 
+#include "support/torus_off.h"
 #include "view/view_server.h"
 
 #include <httplib.h>
@@ -79,21 +80,13 @@ Blob parse_blob(const std::string& s) {
 // A torus sampled on an nu x nv grid (the second one bumpy and shifted by half a cell): small,
 // so the maps the cases compute take seconds under the sanitizers too.
 void write_torus(const fs::path& file, int nu, int nv, double bumps, double shift) {
-  std::ofstream out(file);
-  out.precision(17);
-  out << "OFF\n" << nu * nv << ' ' << 2 * nu * nv << " 0\n";
   const double pi = 3.14159265358979323846;
-  for (int i = 0; i < nu; ++i)
-    for (int j = 0; j < nv; ++j) {
-      const double u = (i + shift) * 2 * pi / nu, v = (j + shift) * 2 * pi / nv;
-      const double r = 0.4 * (1 + bumps * std::sin(5 * u) * std::cos(3 * v));
-      out << (1 + r * std::cos(v)) * std::cos(u) << ' ' << (1 + r * std::cos(v)) * std::sin(u) << ' ' << r * std::sin(v) << '\n';
-    }
-  for (int i = 0; i < nu; ++i)
-    for (int j = 0; j < nv; ++j) {
-      const int a = i * nv + j, b = ((i + 1) % nu) * nv + j, c = ((i + 1) % nu) * nv + (j + 1) % nv, d = i * nv + (j + 1) % nv;
-      out << "3 " << a << ' ' << b << ' ' << c << "\n3 " << a << ' ' << c << ' ' << d << '\n';
-    }
+  test_support::write_grid_torus(file, nu, nv, [&](double u, double v) {
+    u += shift * 2 * pi / nu;
+    v += shift * 2 * pi / nv;
+    const double r = 0.4 * (1 + bumps * std::sin(5 * u) * std::cos(3 * v));
+    return std::array<double, 3>{(1 + r * std::cos(v)) * std::cos(u), (1 + r * std::cos(v)) * std::sin(u), r * std::sin(v)};
+  });
 }
 
 // The torus map every case starts from, computed once (removed when the module ends).
