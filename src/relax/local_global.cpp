@@ -119,11 +119,8 @@ void LocalGlobalStep::assemble(Eigen::SparseMatrix<double>& A) {
   if (!same) {
     keys_.clear();
     for (const auto& t : triplets_) keys_.emplace_back(t.row(), t.col());
-    std::vector<Eigen::Triplet<double>> marks;
-    marks.reserve(triplets_.size());
-    for (const auto& t : triplets_) marks.emplace_back(t.row(), t.col(), 1.0);
     pattern_.resize(A.rows(), A.cols());
-    pattern_.setFromTriplets(marks.begin(), marks.end());
+    pattern_.setFromTriplets(triplets_.begin(), triplets_.end());  // its values are overwritten below
     pattern_.makeCompressed();
     slot_.resize(triplets_.size());
     for (std::size_t k = 0; k < triplets_.size(); ++k) {

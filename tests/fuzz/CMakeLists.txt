@@ -14,8 +14,8 @@ function(topomap_add_fuzzer name source)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.sh $<TARGET_FILE:${name}>
                    ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name} ${TOPOMAP_FUZZ_RUNS} ${F_EXT} ${F_SEEDS}
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  # About 100 inputs a second on the slowest target under the sanitizers, with room to spare: the
-  # documented long run (10^6 inputs) gets hours, not the CI run's twenty minutes.
+  # 50 inputs a second at least: the slowest target measured 302 a second under the sanitizers
+  # (STL, 2026-12-21), so the documented long run (10^6 inputs) gets hours, not twenty minutes.
   math(EXPR timeout "1200 + ${TOPOMAP_FUZZ_RUNS} / 50")
   set_tests_properties(${name} PROPERTIES LABELS fuzz TIMEOUT ${timeout})
 endfunction()
