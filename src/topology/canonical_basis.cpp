@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <functional>
 #include <numeric>
@@ -362,13 +363,27 @@ using Accept = std::function<bool(const std::vector<long>&)>;
 constexpr std::size_t kMaxReferences = 12;  // 2g for genus up to 6
 constexpr std::uint32_t kNone = 0xffffffffu;
 
-// by_face: one state per face (the class is carried along the first path that reaches a face
-// but does not tell states apart): cheap, for predicates that many classes satisfy.
-// winding: a route through some faces more than once is also taken when untangle realizes it as
-// a simple loop; the faces where its passes would have to cross are added to *winding.
+// How the search tells its states apart and which routes it takes.
+struct SearchMode {
+  // One state per face (the class is carried along the first path that reaches a face but does
+  // not tell states apart): cheap, for predicates that many classes satisfy.
+  bool by_face = false;
+  // With masks, one state per face and parity pattern: bit i is the parity of the crossings of
+  // the references picked by parity_masks[i] (bit j: reference j), with no bound on the counts.
+  // Complete for predicates that only depend on those parities.
+  std::vector<std::uint32_t> parity_masks{};
+  std::size_t max_states = 4000000;
+  // A route through some faces more than once is also taken when untangle realizes it as a
+  // simple loop; the faces where its passes would have to cross are added to *winding.
+  std::vector<Face>* winding = nullptr;
+};
+
 bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_slots, const std::vector<Halfedge>& end_slots,
                 const std::vector<char>& blocked, const std::vector<const Loop*>& reference, const Accept& accept,
-                const Rotation& rot, Route& route, bool by_face = false, std::size_t max_states = 4000000, std::vector<Face>* winding = nullptr) {
+                const Rotation& rot, Route& route, const SearchMode& mode = {}) {
+  const bool by_face = mode.by_face;
+  const bool by_parity = !mode.parity_masks.empty();
+  const bool unbounded = by_face || by_parity;
   const bool target = static_cast<bool>(accept);
   const std::size_t r = target ? reference.size() : 0;
   if (r > kMaxReferences) throw std::invalid_argument("canonical_basis: supports genus up to 6");
@@ -408,9 +423,19 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
   constexpr std::uint32_t kRoot = kNone;
   std::vector<State> states;
   constexpr int kBound = 3;  // partial intersection counts stay within [-3, 3] (3 bits each)
+  if (mode.parity_masks.size() > 24) throw std::invalid_argument("canonical_basis: too many parity masks");
   auto key = [&](Face f, const Counts& c) {
     std::uint64_t k = f.idx();
     if (by_face) return k;
+    if (by_parity) {
+      for (const std::uint32_t mask : mode.parity_masks) {
+        int parity = 0;
+        for (std::size_t j = 0; j < r; ++j)
+          if (mask >> j & 1u) parity ^= c[j] & 1;
+        k = k << 1 | static_cast<std::uint64_t>(parity);
+      }
+      return k;
+    }
     for (std::size_t j = 0; j < r; ++j) k = k << 3 | static_cast<std::uint64_t>(c[j] + kBound);
     return k;
   };
@@ -428,7 +453,7 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
       queue.push_back(static_cast<std::uint32_t>(states.size() - 1));
     }
   }
-  for (std::size_t qi = 0; qi < queue.size() && qi < max_states; ++qi) {
+  for (std::size_t qi = 0; qi < queue.size() && qi < mode.max_states; ++qi) {
     const State st = states[queue[qi]];
     const bool at_start = st.parent == kRoot;
     for (Halfedge h : m.halfedges_around_face(m.halfedge(st.face))) {
@@ -443,7 +468,7 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
         bool inside = true;
         for (std::size_t j = 0; j < r; ++j) {
           c[j] += dc[j];
-          inside = inside && (by_face || std::abs(c[j]) <= kBound);
+          inside = inside && (unbounded || std::abs(c[j]) <= kBound);
         }
         if (!inside) continue;
       }
@@ -474,8 +499,8 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
             route = {st.start, slot, crossed, {}};
             return true;
           }
-          if (winding)
-            if (auto at = untangle(m, st.start, crossed, *winding)) {
+          if (mode.winding)
+            if (auto at = untangle(m, st.start, crossed, *mode.winding)) {
               route = {st.start, slot, crossed, std::move(*at)};
               return true;
             }
@@ -653,6 +678,36 @@ bool extends_to_basis(const std::vector<std::vector<long>>& rows) {
   return g == 1;
 }
 
+// A basis of the masks w in Z2^n with w . v = 0 (mod 2) for every row v: a vector x lies in the
+// rows' span mod 2 exactly when w . x is even for all of them.
+std::vector<std::uint32_t> annihilator_mod2(const std::vector<std::vector<long>>& rows, std::size_t n) {
+  std::vector<std::uint32_t> reduced;  // row echelon form, pivot = lowest set bit
+  std::vector<int> pivot_of;
+  for (const auto& row : rows) {
+    std::uint32_t x = 0;
+    for (std::size_t j = 0; j < n; ++j)
+      if (row[j] & 1) x |= 1u << j;
+    for (std::size_t i = 0; i < reduced.size(); ++i)
+      if (x >> pivot_of[i] & 1u) x ^= reduced[i];
+    if (x == 0) continue;
+    const int p = std::countr_zero(x);
+    for (std::uint32_t& y : reduced)  // keep it reduced: no other row has a bit at the pivot
+      if (y >> p & 1u) y ^= x;
+    reduced.push_back(x);
+    pivot_of.push_back(p);
+  }
+  std::vector<std::uint32_t> out;
+  for (std::size_t f = 0; f < n; ++f) {
+    if (std::find(pivot_of.begin(), pivot_of.end(), static_cast<int>(f)) != pivot_of.end()) continue;
+    // x_f = 1, the other free variables 0, each pivot variable solved from its row.
+    std::uint32_t w = 1u << f;
+    for (std::size_t i = 0; i < reduced.size(); ++i)
+      if (reduced[i] >> f & 1u) w |= 1u << pivot_of[i];
+    out.push_back(w);
+  }
+  return out;
+}
+
 // The slots of sector j of the rotation (counter-clockwise from end j to end j + 1).
 std::vector<Halfedge> sector_slots(const Rotation& r, std::size_t j) {
   std::vector<Halfedge> out;
@@ -756,12 +811,15 @@ HomologyBasis build(Surgery& s, Vertex base, const std::vector<std::vector<long>
     std::vector<long> want(n, 0);
     for (std::size_t j = 0; j < n; ++j)
       for (std::size_t i = 0; i < n; ++i) want[j] += targets[k][i] * q[i][j];
-    const Accept exact = [&](const std::vector<long>& v) { return v == want; };
     const Accept primitive = [&](const std::vector<long>& v) {
       std::vector<std::vector<long>> rows = chosen;
       rows.push_back(times(q_inverse_t, v));
       return extends_to_basis(rows);
     };
+    // The class asked for, if it still extends the loops so far (an earlier loop may have taken
+    // another class, this one's even: routing it then would separate the surface).
+    const bool want_extends = primitive(want);
+    const Accept exact = [&](const std::vector<long>& v) { return want_extends && v == want; };
     Route route;
     bool found = false;
     // Attempts: the class asked for; an arc between two different boundary components of the
@@ -793,8 +851,8 @@ HomologyBasis build(Surgery& s, Vertex base, const std::vector<std::vector<long>
                               const Rotation& r, int tries) {
               for (int retry = 0; retry < tries && !found; ++retry) {
                 std::vector<Face> tangled;
-                found = find_route(s.mesh(), base, starts, ends, b, references(), exact, r, route, false, budget,
-                                   arrangement.empty() ? nullptr : &tangled);
+                found = find_route(s.mesh(), base, starts, ends, b, references(), exact, r, route,
+                                   {.max_states = budget, .winding = arrangement.empty() ? nullptr : &tangled});
                 if (tangled.empty()) break;
                 block_faces(s.mesh(), tangled, b);
               }
@@ -830,12 +888,34 @@ HomologyBasis build(Surgery& s, Vertex base, const std::vector<std::vector<long>
           for (std::size_t a = 0; a < components.size() && !found; ++a)
             for (std::size_t b = a + 1; b < components.size() && !found; ++b)
               found = find_route(s.mesh(), base, components[a], components[b], blocked, references(), primitive, rot,
-                                 route, true);
+                                 route, {.by_face = true});
           break;
         }
-        case 2:
-          found = find_route(s.mesh(), base, rot.out, rot.out, blocked, references(), primitive, rot, route, true);
+        case 2: {
+          found = find_route(s.mesh(), base, rot.out, rot.out, blocked, references(), primitive, rot, route, {.by_face = true});
+          // Complete for the loop's existence: a class extends the loops so far exactly when it
+          // lies outside their span mod 2 (simple loops through the base, disjoint elsewhere,
+          // cut the surface connected exactly then). So states need only the parities of the
+          // crossings that tell it, one per mask of the span's annihilator (at most 2^(2g - k)
+          // states per face, counts unbounded); the shortest such route may run out along a
+          // corridor and back round a handle, so winding routes are taken where they untangle.
+          std::vector<std::vector<long>> rows;
+          for (const auto& c : chosen) {
+            std::vector<long> v(n, 0);
+            for (std::size_t j = 0; j < n; ++j)
+              for (std::size_t i = 0; i < n; ++i) v[j] += c[i] * q[i][j];
+            rows.push_back(v);
+          }
+          std::vector<char> b = blocked;
+          for (int retry = 0; retry < 8 && !found; ++retry) {
+            std::vector<Face> tangled;
+            found = find_route(s.mesh(), base, rot.out, rot.out, b, references(), primitive, rot, route,
+                               {.parity_masks = annihilator_mod2(rows, n), .winding = &tangled});
+            if (tangled.empty()) break;
+            block_faces(s.mesh(), tangled, b);
+          }
           break;
+        }
         default:
           found = find_route(s.mesh(), base, rot.out, rot.out, blocked, references(), primitive, rot, route);
       }

@@ -263,6 +263,32 @@ BOOST_AUTO_TEST_CASE(a_class_set_that_cannot_be_routed_is_skipped) {
   for (std::size_t k = 0; k < set.bases.size(); ++k) check_basis(set, set.bases[k], 2, "joint basis " + std::to_string(k));
 }
 
+// libcgal-demo meshes the routing refused (coverage_bench, 2026-12-17). On the elephant and the
+// anchor an early loop took the class a later one was asked for, and routing that one then
+// separated the surface ("no route", "not one disk"); on the refined elephant a loop needs more
+// crossings of the reference loops than the bounded counts follow (the parity search finds it).
+// Each gets its bases through its highest-degree vertex, each checked in full (CGAL's
+// Surface_mesh_topology among the checks).
+struct OnceRefused {
+  Fixture mesh;
+  std::size_t count;  // bases asked for
+};
+std::ostream& operator<<(std::ostream& o, const OnceRefused& r) { return o << r.mesh; }
+const OnceRefused kOnceRefused[] = {
+    {{"elephant.off", true, 3}, 3}, {{"anchor.off", true, 4}, 3}, {{"anchor_dense.off", true, 4}, 3}, {{"refined_elephant.off", true, 3}, 1}};
+BOOST_DATA_TEST_CASE(meshes_once_refused_get_their_bases, bdata::make(kOnceRefused), f) {
+  const mesh::Mesh input = fixtures::load_fixture(f.mesh);
+  Vertex base(0);
+  for (Vertex v : input.vertices())
+    if (input.degree(v) > input.degree(base)) base = v;
+  BasisOptions options;
+  options.count = f.count;
+  const BasisSet set = canonical_bases(input, base, options);
+  BOOST_TEST_REQUIRE(set.bases.size() == f.count);
+  for (std::size_t k = 0; k < set.bases.size(); ++k)
+    check_basis(set, set.bases[k], f.mesh.genus, std::string(f.mesh.file) + " basis " + std::to_string(k));
+}
+
 BOOST_AUTO_TEST_CASE(thin_handle_needs_subdivision) {
   for (const auto& [n, m] : {std::pair{3, 3}, std::pair{24, 3}, std::pair{3, 24}}) {
     const mesh::Mesh t = grid_torus(n, m, 0.05);
