@@ -90,10 +90,6 @@ int run_map(const Arguments& args) {
   if (landmark_file && args.value("--features"))
     throw UsageError("--landmarks are soft correspondences for maps without features; with --features, give them as point features (exact)");
   const std::optional<std::string> feature_file = args.value("--features");
-  if (feature_file) {
-    if (args.value("--source-basis") || args.value("--target-basis") || args.value("--homology"))
-      throw UsageError("--features maps with each surface's basis routed clear of the features; --source-basis, --target-basis and --homology do not combine with it yet (--rotate does)");
-  }
 
   mesh::LoadedMesh meshes[2];
   const std::string files[2] = {source_file, target_file};
@@ -225,6 +221,9 @@ int run_map(const Arguments& args) {
       fo.preview = options.preview;
       fo.relax = options.relax != map::MapOptions::Relax::Never;
       fo.rotate = options.rotate;
+      fo.source_basis = options.source_basis;
+      fo.target_basis = options.target_basis;
+      fo.homology = wanted;
       fm = features::map_with_features(meshes[0].mesh, meshes[1].mesh, curves[0], curves[1], markers[0], markers[1], fo);
       m = std::move(fm->map);
     } else if (wanted) {

@@ -55,20 +55,31 @@ std::vector<std::set<EdgeKey>> meta_edges_along(const map::SurfaceMap& m, const 
 // A canonical basis whose loops keep clear of the feature tree, and the cut graph made of it, a
 // tether T0 from the base into one corner of the polygon, and the tree (genus >= 1).
 struct BasisCut {
-  topology::BasisSet set;
+  topology::BasisSet set;                        // one basis: the one the cut is made of
   std::vector<topology::Loop> tree_paths;        // on set.mesh
   std::vector<char> blocked;                     // loop and feature vertices of set.mesh
   std::vector<std::vector<Vertex>> first_steps;  // per polygon corner: T0's possible first vertices
   std::vector<topology::Loop> paths;             // a1 b1 ... ag bg, T0, then the tree's paths
+  // Classes (input generator coordinates) of the enumeration's basis 0, the frame f* is given in,
+  // and of the basis the cut is made of.
+  map::Matrix frame_classes, own_classes;
 };
 
-BasisCut basis_clear_of(const Mesh& m, const CutTree& tree, const std::vector<FeatureCurve>& curves) {
-  Vertex base = Mesh::null_vertex();
+// Per vertex of m: whether it is on the tree's paths or on a feature (points included).
+std::vector<char> tree_vertices(const Mesh& m, const CutTree& tree, const std::vector<FeatureCurve>& curves) {
   std::vector<char> on_tree(m.number_of_vertices(), 0);
   for (const topology::Loop& p : tree.paths)
     for (Halfedge h : p) on_tree[m.source(h).idx()] = on_tree[m.target(h).idx()] = 1;
   for (const FeatureCurve& c : curves)
     for (Vertex v : c.vertices) on_tree[v.idx()] = 1;
+  return on_tree;
+}
+
+// The first `count` canonical bases through one vertex clear of the tree and features, their
+// loops routed clear of the tree (the enumeration of topology::canonical_bases).
+topology::BasisSet bases_clear_of(const Mesh& m, const CutTree& tree, const std::vector<FeatureCurve>& curves, std::size_t count) {
+  Vertex base = Mesh::null_vertex();
+  const std::vector<char> on_tree = tree_vertices(m, tree, curves);
   for (Vertex v : m.vertices()) {
     bool clear = !on_tree[v.idx()];
     for (Vertex w : m.vertices_around_target(m.halfedge(v))) clear = clear && !on_tree[w.idx()];
@@ -78,26 +89,34 @@ BasisCut basis_clear_of(const Mesh& m, const CutTree& tree, const std::vector<Fe
   // The routing treats the tree's edges as already cut: loops cross faces and edges only, never
   // vertices but the base, so they keep clear of the whole tree.
   topology::BasisOptions options;
+  options.count = count;
   for (const topology::Loop& p : tree.paths)
     for (Halfedge h : p) options.keep_clear.emplace_back(m.source(h), m.target(h));
-  BasisCut out;
-  topology::BasisSet set;
   try {
-    set = topology::canonical_bases(m, base, options);
+    return topology::canonical_bases(m, base, options);
   } catch (const std::exception& e) {
     // With edges kept clear the routing has less room; where it runs out (or its cut-and-paste
     // moves no longer fit) the pair cannot be mapped this way.
     throw FeatureError(std::string("the canonical basis cannot be routed clear of the features (") + e.what() + ")");
   }
+}
+
+// The cut graph of basis `index` of `set` (from bases_clear_of on m), before T0 is attached.
+BasisCut cut_of(const Mesh& m, const CutTree& tree, const std::vector<FeatureCurve>& curves, const topology::BasisSet& set,
+                std::size_t index) {
+  const std::vector<char> on_tree = tree_vertices(m, tree, curves);
+  BasisCut out;
   // The basis' own slice splits the chords between loop vertices: T0 then has room to leave the
   // base, and the cut graph lives on that surface (its loops are the same curves).
-  const param::SlicedSurface plain = param::slice_along_basis(set, 0);
+  const param::SlicedSurface plain = param::slice_along_basis(set, index);
   out.set.mesh = plain.surface;
   out.set.input_location = plain.input_location;
   out.set.base = plain.base;
   out.set.ucs_layers = set.ucs_layers;
-  topology::HomologyBasis b = set.bases.at(0);
+  topology::HomologyBasis b = set.bases.at(index);
   b.loops = plain.loops;
+  out.frame_classes = set.bases.at(0).classes;
+  out.own_classes = b.classes;
   out.set.bases = {b};
   const Mesh& s = out.set.mesh;
   out.blocked.assign(s.number_of_vertices(), 0);
@@ -245,7 +264,7 @@ FeatureCutGraph feature_cut_graph(const Mesh& mesh, const std::vector<FeatureCur
     out.word = param::slice_along_paths(mesh, identity_locations(mesh), tree.paths, tree.boundaries).word;
     return out;
   }
-  BasisCut c = basis_clear_of(mesh, tree, curves);
+  BasisCut c = cut_of(mesh, tree, curves, bases_clear_of(mesh, tree, curves, 1), 0);
   bool attached = false;
   for (std::size_t corner = 0; corner < c.first_steps.size() && !attached; ++corner)
     attached = !c.first_steps[corner].empty() && attach_tree(c, corner, curves.front().vertices.front());
@@ -493,6 +512,7 @@ FeatureMap map_along_trees(const Mesh& source, const Mesh& target, const std::ve
 
   auto t0 = std::chrono::steady_clock::now();
   std::optional<BasisCut> bs, bt;
+  map::Matrix predicted_own;
   if (rs.genus == 0) {
     m.source = param::embed_disk(param::slice_along_paths(source, identity_locations(source), ts.paths, ts.boundaries), options.embed);
     m.target = param::embed_disk(param::slice_along_paths(target, identity_locations(target), tt.paths, tt.boundaries), options.embed);
@@ -501,17 +521,35 @@ FeatureMap map_along_trees(const Mesh& source, const Mesh& target, const std::ve
     // on meshes too coarse for that, both are refined at edge midpoints first (up to twice).
     Mesh surf[2] = {source, target};
     std::vector<topology::InputLocation> loc[2] = {identity_locations(source), identity_locations(target)};
+    // The bases the map is made of: asked for, or (--homology) searched for.
+    map::Choice choice{options.source_basis, options.target_basis, options.rotate};
+    const std::size_t count_s = options.homology ? kFeatureHomologyBases : options.source_basis + 1;
+    const std::size_t count_t = options.homology ? kFeatureHomologyBases : options.target_basis + 1;
     for (int level = 0;; ++level) {
       const CutTree tree_s = cut_tree(surf[0], align_s), tree_t = cut_tree(surf[1], align_t);
       bool attached = false;
       std::string why = "no corner of the basis' polygon reaches the first feature on both surfaces clear of the basis loops";
+      std::optional<topology::BasisSet> set_s, set_t;
       try {
-        bs = basis_clear_of(surf[0], tree_s, align_s);
-        bt = basis_clear_of(surf[1], tree_t, align_t);
+        set_s = bases_clear_of(surf[0], tree_s, align_s, count_s);
+        set_t = bases_clear_of(surf[1], tree_t, align_t, count_t);
       } catch (const FeatureError& e) {
         if (level == 2) throw;
-        bs.reset();
         why = e.what();
+      }
+      bs.reset();
+      bt.reset();
+      if (set_s && set_t) {
+        if (options.homology) {
+          // The first bases clear of the features, every rotation, in increasing i + j then tau.
+          const std::optional<map::Choice> c = map::realize_homology(*set_s, *set_t, *options.homology);
+          if (!c)
+            throw FeatureError("--homology: that class is not among the maps made of the first " + std::to_string(kFeatureHomologyBases) +
+                               " bases routed clear of the features on each side at any rotation tau (--source-basis, --target-basis and --rotate choose among those)");
+          choice = *c;
+        }
+        bs = cut_of(surf[0], tree_s, align_s, *set_s, choice.source_basis);
+        bt = cut_of(surf[1], tree_t, align_t, *set_t, choice.target_basis);
       }
       // The tree hangs from the same corner of both polygons: the first one from which T0
       // reaches the first feature on both surfaces. tau relabels the target's loops, which
@@ -521,8 +559,8 @@ FeatureMap map_along_trees(const Mesh& source, const Mesh& target, const std::ve
       std::vector<topology::Loop> rotated;
       std::size_t shift = 0;
       if (bs && bt) {
-        rotated = map::rotate_loops(bt->set.mesh, bt->set.bases.at(0).loops, options.rotate);
-        shift = static_cast<std::size_t>(rs.genus == 1 ? options.rotate : 4 * options.rotate);
+        rotated = map::rotate_loops(bt->set.mesh, bt->set.bases.at(0).loops, choice.rotate);
+        shift = static_cast<std::size_t>(rs.genus == 1 ? choice.rotate : 4 * choice.rotate);
       }
       for (std::size_t corner = 0; bs && bt && corner < bs->first_steps.size() && !attached; ++corner) {
         const std::size_t target_corner = (corner + shift) % bt->first_steps.size();
@@ -553,8 +591,13 @@ FeatureMap map_along_trees(const Mesh& source, const Mesh& target, const std::ve
     compose(m.source.sliced.input_location, loc[0]);
     compose(m.target.sliced.input_location, loc[1]);
     fa.tethers += 1;
-    m.predicted = map::predicted_homology(bs->set, bt->set, 0, 0, options.rotate);
-    m.rotate = options.rotate;
+    // f* in the bases the cut is made of (map::measure_homology measures in those), reported in
+    // the frame bases (each side's first basis clear of the features).
+    predicted_own = map::predicted_homology(bs->set, bt->set, 0, 0, choice.rotate);
+    m.predicted = map::in_frame_bases(predicted_own, bs->frame_classes, bs->own_classes, bt->own_classes, bt->frame_classes);
+    m.rotate = choice.rotate;
+    m.source_basis = choice.source_basis;
+    m.target_basis = choice.target_basis;
   }
   if (m.source.sliced.word != m.target.sliced.word)
     throw FeatureError("the feature tree meets the two polygons at different corners; not supported for this pair yet");
@@ -573,7 +616,11 @@ FeatureMap map_along_trees(const Mesh& source, const Mesh& target, const std::ve
     // just certified as genus 0 is what makes that so.
     m.certificate.homology_matches_prediction = m.certificate.metamesh_manifold;
   } else {
+    const map::Matrix predicted = m.predicted;
+    m.predicted = predicted_own;
     map::measure_homology(m, *glued, bs->set, bt->set);
+    m.predicted = predicted;
+    m.computed = map::in_frame_bases(m.computed, bs->frame_classes, bs->own_classes, bt->own_classes, bt->frame_classes);
   }
 
   t0 = std::chrono::steady_clock::now();
@@ -636,6 +683,8 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
   if (rs.genus != rt.genus)
     throw FeatureError("genus differs: source " + std::to_string(rs.genus) + ", target " + std::to_string(rt.genus));
   if (options.rotate != 0 && rs.genus == 0) throw FeatureError("a rotation tau needs genus >= 1 (genus-0 feature maps have no polygon to rotate)");
+  if ((options.source_basis != 0 || options.target_basis != 0 || options.homology) && rs.genus == 0)
+    throw FeatureError("basis choices and --homology need genus >= 1 (a genus-0 surface has no homology basis)");
   if (rs.genus != 0 && !rs.boundary_loops.empty())
     throw FeatureError("feature maps of genus-" + std::to_string(rs.genus) +
                        " surfaces with boundary are not supported yet (genus 0 with one boundary, and closed surfaces, are)");

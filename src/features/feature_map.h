@@ -51,7 +51,17 @@ struct FeatureMapOptions {
   // torus, 0..g-1 otherwise): the feature tree hangs from corresponding corners of the two
   // polygons, so the map's homotopy class is the one of that rotation of the clear bases.
   int rotate = 0;
+  // Closed genus >= 1: which of the canonical bases routed clear of the features (their
+  // enumeration's order, topology::canonical_bases) each cut is made of. f* is given in the
+  // coordinates of each side's basis 0 of that enumeration, whichever bases are used.
+  std::size_t source_basis = 0, target_basis = 0;
+  // Closed genus >= 1: the class asked for (rows: images of the source frame basis' classes, in
+  // the target frame basis' coordinates), searched for among the first kFeatureHomologyBases
+  // bases of each side and every rotation (then source_basis, target_basis and rotate are not
+  // read). FeatureError when it is not among them.
+  std::optional<map::Matrix> homology;
 };
+inline constexpr std::size_t kFeatureHomologyBases = 3;
 
 struct FeatureAlignment {
   std::size_t curves = 0, points = 0;      // feature curves and point features

@@ -284,6 +284,10 @@ Matrix predicted_homology(const topology::BasisSet& ss, const topology::BasisSet
   return to_integer(multiply(multiply(multiply(s0, inverse(si)), r), t0i));
 }
 
+Matrix in_frame_bases(const Matrix& f, const Matrix& s0, const Matrix& si, const Matrix& tj, const Matrix& t0) {
+  return to_integer(multiply(multiply(multiply(multiply(to_q(s0), inverse(to_q(si))), to_q(f)), to_q(tj)), inverse(to_q(t0))));
+}
+
 topology::InputLocation source_input_location(const SurfaceMap& m, Vertex v) {
   const Mesh& sd = m.source.sliced.disk.mesh;
   topology::InputLocation out;

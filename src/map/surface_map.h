@@ -180,6 +180,11 @@ topology::BasisSet default_bases(const mesh::Mesh& m, std::size_t count);
 // source basis 0 and target basis 0 (rows: images of a1, b1, ...).
 Matrix predicted_homology(const topology::BasisSet& source, const topology::BasisSet& target, std::size_t i, std::size_t j, int k);
 
+// f* given in the coordinates of source basis i and target basis j (rows: images of basis i's
+// classes), in those of source basis 0 and target basis 0: S0 Si^-1 F Tj T0^-1 (rows of each:
+// one basis' classes, in the same generator coordinates).
+Matrix in_frame_bases(const Matrix& f, const Matrix& s0, const Matrix& si, const Matrix& tj, const Matrix& t0);
+
 // The (i, j, k) with i, j < the bases available and k a valid rotation whose predicted f* is
 // `wanted`, searched in increasing i + j, then k; nullopt if none.
 struct Choice {

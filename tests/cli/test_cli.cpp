@@ -768,10 +768,31 @@ BOOST_AUTO_TEST_CASE(map_with_features_aligns_them_and_verifies) {
   BOOST_TEST((jr["homology_matrix"] != jt["homology_matrix"]));
   BOOST_TEST(jr["certificate"]["valid"].get<bool>());
   BOOST_TEST(topomap("verify '" + turned_dir.string() + "'").code == 0);
+  // Basis choices and --homology with features: the class asked for, measured, verified.
+  const fs::path asked_dir = dir / "asked";
+  const Run asked = topomap("map " + data("torus.off") + " " + external("elk.off") + " --features " + data("features/torus_elk.json") +
+                            " --homology '[[2,1],[1,1]]' -o '" + asked_dir.string() + "'");
+  BOOST_TEST_REQUIRE(asked.code == 0, asked.err);
+  const auto ja = nlohmann::json::parse(slurp(asked_dir / "report.json"));
+  BOOST_TEST((ja["homology_matrix_measured"] == nlohmann::json::parse("[[2,1],[1,1]]")));
+  BOOST_TEST(ja["certificate"]["homology_matches_request"].get<bool>());
+  BOOST_TEST(ja["certificate"]["valid"].get<bool>());
+  BOOST_TEST(topomap("verify '" + asked_dir.string() + "'").code == 0);
+  const fs::path basis_dir = dir / "b";
   const Run basis = topomap("map " + data("torus.off") + " " + external("elk.off") + " --features " + data("features/torus_elk.json") +
-                            " --target-basis 1 -o '" + (dir / "b").string() + "'");
-  BOOST_TEST(basis.code == 2);
-  BOOST_TEST(basis.err.find("--rotate does") != std::string::npos, basis.err);
+                            " --target-basis 2 -o '" + basis_dir.string() + "'");
+  BOOST_TEST_REQUIRE(basis.code == 0, basis.err);
+  const auto jb = nlohmann::json::parse(slurp(basis_dir / "report.json"));
+  BOOST_TEST(jb["target_basis"].get<int>() == 2);
+  BOOST_TEST((jb["homology_matrix_measured"] == jb["homology_matrix"]));
+  BOOST_TEST((jb["homology_matrix"] != jt["homology_matrix"]));
+  BOOST_TEST(topomap("verify '" + basis_dir.string() + "'").code == 0);
+  // A class outside the search: one line naming what chooses among the classes inside it.
+  const Run far = topomap("map " + data("torus.off") + " " + external("elk.off") + " --features " + data("features/torus_elk.json") +
+                          " --homology '[[5,2],[2,1]]' -o '" + (dir / "far").string() + "'");
+  BOOST_TEST(far.code == 1);
+  BOOST_TEST(far.err.find("--source-basis, --target-basis and --rotate choose") != std::string::npos, far.err);
+  BOOST_TEST(!fs::exists(dir / "far" / "report.json"));
   // The quick look works with features too: every target vertex located, no meta-mesh.
   const fs::path preview = dir / "preview";
   const Run p = topomap("map " + external("cow.off") + " " + external("bull.off") + " --features " + data("features/cow_bull.json") +

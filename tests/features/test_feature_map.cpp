@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <set>
 
 using namespace topomap;
 using namespace topomap::features;
@@ -197,6 +198,44 @@ BOOST_AUTO_TEST_CASE(rotations_combine_with_features) {
   FeatureMapOptions turned;
   turned.rotate = 1;
   BOOST_CHECK_THROW(map_pair(kCowBull, turned), FeatureError);
+}
+
+// Basis choices with features: the cut made of another basis routed clear of the features on
+// each side gives another class, f* reported in the first clear bases' coordinates and measured
+// on the meta-mesh equal to the prediction; --homology finds the bases and rotation of a class
+// asked for (measured equal to it), and refuses one outside the search at once.
+BOOST_AUTO_TEST_CASE(basis_choices_and_homology_combine_with_features) {
+  std::set<map::Matrix> classes;
+  for (const auto& [i, j] : {std::pair<std::size_t, std::size_t>{0, 0}, {1, 0}, {0, 2}, {1, 1}}) {
+    FeatureMapOptions o;
+    o.source_basis = i;
+    o.target_basis = j;
+    const Mapped m = map_pair(kTorusElk, o);
+    const map::SurfaceMap& f = m.map.map;
+    BOOST_TEST_CONTEXT("bases " << i << "/" << j) {
+      BOOST_TEST(f.certificate.valid(), f.certificate.problem);
+      BOOST_TEST(f.certificate.features_aligned);
+      BOOST_TEST((f.source_basis == i && f.target_basis == j));
+      BOOST_TEST((f.computed == f.predicted));
+      check_curves_geometrically(m);
+    }
+    classes.insert(f.computed);
+  }
+  BOOST_TEST(classes.size() == 4u);
+  for (const map::Matrix& wanted : {map::Matrix{{2, 1}, {1, 1}}, map::Matrix{{0, 1}, {-1, 0}}}) {
+    FeatureMapOptions o;
+    o.homology = wanted;
+    const Mapped m = map_pair(kTorusElk, o);
+    BOOST_TEST(m.map.map.certificate.valid(), m.map.map.certificate.problem);
+    BOOST_TEST(m.map.map.certificate.features_aligned);
+    BOOST_TEST((m.map.map.computed == wanted));
+  }
+  FeatureMapOptions far;
+  far.homology = map::Matrix{{5, 2}, {2, 1}};
+  BOOST_CHECK_THROW(map_pair(kTorusElk, far), FeatureError);
+  FeatureMapOptions genus0;
+  genus0.source_basis = 1;
+  BOOST_CHECK_THROW(map_pair(kCowBull, genus0), FeatureError);
 }
 
 // The same for genus 2: two point features, the handles exchanged by tau = 1.
