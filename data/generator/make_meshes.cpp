@@ -2,9 +2,10 @@
 // surfaces obtained as smooth unions of 2 and 3 tori in a row, and "bumpy" variants of the torus
 // and the double torus without symmetries (tubes whose thickness and height vary round the
 // ring, tori of unequal sizes), whose maps onto deformed copies of themselves are fixed by their
-// shape: what the ground-truth quality benchmark needs. Their genus is known by
-// construction (each torus adds one handle; neighbouring tubes merge, holes stay open), which is
-// what the tests compare topomap's report against.
+// shape: what the ground-truth quality benchmark needs; and the double torus again at 3.3 times
+// the edge length (double_torus_coarse.off), near the size of the paper's 2H-Torus in Table 1.
+// Their genus is known by construction (each torus adds one handle; neighbouring tubes merge,
+// holes stay open), which is what the tests compare topomap's report against.
 //
 // Surfaces are meshed with CGAL's Delaunay-refinement surface mesher (Manifold_tag), which
 // produces well-shaped triangles. Usage: make_meshes OUT_DIR [--size h]  (h: target edge length)
@@ -13,6 +14,7 @@
 #include <CGAL/IO/facets_in_complex_2_to_triangle_mesh.h>
 #include <CGAL/boost/graph/IO/polygon_mesh_io.h>
 #include <CGAL/Implicit_surface_3.h>
+#include <CGAL/Random.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Surface_mesh_default_triangulation_3.h>
 #include <CGAL/make_surface_mesh.h>
@@ -75,6 +77,10 @@ struct BumpyTori {
 
 template <class Function>
 bool make_surface(const Function& f, const Point& inside, double half, double size, const std::filesystem::path& file) {
+  // The mesher draws its initial points from CGAL's default random generator: seeded per surface,
+  // a run gives the same files every time (the files committed before the seed came from
+  // unseeded runs, so regenerating changes them).
+  CGAL::get_default_random() = CGAL::Random(1);
   Tr tr;
   C2t3 c2t3(tr);
   CGAL::Implicit_surface_3<GT, Function> surface(f, Sphere(Point(0, 0, 0), half * half), 1e-6);
@@ -113,6 +119,8 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(out);
   const bool ok = make(1, size, out / "torus.off") && make(2, size, out / "double_torus.off") &&
                   make(3, size, out / "triple_torus.off") && make_bumpy(1, size, out / "bumpy_torus.off") &&
-                  make_bumpy(2, size, out / "bumpy_double_torus.off");
+                  make_bumpy(2, size, out / "bumpy_double_torus.off") &&
+                  // the double torus at about the size of the paper's (Table 1's 2H-Torus, 770 vertices)
+                  make(2, size * 3.3, out / "double_torus_coarse.off");
   return ok ? 0 : 1;
 }

@@ -47,6 +47,7 @@ const Expected kMeshes[] = {
     {"joint.off", true, false, 221, 446, 2, {}},
     {"double-torus-example.off", true, true, 231, 466, 2, {}},
     {"double_torus.off", false, false, 4766, 9536, 2, {}},
+    {"double_torus_coarse.off", false, false, 759, 1522, 2, {}},
     // genus 3
     {"helmet.off", true, false, 496, 1000, 3, {}},
     {"3torus.off", true, true, 19, 46, 3, {}},
