@@ -209,6 +209,9 @@ int run_basis(const Arguments& args) {
   std::size_t count = 1;
   if (auto c = args.value("--count"); c && (!parse_size(*c, count) || count == 0))
     throw UsageError("--count expects a positive integer, got '" + *c + "'");
+  if (count > topology::kMaxBases)
+    throw UsageError("--count " + std::to_string(count) + ": at most " + std::to_string(topology::kMaxBases) +
+                     " bases per run (each subdivides the mesh further)");
   std::optional<ClosedInput> in = open_closed_input(args, "basis", {"mesh.off", "basis.json"});
   if (!in) return kExitInvalidInput;
   topology::BasisSet set;

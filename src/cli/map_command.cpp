@@ -65,6 +65,10 @@ int run_map(const Arguments& args) {
   if (auto b = args.value("--target-basis")) {
     if (!parse_size(*b, options.target_basis)) throw UsageError("--target-basis expects a non-negative integer, got '" + *b + "'");
   }
+  for (const std::size_t index : {options.source_basis, options.target_basis})
+    if (index >= topology::kMaxBases)
+      throw UsageError("--source-basis and --target-basis: bases are enumerated up to index " + std::to_string(topology::kMaxBases - 1) +
+                       ", got " + std::to_string(index));
   std::optional<std::size_t> target_base;
   if (auto b = args.value("--target-base")) {
     if (!parse_size(*b, value)) throw UsageError("--target-base expects a vertex index, got '" + *b + "'");

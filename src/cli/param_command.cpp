@@ -182,6 +182,8 @@ int run_param(const Arguments& args) {
   std::size_t index = 0;
   if (auto b = args.value("--basis-index"); b && !parse_size(*b, index))
     throw UsageError("--basis-index expects a non-negative integer, got '" + *b + "'");
+  if (index >= topology::kMaxBases)
+    throw UsageError("--basis-index " + std::to_string(index) + ": bases are enumerated up to index " + std::to_string(topology::kMaxBases - 1));
   param::EmbedOptions options;
   if (auto w = args.value("--weights"); w && !param::parse_weights(*w, options.harmonic.weights))
     throw UsageError("--weights expects mean-value, cotan or uniform, got '" + *w + "'");

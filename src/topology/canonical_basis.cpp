@@ -372,6 +372,10 @@ struct SearchMode {
   // the references picked by parity_masks[i] (bit j: reference j), with no bound on the counts.
   // Complete for predicates that only depend on those parities.
   std::vector<std::uint32_t> parity_masks{};
+  // Otherwise partial counts are kept within [-3, 3]; wide: within as many bits per reference as
+  // the 64-bit key has beside the face index, 3 to 8 (up to [-127, 127]), for classes far from the
+  // generators' (Dehn twists). Slower where no route exists: the search runs to its budget.
+  bool wide_counts = false;
   std::size_t max_states = 4000000;
   // A route through some faces more than once is also taken when untangle realizes it as a
   // simple loop; the faces where its passes would have to cross are added to *winding.
@@ -422,7 +426,10 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
   };
   constexpr std::uint32_t kRoot = kNone;
   std::vector<State> states;
-  constexpr int kBound = 3;  // partial intersection counts stay within [-3, 3] (3 bits each)
+  // Partial intersection counts stay within [-kBound, kBound] (SearchMode::wide_counts).
+  const int face_bits = std::bit_width(static_cast<std::uint64_t>(m.number_of_faces()));
+  const int count_bits = !mode.wide_counts || r == 0 ? 3 : std::clamp((64 - face_bits) / static_cast<int>(r), 3, 8);
+  const int kBound = (1 << (count_bits - 1)) - 1;
   if (mode.parity_masks.size() > 24) throw std::invalid_argument("canonical_basis: too many parity masks");
   auto key = [&](Face f, const Counts& c) {
     std::uint64_t k = f.idx();
@@ -436,7 +443,7 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
       }
       return k;
     }
-    for (std::size_t j = 0; j < r; ++j) k = k << 3 | static_cast<std::uint64_t>(c[j] + kBound);
+    for (std::size_t j = 0; j < r; ++j) k = k << count_bits | static_cast<std::uint64_t>(c[j] + kBound);
     return k;
   };
   internal::FlatMap<std::uint64_t, internal::Mix64> seen;
@@ -768,6 +775,13 @@ void block_outside_corridor(const Mesh& m, const Loop& walk, int radius, std::ve
   block_faces(m, outside, blocked);
 }
 
+// The search for a loop in the class asked for: its budget of states, and whether its counts
+// are wide (SearchMode::wide_counts).
+struct ExactSearch {
+  std::size_t states = 200000;
+  bool wide_counts = false;
+};
+
 // One canonical basis, preferring an initial system with the given classes. Works on the shared
 // surgery; the loops it returns are tracked there (ids in `kept`), so later bases keep them up to
 // date. ref_ids: the input's generator loops, tracked.
@@ -775,7 +789,7 @@ void block_outside_corridor(const Mesh& m, const Loop& walk, int radius, std::ve
 HomologyBasis build(Surgery& s, Vertex base, const std::vector<std::vector<long>>& targets,
                     const std::vector<std::size_t>& ref_ids, const std::vector<std::vector<int>>& q,
                     std::vector<std::size_t>& kept, const std::vector<std::pair<Vertex, Vertex>>& keep_clear,
-                    std::size_t exact_states = 200000, const Arrangement& arrangement = {},
+                    const ExactSearch& exact_search = {}, const Arrangement& arrangement = {},
                     const std::vector<std::size_t>& guides = {}) {
   const std::size_t n = targets.size();
   // Edges of the loops so far, and the edges the caller wants no loop to cross.
@@ -839,7 +853,7 @@ HomologyBasis build(Surgery& s, Vertex base, const std::vector<std::vector<long>
           // the base), first inside ever wider corridors around it: a route that follows the
           // guide keeps the guides' mutual position, so the later loops' classes stay available
           // beside it in their sectors.
-          const std::size_t budget = std::max<std::size_t>(exact_states, 4 * s.mesh().number_of_faces());
+          const std::size_t budget = std::max<std::size_t>(exact_search.states, 4 * s.mesh().number_of_faces());
           std::vector<int> radii;
           if (k < guides.size()) radii = {2, 6, 16};
           radii.push_back(-1);  // anywhere
@@ -852,7 +866,8 @@ HomologyBasis build(Surgery& s, Vertex base, const std::vector<std::vector<long>
               for (int retry = 0; retry < tries && !found; ++retry) {
                 std::vector<Face> tangled;
                 found = find_route(s.mesh(), base, starts, ends, b, references(), exact, r, route,
-                                   {.max_states = budget, .winding = arrangement.empty() ? nullptr : &tangled});
+                                   {.wide_counts = exact_search.wide_counts, .max_states = budget,
+                                    .winding = arrangement.empty() ? nullptr : &tangled});
                 if (tangled.empty()) break;
                 block_faces(s.mesh(), tangled, b);
               }
@@ -1105,6 +1120,8 @@ Arrangement arrangement_at_base(const Mesh& mesh, Vertex base, const std::vector
 }
 
 BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& options) {
+  if (options.count > kMaxBases)
+    throw std::invalid_argument("canonical_bases: " + std::to_string(options.count) + " bases asked for, at most " + std::to_string(kMaxBases));
   const TreeCotree tc = tree_cotree(mesh, base);
   const std::size_t n = tc.generators.size();
   if (n == 0) throw std::invalid_argument("canonical_bases: genus-0 meshes have no homology basis");
@@ -1192,7 +1209,7 @@ BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& opti
       for (const Loop& w : options.preferred_classes)
         if (std::any_of(w.begin(), w.end(), [&](Halfedge e) { return mesh.source(e) == base; })) guides.push_back(s.track(w));
       if (guides.size() < n) guides.clear();
-      HomologyBasis b = build(s, base, preferred_classes_of(options, h), ref_ids, q, kept, options.keep_clear, 4000000,
+      HomologyBasis b = build(s, base, preferred_classes_of(options, h), ref_ids, q, kept, options.keep_clear, {.states = 4000000},
                               options.preferred_arrangement, guides);
       seen.insert(key_of(b.classes));
       out.push_back(std::move(b));
@@ -1215,6 +1232,34 @@ BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& opti
       if (std::find(pool.begin(), pool.end(), c.homology) == pool.end()) pool.push_back(c.homology);
     nodes = 0;
     search(0);
+  }
+  // Still short of `count`: Dehn twists of the bases found, breadth first (a_i -> a_i +- b_i and
+  // b_i -> b_i +- a_i, one handle at a time, each a symplectic basis again): an endless supply of
+  // further class sets, shortest first. Each is routed like the candidates' sets.
+  std::size_t twisted_failures = 0;
+  for (std::size_t from = 0; from < out.size() && out.size() < options.count && twisted_failures < 4 * options.count; ++from) {
+    const std::vector<std::vector<long>> classes = out[from].classes;
+    for (std::size_t handle = 0; 2 * handle + 1 < n && out.size() < options.count; ++handle)
+      for (const auto& [which, sign] : {std::pair{0, 1}, {0, -1}, {1, 1}, {1, -1}}) {
+        if (out.size() >= options.count) break;
+        std::vector<std::vector<long>> twisted = classes;
+        std::vector<long>& moved = twisted[2 * handle + static_cast<std::size_t>(which)];
+        const std::vector<long>& along = classes[2 * handle + static_cast<std::size_t>(1 - which)];
+        for (std::size_t t = 0; t < n; ++t) moved[t] += sign * along[t];
+        if (seen.count(key_of(twisted))) continue;
+        std::vector<std::size_t> kept;
+        try {
+          HomologyBasis b = build(s, base, twisted, ref_ids, q, kept, options.keep_clear, {.states = 4000000, .wide_counts = true});
+          if (seen.insert(key_of(b.classes)).second) {
+            out.push_back(std::move(b));
+            kept_ids.push_back(kept);
+          } else {
+            ++twisted_failures;
+          }
+        } catch (const std::exception&) {
+          ++twisted_failures;
+        }
+      }
   }
   if (out.empty() && failures > 0) throw std::runtime_error(first_failure);
   if (out.size() < options.count)

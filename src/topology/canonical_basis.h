@@ -76,8 +76,12 @@ struct BasisOptions {
 
 // The highest genus the basis search supports (its homology cover tracks 2g <= 12 classes).
 inline constexpr long kMaxBasisGenus = 6;
+// The most bases one call enumerates: each subdivides the mesh further where its loops need
+// room (the bundled torus' 30th basis leaves 72k vertices of its 2.7k), so a count without a
+// bound would run out of memory rather than fail.
+inline constexpr std::size_t kMaxBases = 64;
 
-// \pre mesh closed, connected, oriented, 1 <= genus <= kMaxBasisGenus. Throws
+// \pre mesh closed, connected, oriented, 1 <= genus <= kMaxBasisGenus, options.count <= kMaxBases. Throws
 // std::invalid_argument otherwise, std::runtime_error if fewer than `count` bases were found
 // within the candidate search (a set of classes that cannot be routed is skipped; if none can,
 // the first reason is thrown).

@@ -358,10 +358,11 @@ BOOST_AUTO_TEST_CASE(param_refuses_bad_input_and_options) {
   BOOST_TEST(topomap("param " + data("torus.off") + " --weights harmonic " + out).code == 2);
   BOOST_TEST(topomap("param " + data("torus.off") + " --solver lu " + out).code == 2);
   BOOST_TEST(topomap("param " + data("torus.off") + " --basis-index x " + out).code == 2);
-  // Asking for more bases than the search finds is an error about the input, not a crash.
-  const Run many = topomap("param " + data("torus.off") + " --basis-index 20 " + out);
-  BOOST_TEST(many.code == 1);
-  BOOST_TEST(lines(many.err) == 1u);
+  // The enumeration does not run dry (Dehn twists), but it is bounded: an index past it is a
+  // usage error, at once.
+  const Run many = topomap("param " + data("torus.off") + " --basis-index 64 " + out);
+  BOOST_TEST(many.code == 2);
+  BOOST_TEST(many.err.find("enumerated up to index 63") != std::string::npos, many.err);
 }
 
 BOOST_AUTO_TEST_CASE(param_options_cotan_and_uniform) {

@@ -289,6 +289,32 @@ BOOST_DATA_TEST_CASE(meshes_once_refused_get_their_bases, bdata::make(kOnceRefus
     check_basis(set, set.bases[k], f.mesh.genus, std::string(f.mesh.file) + " basis " + std::to_string(k));
 }
 
+// Beyond the candidate search's classes: the bundled torus' shortest classes give 15 bases (the
+// search at its widest); Dehn twists of those supply more, each a canonical basis again, all
+// distinct (`topomap basis --count 30` gives 30).
+BOOST_AUTO_TEST_CASE(dehn_twists_extend_the_enumeration) {
+  const mesh::Mesh input = fixtures::load_fixture({"torus.off", false, 1});
+  Vertex base(0);
+  for (Vertex v : input.vertices())
+    if (input.degree(v) > input.degree(base)) base = v;
+  BasisOptions options;
+  options.count = 17;
+  const BasisSet set = canonical_bases(input, base, options);
+  BOOST_TEST_REQUIRE(set.bases.size() == 17u);
+  std::set<std::set<std::vector<long>>> distinct;
+  for (std::size_t k = 0; k < set.bases.size(); ++k) {
+    check_basis(set, set.bases[k], 1, "torus basis " + std::to_string(k));
+    std::set<std::vector<long>> key;
+    for (std::vector<long> c : set.bases[k].classes) {
+      std::vector<long> neg = c;
+      for (long& t : neg) t = -t;
+      key.insert(std::min(c, neg));
+    }
+    distinct.insert(key);
+  }
+  BOOST_TEST(distinct.size() == 17u);
+}
+
 BOOST_AUTO_TEST_CASE(thin_handle_needs_subdivision) {
   for (const auto& [n, m] : {std::pair{3, 3}, std::pair{24, 3}, std::pair{3, 24}}) {
     const mesh::Mesh t = grid_torus(n, m, 0.05);
