@@ -122,14 +122,33 @@ def two_classes(run, fig):
 def fig3(run):
     d = run.run("dt_bases", "basis", f"{DATA}/double_torus.off", "--count", "4")
     mesh = R.read_off(os.path.join(d, "mesh.off"))
-    panels = []
-    for k in range(4):
-        loops = R.read_obj_lines(os.path.join(d, "basis_%d.obj" % k))
+    with open(os.path.join(d, "basis.json")) as f:
+        j = json.load(f)
+    bases, generators = j["bases"], j["generators"]
+
+    def panel(obj):
+        loops = R.read_obj_lines(os.path.join(d, obj))
         tubes = [(p, LOOP_COLOURS[i % len(LOOP_COLOURS)], 0.008) for i, p in enumerate(loops)]
-        panels.append(R.Panel(mesh["V"], mesh["F"], colour=(0.85, 0.85, 0.8), tubes=tubes, view=(0, -35)))
-    return panels, ("Four canonical homology bases of the double torus through one base vertex (topomap basis --count 4): "
-                    "a1, b1, a2, b2 in red, blue, green, orange. All four are canonical (the paper's (a), (b)); "
-                    "topomap computes no non-canonical sets (its (c), (d)).")
+        return R.Panel(mesh["V"], mesh["F"], colour=(0.85, 0.85, 0.8), tubes=tubes, view=(0, -35))
+
+    # (c): the first basis whose routed system needed cut-and-paste moves (its word is not the
+    # canonical one); (d): the tree-cotree generators, a basis of H1 whose loops share edges.
+    moved = [k for k, b in enumerate(bases) if not b["initial_canonical"]]
+    if not moved:
+        raise RuntimeError("fig3: every basis' initial system was canonical already; no non-canonical system to show")
+    k = moved[0]
+    return [panel("basis_0.obj"), panel("basis_1.obj"), panel("initial_%d.obj" % k), panel("generators.obj")], (
+        "Homology bases of the double torus (topomap basis --count 4), loops in red, blue, green, orange. "
+        "(a), (b): two canonical bases a1 b1 a2 b2 through one base vertex. (c): basis %d's initial system, "
+        "four simple loops through the base that cut the surface into one disk whose boundary reads %s, "
+        "not the canonical word (cut-and-paste moves make basis %d from it). (d): the tree-cotree generators "
+        "through the base, a basis of H1 whose loops run along shared tree edges (intersection matrix %s)."
+        % (k, word_text(bases[k]["initial_word"]), k, json.dumps(generators["intersection_matrix"])))
+
+
+def word_text(word):
+    """A boundary word as topology::to_string writes it ("1 2 -1 ...") in letters l1 l2 l1^-1 ..."""
+    return " ".join(("l%s" % x) if not x.startswith("-") else ("l%s^-1" % x[1:]) for x in word.split())
 
 
 def disk_panels(d):
@@ -305,7 +324,7 @@ def morph_strip(run):
 FIGURES = {
     "fig1": (fig1, "Figure 1: Surface mapping between horse and lizard, guided by eight user-specified feature curves; mappings of different homotopy type."),
     "fig2": (lambda run: two_classes(run, 2), "Figure 2: Two homotopy classes of mappings between the vase and the two-hole torus by color coding; (a) and (c) are 25% morphs."),
-    "fig3": (fig3, "Figure 3: Several homology basis curve sets for the two-hole torus."),
+    "fig3": (fig3, "Figure 3: Several homology basis curve sets for the two-hole torus. (a) and (b) have canonical homology bases, producing a regular cut graph. (c) and (d) show homology bases that are non-canonical."),
     "fig4": (fig4, "Figure 4: Procedure for computing a canonical fundamental domain M*."),
     "fig5": (fig5, "Figure 5: The universal covering space formed by copies of the canonical fundamental domain of a torus."),
     "fig6": (fig6, "Figure 6: An overview of the surface mapping process: cut open along a common set of curves, parameterized over M*, the mapping extracted from the overlaid meshes."),

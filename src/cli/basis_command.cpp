@@ -6,6 +6,8 @@
 #include "mesh/topology_report.h"
 #include "mesh/write_mesh.h"
 #include "topology/canonical_basis.h"
+#include "topology/polygon_schema.h"
+#include "topology/tree_cotree.h"
 
 #include <nlohmann/json.hpp>
 
@@ -77,10 +79,37 @@ nlohmann::json basis_json(long genus, std::size_t input_vertices, const topology
       rel.push_back(row);
     }
     jb["relative_classes"] = rel;
+    jb["initial_word"] = topology::to_string(b.initial_word);
+    jb["initial_canonical"] = topology::is_canonical(b.initial_word);
+    jb["initial_intersection_matrix"] = topology::intersection_matrix(set.mesh, b.initial);
     bases.push_back(jb);
   }
   j["bases"] = bases;
   return j;
+}
+
+// Closed walks as OBJ polylines for viewing: each walk's vertices, back to its first.
+void write_loops_obj(const fs::path& file, const mesh::Mesh& m, const std::vector<topology::Loop>& loops,
+                     const std::vector<std::string>& labels) {
+  std::ofstream obj(file);
+  obj.precision(std::numeric_limits<double>::max_digits10);
+  std::vector<std::size_t> index(m.number_of_vertices(), 0);
+  std::size_t next = 1;
+  for (const topology::Loop& l : loops)
+    for (mesh::Halfedge h : l) {
+      const auto v = m.source(h);
+      if (index[v.idx()] == 0) {
+        index[v.idx()] = next++;
+        const auto& p = m.point(v);
+        obj << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+      }
+    }
+  for (std::size_t i = 0; i < loops.size(); ++i) {
+    if (loops[i].empty()) continue;
+    obj << "# loop " << labels[i] << "\nl";
+    for (mesh::Halfedge h : loops[i]) obj << ' ' << index[m.source(h).idx()];
+    obj << ' ' << index[m.source(loops[i].front()).idx()] << '\n';
+  }
 }
 
 bool write_basis_outputs(const std::filesystem::path& dir, const std::string& file, const mesh::Mesh& input,
@@ -92,28 +121,23 @@ bool write_basis_outputs(const std::filesystem::path& dir, const std::string& fi
   nlohmann::json j = basis_json(genus, input.number_of_vertices(), set);
   j["input"] = file;
   j["input_sha256"] = sha256_file(file);
-  for (std::size_t k = 0; k < set.bases.size(); ++k) {
-    const topology::HomologyBasis& b = set.bases[k];
-    // The loops as polylines for viewing.
-    std::ofstream obj(dir / ("basis_" + std::to_string(k) + ".obj"));
-    obj.precision(std::numeric_limits<double>::max_digits10);
-    std::vector<std::size_t> index(set.mesh.number_of_vertices(), 0);
-    std::size_t next = 1;
-    for (const topology::Loop& l : b.loops)
-      for (mesh::Halfedge h : l) {
-        const auto v = set.mesh.source(h);
-        if (index[v.idx()] == 0) {
-          index[v.idx()] = next++;
-          const auto& p = set.mesh.point(v);
-          obj << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
-        }
-      }
-    for (std::size_t i = 0; i < b.loops.size(); ++i) {
-      obj << "# loop " << (i % 2 ? "b" : "a") << (i / 2 + 1) << "\nl";
-      for (mesh::Halfedge h : b.loops[i]) obj << ' ' << index[set.mesh.source(h).idx()];
-      obj << ' ' << index[set.base.idx()] << '\n';
-    }
+  const std::size_t n = static_cast<std::size_t>(2 * genus);
+  std::vector<std::string> handle_labels, numbered;
+  for (std::size_t i = 0; i < n; ++i) {
+    handle_labels.push_back((i % 2 ? "b" : "a") + std::to_string(i / 2 + 1));
+    numbered.push_back(std::to_string(i + 1));
   }
+  for (std::size_t k = 0; k < set.bases.size(); ++k) {
+    write_loops_obj(dir / ("basis_" + std::to_string(k) + ".obj"), set.mesh, set.bases[k].loops, handle_labels);
+    write_loops_obj(dir / ("initial_" + std::to_string(k) + ".obj"), set.mesh, set.bases[k].initial, numbered);
+  }
+  // Two bases of H1 that are not canonical, for comparison: each basis' initial system (above)
+  // and the input's tree-cotree generators through the base (loops sharing the tree's edges).
+  const topology::TreeCotree tc = topology::tree_cotree(input, set.base);
+  std::vector<topology::Loop> generators;
+  for (mesh::Edge e : tc.generators) generators.push_back(topology::generator_loop(input, tc, e));
+  write_loops_obj(dir / "generators.obj", input, generators, numbered);
+  j["generators"] = {{"loops", generators.size()}, {"intersection_matrix", topology::intersection_matrix(input, generators)}};
   std::ofstream(dir / "basis.json") << j.dump(1) << '\n';
   return true;
 }

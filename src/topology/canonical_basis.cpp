@@ -990,6 +990,9 @@ HomologyBasis build(Surgery& s, Vertex base, const std::vector<std::vector<long>
     return after;
   };
   BoundaryWord bw = boundary_word(s.mesh(), rotation(s.mesh(), base, system()));
+  std::vector<std::size_t> initial_ids;
+  for (const auto& [letter, id] : system_ids) initial_ids.push_back(id);
+  const Word initial_word = bw.word;
   for (std::size_t guard = 0; guard <= 2 * n; ++guard) {
     CutPasteMove m1;
     int x = 0;
@@ -1047,10 +1050,15 @@ HomologyBasis build(Surgery& s, Vertex base, const std::vector<std::vector<long>
     out.classes.push_back(reading == 1 ? cy : cx);
   }
   out.counter_clockwise = reading == 1;
+  out.initial_word = initial_word;
   kept.clear();
   for (const Loop& l : out.loops) {
     out.lengths.push_back(length(s.mesh(), l));
     kept.push_back(s.track(l));
+  }
+  for (const std::size_t id : initial_ids) {  // kept after the basis' own loops
+    out.initial.push_back(s.loop(id));
+    kept.push_back(id);
   }
   return out;
 }
@@ -1267,11 +1275,14 @@ BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& opti
                              std::to_string(options.count) + " bases within the candidate search" +
                              (failures ? " (" + std::to_string(failures) + " candidate class sets could not be routed; first: " + first_failure + ")" : ""));
   // Later bases subdivided the mesh under earlier ones: take every basis's loops as they are now.
-  for (std::size_t k = 0; k < out.size(); ++k)
-    for (std::size_t i = 0; i < out[k].loops.size(); ++i) {
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const std::size_t m = out[k].loops.size();
+    for (std::size_t i = 0; i < m; ++i) {
       out[k].loops[i] = s.loop(kept_ids[k][i]);
       out[k].lengths[i] = length(s.mesh(), out[k].loops[i]);
     }
+    for (std::size_t i = 0; i < out[k].initial.size(); ++i) out[k].initial[i] = s.loop(kept_ids[k][m + i]);
+  }
   result.mesh = s.mesh();
   result.input_location = s.locations();
   return result;

@@ -15,6 +15,7 @@
 // when true), is a1 b1 a1^-1 b1^-1 ... ag bg ag^-1 bg^-1, and iota(ai, bi) = +1 (the paper's
 // convention); the loops leave the base in the cyclic order this requires.
 #include "topology/homology_cover.h"
+#include "topology/polygon_schema.h"
 
 #include <utility>
 #include <vector>
@@ -30,6 +31,12 @@ struct HomologyBasis {
   std::vector<std::vector<long>> classes;  // in the basis of the input's tree-cotree generators
   std::size_t routed_loops = 0;            // loops routed (initial system plus moves)
   bool counter_clockwise = true;           // the boundary reading that gives the canonical word
+  // Step 1's system, before the cut-and-paste moves: 2g simple loops through the base, disjoint
+  // elsewhere, cutting the surface to one disk, in the order routed; a homology basis, canonical
+  // only when no move was needed. initial_word: its cut disk's boundary word (interior on the
+  // left; letters 1-based in that order).
+  std::vector<Loop> initial;
+  Word initial_word;
 };
 
 // Bases computed one after another on one mesh, subdivided as they need.

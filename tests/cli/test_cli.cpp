@@ -269,6 +269,12 @@ BOOST_AUTO_TEST_CASE(basis_writes_mesh_loops_and_json, *boost::unit_test::label(
     BOOST_TEST((b["intersection_matrix"] == nlohmann::json::parse("[[0,1],[-1,0]]")));
   }
   BOOST_TEST((j["bases"][0]["relative_classes"] == nlohmann::json::parse("[[1,0],[0,1]]")));
+  // Two bases that are not canonical beside them: each basis' initial system, the generators.
+  for (const char* f : {"initial_0.obj", "initial_1.obj", "generators.obj"}) BOOST_TEST(fs::exists(dir / f), f);
+  const auto g = j["generators"]["intersection_matrix"];
+  BOOST_TEST_REQUIRE(g.size() == 2u);
+  BOOST_TEST(std::abs(g[0][0].get<long>() * g[1][1].get<long>() - g[0][1].get<long>() * g[1][0].get<long>()) == 1);
+  for (const auto& b : j["bases"]) BOOST_TEST(b.contains("initial_word"));
   // The mesh it wrote is a valid closed torus that the loops' indices refer to.
   const Run info = topomap("info --json '" + (dir / "mesh.off").string() + "'");
   BOOST_TEST_REQUIRE(info.code == 0);

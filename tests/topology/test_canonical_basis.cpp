@@ -154,6 +154,67 @@ void check_basis(const BasisSet& set, const HomologyBasis& b, int genus, const s
   }
 }
 
+// The initial system a basis was normalized from (HomologyBasis::initial): 2g simple loops
+// through the base, disjoint elsewhere, that cut the surface into one disk whose boundary reads
+// initial_word (in one of its two readings), with a unimodular intersection matrix (a basis of
+// H1), checked on the mesh directly.
+void check_initial_system(const BasisSet& set, const HomologyBasis& b, int genus, const std::string& what) {
+  const mesh::Mesh& m = set.mesh;
+  const std::size_t n = 2 * static_cast<std::size_t>(genus);
+  BOOST_TEST_CONTEXT(what << ", initial system") {
+    BOOST_TEST_REQUIRE(b.initial.size() == n);
+    std::set<std::size_t> vertices, edges;
+    std::vector<char> cut(m.number_of_edges(), 0);
+    std::map<std::size_t, int> letter;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Loop& l = b.initial[i];
+      BOOST_TEST_REQUIRE(is_closed_walk(m, l));
+      BOOST_TEST((m.source(l.front()) == set.base));
+      for (Halfedge h : l) {
+        if (m.source(h) != set.base) BOOST_TEST(vertices.insert(m.source(h).idx()).second, "loops meet away from the base");
+        BOOST_TEST(edges.insert(m.edge(h).idx()).second, "an edge is walked twice");
+        cut[m.edge(h).idx()] = 1;
+        letter[h.idx()] = static_cast<int>(i + 1);
+        letter[m.opposite(h).idx()] = -static_cast<int>(i + 1);
+      }
+    }
+    const CutMesh disk = cut_along_edges(m, cut);
+    const mesh::TopologyReport r = mesh::compute_topology_report(disk.mesh);
+    BOOST_TEST(r.euler_characteristic == 1);
+    BOOST_TEST(r.boundary_loops.size() == 1u);
+    Word w;
+    for (Halfedge h : disk.boundary) {
+      const int x = letter.at(h.idx());
+      if (w.empty() || w.back() != x) w.push_back(x);
+    }
+    while (w.size() > 1 && w.front() == w.back()) w.pop_back();
+    Word other(w.rbegin(), w.rend());
+    for (int& x : other) x = -x;
+    BOOST_TEST((same_cyclic_word(w, b.initial_word) || same_cyclic_word(other, b.initial_word)),
+               "boundary word " << to_string(w) << ", reported " << to_string(b.initial_word));
+    const auto q = intersection_matrix(m, b.initial);
+    std::vector<std::vector<mpq_class>> a(n, std::vector<mpq_class>(n));
+    for (std::size_t x = 0; x < n; ++x)
+      for (std::size_t y = 0; y < n; ++y) a[x][y] = q[x][y];
+    mpq_class det = 1;
+    for (std::size_t c = 0; c < n; ++c) {
+      std::size_t p = c;
+      while (p < n && a[p][c] == 0) ++p;
+      BOOST_TEST_REQUIRE(p < n, "singular intersection matrix");
+      if (p != c) {
+        std::swap(a[p], a[c]);
+        det = -det;
+      }
+      det *= a[c][c];
+      for (std::size_t rr = c + 1; rr < n; ++rr) {
+        const mpq_class f = a[rr][c] / a[c][c];
+        for (std::size_t k = c; k < n; ++k) a[rr][k] -= f * a[c][k];
+      }
+    }
+    BOOST_TEST((det == 1 || det == -1), "determinant " << det);
+  }
+}
+
 }  // namespace
 
 BOOST_AUTO_TEST_SUITE(canonical_basis)
@@ -164,7 +225,10 @@ BOOST_DATA_TEST_CASE(first_five_bases_are_canonical_and_distinct, bdata::make(kM
   BOOST_TEST_REQUIRE(set.bases.size() == 5u);
   BOOST_TEST_MESSAGE(f.file << ": " << input.number_of_vertices() << " -> " << set.mesh.number_of_vertices()
                             << " vertices, " << set.ucs_layers << " layers");
-  for (std::size_t k = 0; k < set.bases.size(); ++k) check_basis(set, set.bases[k], f.genus, "basis " + std::to_string(k));
+  for (std::size_t k = 0; k < set.bases.size(); ++k) {
+    check_basis(set, set.bases[k], f.genus, "basis " + std::to_string(k));
+    check_initial_system(set, set.bases[k], f.genus, "basis " + std::to_string(k));
+  }
   // (e) classes: each basis is symplectic for the input's form, and basis k relative to basis 0
   //     is an integer symplectic matrix with determinant 1; the bases are distinct.
   const TreeCotree tc = tree_cotree(input, Vertex(0));
