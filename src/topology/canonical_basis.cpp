@@ -360,7 +360,7 @@ std::optional<std::vector<double>> untangle(const Mesh& m, Halfedge start_slot, 
 // crossing no blocked edge and never leaving a start or end face through an edge at the base.
 // With a target, the crossings of the reference loops must add up to it.
 using Accept = std::function<bool(const std::vector<long>&)>;
-constexpr std::size_t kMaxReferences = 12;  // 2g for genus up to 6
+constexpr std::size_t kMaxReferences = 2 * kMaxBasisGenus;
 constexpr std::uint32_t kNone = 0xffffffffu;
 
 // How the search tells its states apart and which routes it takes.
@@ -390,8 +390,10 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
   const bool unbounded = by_face || by_parity;
   const bool target = static_cast<bool>(accept);
   const std::size_t r = target ? reference.size() : 0;
-  if (r > kMaxReferences) throw std::invalid_argument("canonical_basis: supports genus up to 6");
-  using Counts = std::array<int, kMaxReferences>;
+  if (r > kMaxReferences) throw std::invalid_argument("canonical_basis: supports genus up to " + std::to_string(kMaxBasisGenus));
+  // 16 bits per count (a route is pruned before it crosses one reference 30000 times net).
+  using Counts = std::array<std::int16_t, kMaxReferences>;
+  constexpr int kCountLimit = 30000;
   // Per halfedge that a reference loop walks (either way): the change of the partial
   // intersection counts when a route crosses it, h -> opposite(h).
   std::vector<std::uint32_t> change_of(target ? m.number_of_halfedges() : 0, kNone);
@@ -430,10 +432,28 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
   const int face_bits = std::bit_width(static_cast<std::uint64_t>(m.number_of_faces()));
   const int count_bits = !mode.wide_counts || r == 0 ? 3 : std::clamp((64 - face_bits) / static_cast<int>(r), 3, 8);
   const int kBound = (1 << (count_bits - 1)) - 1;
-  if (mode.parity_masks.size() > 24) throw std::invalid_argument("canonical_basis: too many parity masks");
+  // States are told apart by their packed (face, counts) when that fits 64 bits, else by a 64-bit
+  // hash of it (high genus): two states meeting in one hash would merge, a route possibly missed,
+  // never a wrong one taken (every route's class is measured again on the mesh).
+  const std::size_t key_bits = static_cast<std::size_t>(face_bits) +
+                               (by_face ? 0 : by_parity ? mode.parity_masks.size() : static_cast<std::size_t>(count_bits) * r);
   auto key = [&](Face f, const Counts& c) {
     std::uint64_t k = f.idx();
     if (by_face) return k;
+    if (key_bits > 64) {
+      const internal::Mix64 mix;
+      std::uint64_t h = mix(k + 0x632BE59BD9B4E019ull);
+      if (by_parity)
+        for (const std::uint32_t mask : mode.parity_masks) {
+          int parity = 0;
+          for (std::size_t j = 0; j < r; ++j)
+            if (mask >> j & 1u) parity ^= c[j] & 1;
+          h = mix(h ^ static_cast<std::uint64_t>(parity + 1));
+        }
+      else
+        for (std::size_t j = 0; j < r; ++j) h = mix(h ^ static_cast<std::uint64_t>(c[j] + 65536));
+      return h;
+    }
     if (by_parity) {
       for (const std::uint32_t mask : mode.parity_masks) {
         int parity = 0;
@@ -474,8 +494,8 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
         const Counts& dc = changes[change_of[h.idx()]];
         bool inside = true;
         for (std::size_t j = 0; j < r; ++j) {
-          c[j] += dc[j];
-          inside = inside && (unbounded || std::abs(c[j]) <= kBound);
+          c[j] = static_cast<std::int16_t>(c[j] + dc[j]);
+          inside = inside && std::abs(c[j]) <= (unbounded ? kCountLimit : kBound);
         }
         if (!inside) continue;
       }
@@ -661,28 +681,43 @@ std::vector<long> times(const std::vector<std::vector<long>>& a, const std::vect
   return out;
 }
 
-// Whether integer rows extend to a basis of Z^n: the gcd of their maximal minors is 1.
+// Whether integer rows extend to a basis of Z^n: the gcd of their maximal minors is 1. That gcd
+// is kept by unimodular row and column operations, and for a diagonal matrix it is the product
+// of the diagonal: so the rows are diagonalized (Euclid on rows and columns) and every pivot
+// must be +-1. Polynomial in the size (the minors themselves are C(n, k) determinants).
 bool extends_to_basis(const std::vector<std::vector<long>>& rows) {
   const std::size_t k = rows.size(), n = rows.empty() ? 0 : rows[0].size();
   if (k == 0 || k > n) return false;
-  long g = 0;
-  std::vector<std::size_t> cols(k);
-  std::function<void(std::size_t, std::size_t)> choose = [&](std::size_t from, std::size_t depth) {
-    if (g == 1) return;
-    if (depth == k) {
-      std::vector<std::vector<long>> sq(k, std::vector<long>(k));
-      for (std::size_t i = 0; i < k; ++i)
-        for (std::size_t j = 0; j < k; ++j) sq[i][j] = rows[i][cols[j]];
-      g = std::gcd(g, std::abs(determinant(sq)));
-      return;
+  std::vector<std::vector<long>> a = rows;
+  for (std::size_t t = 0; t < k; ++t) {
+    for (;;) {
+      // The smallest nonzero entry of the remaining block as pivot.
+      std::size_t pi = k, pj = n;
+      for (std::size_t i = t; i < k; ++i)
+        for (std::size_t j = t; j < n; ++j)
+          if (a[i][j] != 0 && (pi == k || std::abs(a[i][j]) < std::abs(a[pi][pj]))) {
+            pi = i;
+            pj = j;
+          }
+      if (pi == k) return false;  // rank below k
+      std::swap(a[t], a[pi]);
+      for (auto& row : a) std::swap(row[t], row[pj]);
+      bool clear = true;
+      for (std::size_t i = t + 1; i < k; ++i) {
+        const long f = a[i][t] / a[t][t];
+        for (std::size_t j = t; j < n; ++j) a[i][j] -= f * a[t][j];
+        clear = clear && a[i][t] == 0;
+      }
+      for (std::size_t j = t + 1; j < n; ++j) {
+        const long f = a[t][j] / a[t][t];
+        for (std::size_t i = t; i < k; ++i) a[i][j] -= f * a[i][t];
+        clear = clear && a[t][j] == 0;
+      }
+      if (clear) break;
     }
-    for (std::size_t c = from; c < n; ++c) {
-      cols[depth] = c;
-      choose(c + 1, depth + 1);
-    }
-  };
-  choose(0, 0);
-  return g == 1;
+    if (std::abs(a[t][t]) != 1) return false;
+  }
+  return true;
 }
 
 // A basis of the masks w in Z2^n with w . v = 0 (mod 2) for every row v: a vector x lies in the
@@ -1138,7 +1173,8 @@ BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& opti
   const auto q = intersection_matrix(mesh, generators);
   const HomologyCoordinates h(mesh, tc);
   CoverOptions cover_options = options.cover;
-  CoverSearch cover = shortest_loops_by_class(mesh, tc, h, cover_options);
+  const bool with_cover = n <= 2 * static_cast<std::size_t>(kMaxCoverGenus);
+  CoverSearch cover = with_cover ? shortest_loops_by_class(mesh, tc, h, cover_options) : CoverSearch{};
   // Initial classes: Z-bases among the candidates (2g of them with determinant +-1), in
   // lexicographic order of candidate ranks, so shorter loops come first.
   BasisSet result;
@@ -1229,7 +1265,7 @@ BasisSet canonical_bases(const Mesh& mesh, Vertex base, const BasisOptions& opti
   search(0);
   // Not enough distinct bases among the shortest classes: widen the search (more sheet layers,
   // longer loops, more candidates), as the paper adds layers of the cover on demand.
-  for (int widen = 0; widen < 3 && out.size() < options.count && !gave_up(); ++widen) {
+  for (int widen = 0; with_cover && widen < 3 && out.size() < options.count && !gave_up(); ++widen) {
     cover_options.layers = std::min(cover_options.layers + 1, 15);
     cover_options.length_factor *= 1.5;
     cover_options.max_candidates *= 2;

@@ -81,8 +81,12 @@ struct BasisOptions {
   Arrangement preferred_arrangement;
 };
 
-// The highest genus the basis search supports (its homology cover tracks 2g <= 12 classes).
-inline constexpr long kMaxBasisGenus = 6;
+// The highest genus the basis search supports (its routes track 2g <= 32 crossing counts).
+// Above kMaxCoverGenus the homology cover's candidate search (2g <= 12 classes packed in one
+// word) is skipped: the initial classes are then the tree-cotree generators' own, and further
+// bases come from Dehn twists.
+inline constexpr long kMaxBasisGenus = 16;
+inline constexpr long kMaxCoverGenus = 6;
 // The most bases one call enumerates: each subdivides the mesh further where its loops need
 // room (the bundled torus' 30th basis leaves 72k vertices of its 2.7k), so a count without a
 // bound would run out of memory rather than fail.

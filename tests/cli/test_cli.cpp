@@ -297,7 +297,7 @@ BOOST_AUTO_TEST_CASE(basis_refuses_what_it_cannot_map, *boost::unit_test::label(
   // an internal error.
   const Run cheese = topomap("basis " + external("cheese.off") + " " + out);
   BOOST_TEST(cheese.code == 1, cheese.err);
-  BOOST_TEST(cheese.err.find("genus 133 is beyond what the basis search supports (genus 1 to 6)") != std::string::npos, cheese.err);
+  BOOST_TEST(cheese.err.find("genus 133 is beyond what the basis search supports (genus 1 to 16)") != std::string::npos, cheese.err);
   BOOST_TEST(lines(cheese.err) == 1u);
   const Run invalid = topomap("basis " + data("bad/moebius.off") + " " + out);
   BOOST_TEST(invalid.code == 1);

@@ -331,6 +331,8 @@ BOOST_AUTO_TEST_CASE(a_class_set_that_cannot_be_routed_is_skipped) {
 // anchor an early loop took the class a later one was asked for, and routing that one then
 // separated the surface ("no route", "not one disk"); on the refined elephant a loop needs more
 // crossings of the reference loops than the bounded counts follow (the parity search finds it).
+// The coupling and the turbine (genus 9, 11) were beyond the search's genus: their initial
+// classes are the tree-cotree generators' (no homology cover above genus 6).
 // Each gets its bases through its highest-degree vertex, each checked in full (CGAL's
 // Surface_mesh_topology among the checks).
 struct OnceRefused {
@@ -339,7 +341,8 @@ struct OnceRefused {
 };
 std::ostream& operator<<(std::ostream& o, const OnceRefused& r) { return o << r.mesh; }
 const OnceRefused kOnceRefused[] = {
-    {{"elephant.off", true, 3}, 3}, {{"anchor.off", true, 4}, 3}, {{"anchor_dense.off", true, 4}, 3}, {{"refined_elephant.off", true, 3}, 1}};
+    {{"elephant.off", true, 3}, 3}, {{"anchor.off", true, 4}, 3}, {{"anchor_dense.off", true, 4}, 3}, {{"refined_elephant.off", true, 3}, 1},
+    {{"couplingdown.off", true, 9}, 1}, {{"turbine.off", true, 11}, 1}};
 BOOST_DATA_TEST_CASE(meshes_once_refused_get_their_bases, bdata::make(kOnceRefused), f) {
   const mesh::Mesh input = fixtures::load_fixture(f.mesh);
   Vertex base(0);
