@@ -71,6 +71,34 @@ std::vector<std::vector<mpq_class>> inverse(const std::vector<std::vector<long>>
 }
 
 // Checks (a) to (d) of the basis issue for one basis on the set's mesh.
+// Cuts the mesh along the loops (letters 1..n, in order), checks the result is one disk, and
+// returns its boundary word as cut_along_edges walks it, each side one letter; base_copies: how
+// many corners of the disk are copies of the base.
+Word cut_disk_word(const mesh::Mesh& m, const std::vector<Loop>& loops, Vertex base, std::size_t& base_copies) {
+  std::vector<char> cut(m.number_of_edges(), 0);
+  std::map<std::size_t, int> letter;  // halfedge -> signed letter
+  for (std::size_t i = 0; i < loops.size(); ++i)
+    for (Halfedge h : loops[i]) {
+      cut[m.edge(h).idx()] = 1;
+      letter[h.idx()] = static_cast<int>(i + 1);
+      letter[m.opposite(h).idx()] = -static_cast<int>(i + 1);
+    }
+  const CutMesh disk = cut_along_edges(m, cut);
+  const mesh::TopologyReport r = mesh::compute_topology_report(disk.mesh);
+  BOOST_TEST(r.euler_characteristic == 1);
+  BOOST_TEST(r.boundary_loops.size() == 1u);
+  base_copies = 0;
+  for (Vertex v : disk.original_vertex) base_copies += v == base;
+  Word w;
+  for (Halfedge h : disk.boundary) {
+    const int x = letter.at(h.idx());
+    if (w.empty() || w.back() != x) w.push_back(x);
+  }
+  // Each side of the disk is one whole loop: collapse runs of the same letter.
+  while (w.size() > 1 && w.front() == w.back()) w.pop_back();
+  return w;
+}
+
 void check_basis(const BasisSet& set, const HomologyBasis& b, int genus, const std::string& what) {
   const mesh::Mesh& m = set.mesh;
   const std::size_t n = 2 * static_cast<std::size_t>(genus);
@@ -97,28 +125,9 @@ void check_basis(const BasisSet& set, const HomologyBasis& b, int genus, const s
     for (std::size_t r = 0; r < n; ++r)
       for (std::size_t c = 0; c < n; ++c) BOOST_TEST(q[r][c] == j[r][c], "iota(" << r << ", " << c << ")");
     // (c) cutting along the loops gives one disk whose boundary reads a1 b1 a1^-1 b1^-1 ...
-    std::vector<char> cut(m.number_of_edges(), 0);
-    std::map<std::size_t, int> letter;  // halfedge -> signed letter
-    for (std::size_t i = 0; i < n; ++i)
-      for (Halfedge h : b.loops[i]) {
-        cut[m.edge(h).idx()] = 1;
-        letter[h.idx()] = static_cast<int>(i + 1);
-        letter[m.opposite(h).idx()] = -static_cast<int>(i + 1);
-      }
-    const CutMesh disk = cut_along_edges(m, cut);
-    const mesh::TopologyReport r = mesh::compute_topology_report(disk.mesh);
-    BOOST_TEST(r.euler_characteristic == 1);
-    BOOST_TEST(r.boundary_loops.size() == 1u);
     std::size_t copies = 0;
-    for (Vertex v : disk.original_vertex) copies += v == set.base;
+    Word w = cut_disk_word(m, b.loops, set.base, copies);
     BOOST_TEST(copies == 2 * n);
-    Word w;
-    for (Halfedge h : disk.boundary) {
-      const int x = letter.at(h.idx());
-      if (w.empty() || w.back() != x) w.push_back(x);
-    }
-    // Each side of the disk is one whole loop: collapse runs of the same letter.
-    while (w.size() > 1 && w.front() == w.back()) w.pop_back();
     if (!b.counter_clockwise) {
       std::reverse(w.begin(), w.end());
       for (int& x : w) x = -x;
@@ -164,30 +173,17 @@ void check_initial_system(const BasisSet& set, const HomologyBasis& b, int genus
   BOOST_TEST_CONTEXT(what << ", initial system") {
     BOOST_TEST_REQUIRE(b.initial.size() == n);
     std::set<std::size_t> vertices, edges;
-    std::vector<char> cut(m.number_of_edges(), 0);
-    std::map<std::size_t, int> letter;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Loop& l = b.initial[i];
+    for (const Loop& l : b.initial) {
       BOOST_TEST_REQUIRE(is_closed_walk(m, l));
       BOOST_TEST((m.source(l.front()) == set.base));
       for (Halfedge h : l) {
         if (m.source(h) != set.base) BOOST_TEST(vertices.insert(m.source(h).idx()).second, "loops meet away from the base");
         BOOST_TEST(edges.insert(m.edge(h).idx()).second, "an edge is walked twice");
-        cut[m.edge(h).idx()] = 1;
-        letter[h.idx()] = static_cast<int>(i + 1);
-        letter[m.opposite(h).idx()] = -static_cast<int>(i + 1);
       }
     }
-    const CutMesh disk = cut_along_edges(m, cut);
-    const mesh::TopologyReport r = mesh::compute_topology_report(disk.mesh);
-    BOOST_TEST(r.euler_characteristic == 1);
-    BOOST_TEST(r.boundary_loops.size() == 1u);
-    Word w;
-    for (Halfedge h : disk.boundary) {
-      const int x = letter.at(h.idx());
-      if (w.empty() || w.back() != x) w.push_back(x);
-    }
-    while (w.size() > 1 && w.front() == w.back()) w.pop_back();
+    std::size_t copies = 0;
+    const Word w = cut_disk_word(m, b.initial, set.base, copies);
+    BOOST_TEST(copies == 2 * n);
     Word other(w.rbegin(), w.rend());
     for (int& x : other) x = -x;
     BOOST_TEST((same_cyclic_word(w, b.initial_word) || same_cyclic_word(other, b.initial_word)),
