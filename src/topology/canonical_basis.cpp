@@ -437,6 +437,12 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
   // never a wrong one taken (every route's class is measured again on the mesh).
   const std::size_t key_bits = static_cast<std::size_t>(face_bits) +
                                (by_face ? 0 : by_parity ? mode.parity_masks.size() : static_cast<std::size_t>(count_bits) * r);
+  auto parity = [&](std::uint32_t mask, const Counts& c) {
+    int p = 0;
+    for (std::size_t j = 0; j < r; ++j)
+      if (mask >> j & 1u) p ^= c[j] & 1;
+    return static_cast<std::uint64_t>(p);
+  };
   auto key = [&](Face f, const Counts& c) {
     std::uint64_t k = f.idx();
     if (by_face) return k;
@@ -444,23 +450,13 @@ bool find_route(const Mesh& m, Vertex base, const std::vector<Halfedge>& start_s
       const internal::Mix64 mix;
       std::uint64_t h = mix(k + 0x632BE59BD9B4E019ull);
       if (by_parity)
-        for (const std::uint32_t mask : mode.parity_masks) {
-          int parity = 0;
-          for (std::size_t j = 0; j < r; ++j)
-            if (mask >> j & 1u) parity ^= c[j] & 1;
-          h = mix(h ^ static_cast<std::uint64_t>(parity + 1));
-        }
+        for (const std::uint32_t mask : mode.parity_masks) h = mix(h ^ (parity(mask, c) + 1));
       else
         for (std::size_t j = 0; j < r; ++j) h = mix(h ^ static_cast<std::uint64_t>(c[j] + 65536));
       return h;
     }
     if (by_parity) {
-      for (const std::uint32_t mask : mode.parity_masks) {
-        int parity = 0;
-        for (std::size_t j = 0; j < r; ++j)
-          if (mask >> j & 1u) parity ^= c[j] & 1;
-        k = k << 1 | static_cast<std::uint64_t>(parity);
-      }
+      for (const std::uint32_t mask : mode.parity_masks) k = k << 1 | parity(mask, c);
       return k;
     }
     for (std::size_t j = 0; j < r; ++j) k = k << count_bits | static_cast<std::uint64_t>(c[j] + kBound);
@@ -856,10 +852,15 @@ HomologyBasis build(Surgery& s, Vertex base, const std::vector<std::vector<long>
   const auto q_inverse_t = inverse_transpose(q);
   std::vector<std::vector<long>> chosen;  // classes of the loops so far
   std::map<int, std::vector<long>> cls;   // letter -> class over the input generators
-  for (std::size_t k = 0; k < n; ++k) {
-    std::vector<long> want(n, 0);
+  // A class' algebraic crossings with each generator: c^T Q.
+  auto crossings = [&](const std::vector<long>& c) {
+    std::vector<long> v(n, 0);
     for (std::size_t j = 0; j < n; ++j)
-      for (std::size_t i = 0; i < n; ++i) want[j] += targets[k][i] * q[i][j];
+      for (std::size_t i = 0; i < n; ++i) v[j] += c[i] * q[i][j];
+    return v;
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::vector<long> want = crossings(targets[k]);
     const Accept primitive = [&](const std::vector<long>& v) {
       std::vector<std::vector<long>> rows = chosen;
       rows.push_back(times(q_inverse_t, v));
@@ -950,17 +951,13 @@ HomologyBasis build(Surgery& s, Vertex base, const std::vector<std::vector<long>
           // states per face, counts unbounded); the shortest such route may run out along a
           // corridor and back round a handle, so winding routes are taken where they untangle.
           std::vector<std::vector<long>> rows;
-          for (const auto& c : chosen) {
-            std::vector<long> v(n, 0);
-            for (std::size_t j = 0; j < n; ++j)
-              for (std::size_t i = 0; i < n; ++i) v[j] += c[i] * q[i][j];
-            rows.push_back(v);
-          }
+          for (const auto& c : chosen) rows.push_back(crossings(c));
+          const std::vector<std::uint32_t> masks = annihilator_mod2(rows, n);
           std::vector<char> b = blocked;
           for (int retry = 0; retry < 8 && !found; ++retry) {
             std::vector<Face> tangled;
             found = find_route(s.mesh(), base, rot.out, rot.out, b, references(), primitive, rot, route,
-                               {.parity_masks = annihilator_mod2(rows, n), .winding = &tangled});
+                               {.parity_masks = masks, .winding = &tangled});
             if (tangled.empty()) break;
             block_faces(s.mesh(), tangled, b);
           }

@@ -211,6 +211,13 @@ void check_initial_system(const BasisSet& set, const HomologyBasis& b, int genus
   }
 }
 
+Vertex highest_degree_vertex(const mesh::Mesh& m) {
+  Vertex base(0);
+  for (Vertex v : m.vertices())
+    if (m.degree(v) > m.degree(base)) base = v;
+  return base;
+}
+
 }  // namespace
 
 BOOST_AUTO_TEST_SUITE(canonical_basis)
@@ -306,29 +313,14 @@ mesh::Mesh grid_torus(int n, int m, double tube) {
 }
 }  // namespace
 
-// A handle three triangles around: any two loops through the base share vertices until the
-// mesh is subdivided around them.
-// joint.off (genus 2, libcgal-demo) through its highest-degree vertex: one candidate set of
-// classes cannot be routed there (the cut along its loops is not one disk); the enumeration
-// skips it and still gives three bases, each checked in full.
-BOOST_AUTO_TEST_CASE(a_class_set_that_cannot_be_routed_is_skipped) {
-  const mesh::Mesh input = fixtures::load_fixture({"joint.off", true, 2});
-  Vertex base(0);
-  for (Vertex v : input.vertices())
-    if (input.degree(v) > input.degree(base)) base = v;
-  BasisOptions options;
-  options.count = 3;
-  const BasisSet set = canonical_bases(input, base, options);
-  BOOST_TEST_REQUIRE(set.bases.size() == 3u);
-  for (std::size_t k = 0; k < set.bases.size(); ++k) check_basis(set, set.bases[k], 2, "joint basis " + std::to_string(k));
-}
-
 // libcgal-demo meshes the routing refused (coverage_bench, 2026-12-17). On the elephant and the
 // anchor an early loop took the class a later one was asked for, and routing that one then
 // separated the surface ("no route", "not one disk"); on the refined elephant a loop needs more
 // crossings of the reference loops than the bounded counts follow (the parity search finds it).
 // The coupling and the turbine (genus 9, 11) were beyond the search's genus: their initial
 // classes are the tree-cotree generators' (no homology cover above genus 6).
+// On joint.off (genus 2) one candidate set of classes cannot be routed (the cut along its loops
+// is not one disk): the enumeration skips it and still gives three bases.
 // Each gets its bases through its highest-degree vertex, each checked in full (CGAL's
 // Surface_mesh_topology among the checks).
 struct OnceRefused {
@@ -338,12 +330,10 @@ struct OnceRefused {
 std::ostream& operator<<(std::ostream& o, const OnceRefused& r) { return o << r.mesh; }
 const OnceRefused kOnceRefused[] = {
     {{"elephant.off", true, 3}, 3}, {{"anchor.off", true, 4}, 3}, {{"anchor_dense.off", true, 4}, 3}, {{"refined_elephant.off", true, 3}, 1},
-    {{"couplingdown.off", true, 9}, 1}, {{"turbine.off", true, 11}, 1}};
+    {{"couplingdown.off", true, 9}, 1}, {{"turbine.off", true, 11}, 1}, {{"joint.off", true, 2}, 3}};
 BOOST_DATA_TEST_CASE(meshes_once_refused_get_their_bases, bdata::make(kOnceRefused), f) {
   const mesh::Mesh input = fixtures::load_fixture(f.mesh);
-  Vertex base(0);
-  for (Vertex v : input.vertices())
-    if (input.degree(v) > input.degree(base)) base = v;
+  const Vertex base = highest_degree_vertex(input);
   BasisOptions options;
   options.count = f.count;
   const BasisSet set = canonical_bases(input, base, options);
@@ -357,9 +347,7 @@ BOOST_DATA_TEST_CASE(meshes_once_refused_get_their_bases, bdata::make(kOnceRefus
 // distinct (`topomap basis --count 30` gives 30).
 BOOST_AUTO_TEST_CASE(dehn_twists_extend_the_enumeration) {
   const mesh::Mesh input = fixtures::load_fixture({"torus.off", false, 1});
-  Vertex base(0);
-  for (Vertex v : input.vertices())
-    if (input.degree(v) > input.degree(base)) base = v;
+  const Vertex base = highest_degree_vertex(input);
   BasisOptions options;
   options.count = 17;
   const BasisSet set = canonical_bases(input, base, options);
@@ -378,6 +366,8 @@ BOOST_AUTO_TEST_CASE(dehn_twists_extend_the_enumeration) {
   BOOST_TEST(distinct.size() == 17u);
 }
 
+// A handle three triangles around: any two loops through the base share vertices until the
+// mesh is subdivided around them.
 BOOST_AUTO_TEST_CASE(thin_handle_needs_subdivision) {
   for (const auto& [n, m] : {std::pair{3, 3}, std::pair{24, 3}, std::pair{3, 24}}) {
     const mesh::Mesh t = grid_torus(n, m, 0.05);
