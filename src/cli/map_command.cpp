@@ -7,6 +7,7 @@
 #include "mesh/load_mesh.h"
 #include "mesh/memory_budget.h"
 #include "mesh/topology_report.h"
+#include "param/disk_embedding.h"
 #include "relax/sphere_map.h"
 
 #include <nlohmann/json.hpp>
@@ -240,6 +241,9 @@ int run_map(const Arguments& args) {
     return kExitInvalidInput;
   } catch (const relax::SphereError& e) {
     report_input_error(files[e.side], e.what());
+    return kExitInvalidInput;
+  } catch (const param::EmbeddingError& e) {
+    report_input_error(e.side == 1 ? files[1] : source_file, e.what());
     return kExitInvalidInput;
   } catch (const std::runtime_error& e) {
     report_input_error(source_file, e.what());

@@ -514,8 +514,8 @@ FeatureMap map_along_trees(const Mesh& source, const Mesh& target, const std::ve
   std::optional<BasisCut> bs, bt;
   map::Matrix predicted_own;
   if (rs.genus == 0) {
-    m.source = param::embed_disk(param::slice_along_paths(source, identity_locations(source), ts.paths, ts.boundaries), options.embed);
-    m.target = param::embed_disk(param::slice_along_paths(target, identity_locations(target), tt.paths, tt.boundaries), options.embed);
+    m.source = param::embed_side(0, param::slice_along_paths(source, identity_locations(source), ts.paths, ts.boundaries), options.embed);
+    m.target = param::embed_side(1, param::slice_along_paths(target, identity_locations(target), tt.paths, tt.boundaries), options.embed);
   } else {
     // Genus >= 1: the canonical basis (clear of the features) joined to the feature tree by T0;
     // on meshes too coarse for that, both are refined at edge midpoints first (up to twice).
@@ -586,8 +586,8 @@ FeatureMap map_along_trees(const Mesh& source, const Mesh& target, const std::ve
     }
     m.timings.bases = seconds_since(t0);
     t0 = std::chrono::steady_clock::now();
-    m.source = param::embed_disk(param::slice_along_paths(bs->set.mesh, bs->set.input_location, bs->paths), options.embed);
-    m.target = param::embed_disk(param::slice_along_paths(bt->set.mesh, bt->set.input_location, bt->paths), options.embed);
+    m.source = param::embed_side(0, param::slice_along_paths(bs->set.mesh, bs->set.input_location, bs->paths), options.embed);
+    m.target = param::embed_side(1, param::slice_along_paths(bt->set.mesh, bt->set.input_location, bt->paths), options.embed);
     compose(m.source.sliced.input_location, loc[0]);
     compose(m.target.sliced.input_location, loc[1]);
     fa.tethers += 1;

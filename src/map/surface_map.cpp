@@ -579,9 +579,9 @@ SurfaceMap embed_and_relax(const topology::BasisSet& ss, const topology::BasisSe
 
   // 2. Embeddings; tau relabels the target's loops.
   t0 = std::chrono::steady_clock::now();
-  out.source = param::embed_disk(param::slice_along_basis(ss, options.source_basis), options.embed);
+  out.source = param::embed_side(0, param::slice_along_basis(ss, options.source_basis), options.embed);
   const std::vector<Loop> rotated = rotate_loops(ts.mesh, ts.bases[options.target_basis].loops, options.rotate);
-  out.target = param::embed_disk(param::slice_along_loops(ts.mesh, ts.input_location, ts.base, rotated), options.embed);
+  out.target = param::embed_side(1, param::slice_along_loops(ts.mesh, ts.input_location, ts.base, rotated), options.embed);
   out.certificate.source_embedding_injective = out.source.certificate.valid();
   out.certificate.target_embedding_injective = out.target.certificate.valid();
   out.timings.embeddings = seconds_since(t0);
@@ -903,7 +903,7 @@ SurfaceMap map_searching_bases(const Mesh& source, const Mesh& target, const top
   };
   const std::vector<relax::Landmark>& landmarks = options.relaxation.landmarks;
   std::vector<Tried> tried;
-  const param::DiskEmbedding src = param::embed_disk(param::slice_along_basis(ss, 0), options.embed);
+  const param::DiskEmbedding src = param::embed_side(0, param::slice_along_basis(ss, 0), options.embed);
   for (std::size_t s = 0; s < sets.size(); ++s)
     for (int k = 0; k < genus; ++k) {
       const topology::BasisSet& set = sets[s].r.set;

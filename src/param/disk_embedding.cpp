@@ -147,4 +147,13 @@ DiskEmbedding embed_disk(SlicedSurface s, const EmbedOptions& options) {
   return e;
 }
 
+DiskEmbedding embed_side(int side, SlicedSurface s, const EmbedOptions& options) {
+  try {
+    return embed_disk(std::move(s), options);
+  } catch (EmbeddingError& e) {
+    e.side = side;
+    throw;
+  }
+}
+
 }  // namespace topomap::param

@@ -71,6 +71,7 @@ class EmbeddingError : public std::runtime_error {
  public:
   EmbeddingError(const std::string& what, exact::EmbeddingCertificate c) : std::runtime_error(what), certificate(std::move(c)) {}
   exact::EmbeddingCertificate certificate;
+  int side = -1;  // of a map, as embed_side sets it: 0 the source, 1 the target; -1 not known
 };
 
 // Exact border positions (the corners and every side vertex) of a sliced surface.
@@ -81,5 +82,8 @@ std::vector<exact::BoundaryConstraint> boundary_constraints(const SlicedSurface&
 // \pre s as slice_along_loops returns it. Throws EmbeddingError if no certified embedding was
 // found, std::runtime_error if the solver failed.
 DiskEmbedding embed_disk(SlicedSurface s, const EmbedOptions& options = {});
+// embed_disk for side `side` of a map (0 the source, 1 the target): an EmbeddingError it throws
+// names that side, so that the error can name the mesh's file.
+DiskEmbedding embed_side(int side, SlicedSurface s, const EmbedOptions& options = {});
 
 }  // namespace topomap::param

@@ -39,8 +39,8 @@ struct Subdivided {
 Subdivided split_chords(const Mesh& m, const std::vector<InputLocation>& location, const std::vector<Loop>& loops) {
   std::vector<char> on_loop(m.number_of_vertices(), 0), loop_edge(m.number_of_edges(), 0);
   for (const Loop& l : loops)
-    for (Halfedge h : l) {
-      on_loop[m.source(h).idx()] = 1;
+    for (Halfedge h : l) {  // both ends: an open path's last vertex is no edge's source
+      on_loop[m.source(h).idx()] = on_loop[m.target(h).idx()] = 1;
       loop_edge[m.edge(h).idx()] = 1;
     }
   mesh::PolygonSoup soup;

@@ -3,9 +3,11 @@
 
 #include "features/feature_curves.h"
 #include "mesh/topology_report.h"
+#include "param/disk_embedding.h"
 #include "param/slice_basis.h"
 #include "support/mesh_fixtures.h"
 
+#include <algorithm>
 #include <functional>
 #include <limits>
 #include <map>
@@ -273,6 +275,47 @@ BOOST_AUTO_TEST_CASE(a_boundary_joins_the_tree_as_one_unpaired_side) {
   for (mesh::Vertex v : face.vertices()) at.push_back({{v, 1.0}});
   const param::SlicedSurface s = param::slice_along_paths(face, at, t.paths, t.boundaries);
   BOOST_TEST(s.word == (std::vector<int>{1, 2, -2, -1, param::kBoundaryLetter}));
+}
+
+// A curve along two edges of one triangle, ending at a leaf of the tree (nothing leaves its last
+// vertex): the triangle's third edge joins two vertices of the cut. Unsplit, the triangle would
+// have its three corners on one straight side of the disk, zero area in any fixed-border map
+// (the devil-to-Nefertiti nose ridge was refused so: "1 zero-area triangles").
+BOOST_AUTO_TEST_CASE(a_curve_round_a_triangle_has_its_chord_split_at_the_leaf) {
+  const mesh::Mesh face = fixtures::load_fixture(kNefertiti);
+  const std::vector<std::size_t> deep = off_the_rim(face);
+  const std::set<std::size_t> deep_set(deep.begin(), deep.end());
+  std::vector<std::size_t> curve;
+  for (mesh::Face f : face.faces()) {
+    std::vector<std::size_t> corners;
+    for (mesh::Vertex v : face.vertices_around_face(face.halfedge(f))) corners.push_back(v.idx());
+    if (std::all_of(corners.begin(), corners.end(), [&](std::size_t v) { return deep_set.count(v) > 0; })) {
+      curve = corners;
+      break;
+    }
+  }
+  BOOST_TEST_REQUIRE(curve.size() == 3u);
+  const std::vector<FeatureCurve> curves = resolve_curves(face, specs_of({curve}), true);
+  const CutTree t = cut_tree(face, curves);
+  BOOST_TEST_REQUIRE(t.paths.size() == 2u);  // T0 from the rim to the curve's start, the curve
+  BOOST_TEST((face.target(t.paths[1].back()) == mesh::Vertex(static_cast<std::uint32_t>(curve[2]))));
+  std::vector<topology::InputLocation> at;
+  for (mesh::Vertex v : face.vertices()) at.push_back({{v, 1.0}});
+  const param::SlicedSurface s = param::slice_along_paths(face, at, t.paths, t.boundaries);
+  BOOST_TEST(s.split_chords >= 1u);  // the edge from the curve's start to its leaf end, at least
+  // No triangle of the disk has all three corners on the border.
+  std::vector<char> on_border(s.disk.mesh.number_of_vertices(), 0);
+  for (const param::DiskSide& side : s.sides)
+    for (mesh::Vertex v : side.vertices) on_border[v.idx()] = 1;
+  std::size_t flat = 0;
+  for (mesh::Face f : s.disk.mesh.faces()) {
+    bool all = true;
+    for (mesh::Vertex v : s.disk.mesh.vertices_around_face(s.disk.mesh.halfedge(f))) all = all && on_border[v.idx()];
+    flat += all ? 1 : 0;
+  }
+  BOOST_TEST(flat == 0u);
+  const param::DiskEmbedding e = param::embed_disk(s);
+  BOOST_TEST(e.certificate.valid(), e.certificate.describe());
 }
 
 BOOST_AUTO_TEST_CASE(double_covers_have_genus_2g_plus_n_minus_1) {
