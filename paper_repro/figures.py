@@ -242,7 +242,7 @@ def fig8(run):
 
 
 def fig10(run):
-    d = run.run("mannequin-devil_nefertiti", "map", f"{EXT}/mannequin-devil.off", f"{EXT}/nefertiti.off", "--features", f"{FEAT}/devil_nefertiti.json")
+    d = run.run("mannequin-devil_nefertiti", "map", f"{EXT}/mannequin-devil.off", f"{EXT}/nefertiti.off", "--features", f"{FEAT}/devil_nefertiti_curves.json")
     s, t = ply(d, "source_colored.ply"), ply(d, "target_colored.ply")
     m, x = ply(d, "morph_0.5.ply"), ply(d, "transfer.ply")
     blue = (0.1, 0.25, 0.9)

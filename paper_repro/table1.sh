@@ -20,7 +20,7 @@ rows=(
   "Lizard-Horse (8 features)|$ext/cow.off|$ext/bull.off|$feat/cow_bull.json|25002 19859 216821 0 7|1 1"
   "Bunny-Gargoyle (8 features)|$ext/bear.off|$ext/camel.off|$feat/bear_camel.json|12502 10002 109825 0 7|0 0"
   "Dirk-Skull (6 features)|$ext/homer.off|$ext/dino.off|$feat/homer_dino.json|4322 5002 40458 0 5|0 0"
-  "Face1-Face2 (4 features)|$ext/mannequin-devil.off|$ext/nefertiti.off|$feat/devil_nefertiti.json|76365 59700 N/A 0 4|1 3"
+  "Face1-Face2 (4 features)|$ext/mannequin-devil.off|$ext/nefertiti.off|$feat/devil_nefertiti_curves.json|76365 59700 N/A 0 4|1 3"
   "2H-Torus-Vase|data/double_torus_coarse.off|$ext/eight.off|-|770 1476 10955 2 2|0 1"
   "Teapot-Torus|$ext/knot1.off|data/torus.off|-|4256 2500 37569 1 1|0 0"
   "Lock-Torus|$ext/elk.off|data/torus.off|-|1120 2500 16999 1 1|0 0"

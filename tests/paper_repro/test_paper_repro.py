@@ -90,7 +90,7 @@ def main(build, work):
         assert row["certified"] == "true", row
         assert int(row["metamesh_V"]) >= int(row["V1"]) + int(row["V2"]) - 2, row  # every input vertex is a meta-vertex
         assert float(row["sd_mean"]) >= 1 and float(row["peak_MB"]) > 0, row
-        if row["paper_g_prime"] != "-" and row["row"] != "Face1-Face2 (4 features)":
+        if row["paper_g_prime"] != "-":
             assert row["g_prime"] == row["paper_g_prime"], row  # the same handles added by the features
 
     gallery = list(csv.DictReader(open(os.path.join(out, "gallery.csv"))))
