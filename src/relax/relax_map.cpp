@@ -337,6 +337,11 @@ double polygon_area(const std::vector<PieceVertex>& v) {
   for (std::size_t i = 1; i + 1 < v.size(); ++i) a += cross(v[i].z - v[0].z, v[i + 1].z - v[0].z);
   return a / 2;
 }
+double polygon_perimeter(const std::vector<PieceVertex>& v) {
+  double l = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) l += distance(v[i].z, v[(i + 1) % v.size()].z);
+  return l;
+}
 
 // The face triangle (chart points x) clipped to tile(P), Sutherland-Hodgman with carriers.
 std::vector<PieceVertex> clip(const Glued& g, const std::array<Point2, 3>& x, const Motion& tile) {
@@ -659,10 +664,10 @@ class Relaxation {
       }
   }
 
-  // Moves each vertex lying closer to a side than a thousandth of its shortest chart edge to
+  // Moves each vertex lying closer to a side than `fraction` of its shortest chart edge to
   // that distance (when none of its triangles turns over), so that the cut along the sides
   // leaves no sliver whose shape the rounding of the seam's side parameters would spoil.
-  void keep_off_seams() {
+  void keep_off_seams(double fraction) {
     std::vector<double> shortest(s_.p.size(), std::numeric_limits<double>::infinity());
     for (std::size_t f = 0; f < s_.corner_vertex.size(); ++f)
       for (int i = 0; i < 3; ++i) {
@@ -673,7 +678,7 @@ class Relaxation {
         }
       }
     for (std::size_t v = 0; v < s_.p.size(); ++v) {
-      const double want = 1e-3 * shortest[v];
+      const double want = fraction * shortest[v];
       Point2 q = s_.p[v];
       for (std::size_t k = 0; k < glued_.sides(); ++k) {
         const double d = glued_.inside(k, q);
@@ -695,6 +700,22 @@ class Relaxation {
 
   // The mesh cut along the polygon's sides, embedded and certified.
   std::optional<param::DiskEmbedding> cut(std::string& problem, std::size_t& crossings) const;
+
+  // The cut (above) after keep_off_seams, with wider margins where it fails: a vertex a
+  // thousandth of its shortest edge from a side can still have two edges cross that side
+  // closer together than the side parameters' 2^-30 grid tells apart (measured on the elephant
+  // onto its 16-times refinement, genus 3: crossings 2.4e-10 apart). The moves stay below a
+  // twentieth of an edge and turn no triangle over; the positions keep the last margin tried.
+  std::optional<param::DiskEmbedding> cut_off_seams(std::string& problem, std::size_t& crossings) {
+    std::optional<param::DiskEmbedding> out;
+    for (double fraction : {1e-3, 1e-2, 5e-2}) {
+      keep_off_seams(fraction);
+      problem.clear();
+      out = cut(problem, crossings);
+      if (out) break;
+    }
+    return out;
+  }
 
  private:
   // The energy with the vertices moved by alpha * d (d null: where they are): against a source
@@ -757,6 +778,9 @@ class Relaxation {
   double landmark_weight_ = 0;
 };
 
+// Clipped points this close to a face corner are that corner (polygon coordinates).
+constexpr double kCornerSnap = 1e-11;
+
 std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::size_t& crossing_count) const {
   const std::size_t n = surface_.number_of_vertices(), faces = s_.corner_vertex.size();
   const param::PolygonDomain& dom = e_.domain;
@@ -787,14 +811,14 @@ std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::s
     bool covered = false;
     for (std::size_t round = 0; round < glued_.sides() && !covered; ++round) {
       std::vector<Piece> found;
-      double sum = 0;
+      double sum = 0, perimeter = 0;
       for (const Motion& t : tiles) {
         std::vector<PieceVertex> poly = clip(glued_, x, t);
         // Points within rounding of a face corner are that corner.
         std::vector<PieceVertex> clean;
         for (PieceVertex pv : poly) {
           for (int i = 0; i < 3; ++i)
-            if (pv.corner < 0 && distance(pv.z, x[static_cast<std::size_t>(i)]) < 1e-11) {
+            if (pv.corner < 0 && distance(pv.z, x[static_cast<std::size_t>(i)]) < kCornerSnap) {
               pv.corner = i;
               pv.z = x[static_cast<std::size_t>(i)];
             }
@@ -807,9 +831,13 @@ std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::s
         while (clean.size() > 1 && clean.front().corner >= 0 && clean.front().corner == clean.back().corner) clean.pop_back();
         if (clean.size() < 3 || polygon_area(clean) <= 1e-14 * area) continue;
         sum += polygon_area(clean);
+        perimeter += polygon_perimeter(clean);
         found.push_back({t, std::move(clean)});
       }
-      if (std::abs(sum - area) <= 1e-6 * area) {  // (the tiles' sides agree to rounding only)
+      // The tiles' sides agree to rounding only, and points within kCornerSnap of a corner were
+      // moved onto it: each such move changes a piece's area by up to kCornerSnap times its
+      // perimeter, which on a sliver is more than any fraction of its area.
+      if (std::abs(sum - area) <= 1e-6 * area + kCornerSnap * perimeter) {
         pieces[f] = std::move(found);
         covered = true;
         break;
@@ -1252,8 +1280,7 @@ std::optional<RelaxedMap> relax_map(const param::DiskEmbedding& source, const pa
     }
     std::string why;
     if (report.source_iterations > 0) {
-      s.keep_off_seams();
-      even_source = s.cut(why, report.source_seam_crossings);
+      even_source = s.cut_off_seams(why, report.source_seam_crossings);
     }
     report.source_relaxed = even_source.has_value();
     if (!even_source) report.source_status = why.empty() ? "no lower energy" : why;
@@ -1415,8 +1442,7 @@ std::optional<RelaxedMap> relax_map(const param::DiskEmbedding& source, const pa
     report.status = "relaxing did not lower the energy";
     return done(std::nullopt);
   }
-  t.keep_off_seams();
-  std::optional<param::DiskEmbedding> cut = t.cut(report.status, report.seam_crossings);
+  std::optional<param::DiskEmbedding> cut = t.cut_off_seams(report.status, report.seam_crossings);
   if (!cut) {
     report.landmark_error = raw_landmark_error;
     return done(std::nullopt);
@@ -1449,8 +1475,7 @@ std::optional<RelaxedMap> relax_map(const param::DiskEmbedding& source, const pa
       std::size_t crossings = 0;
       std::optional<param::DiskEmbedding> moved;
       if (report.back_iterations > 0) {
-        back.keep_off_seams();
-        moved = back.cut(why, crossings);
+        moved = back.cut_off_seams(why, crossings);
       }
       const double both_after = moved ? symmetric_energy(*moved, out.target) : both_before;
       if (report.back_iterations == 0) report.back_status = "no lower energy";
