@@ -69,6 +69,39 @@ struct Motion {
 // a o b
 Motion compose(const Motion& a, const Motion& b) { return {a.m * b.m}; }
 
+// The regular 4g-gon (n sides, angles 2 pi / n) in Klein's model: its circumradius tanh R, with
+// cosh R = cot(pi / n) cot(angle / 2).
+template <class T>
+T klein_radius(std::size_t n) {
+  const T c = 1 / std::tan(std::numbers::pi_v<T> / static_cast<T>(n));
+  return std::sqrt(1 - 1 / (c * c * c * c));
+}
+
+// The isometry pairing side k of the regular polygon (corners at unit radius, as Glued's ideal
+// polygon) with its partner side q backwards, on (x, y, 1): the polygon's mirror symmetry taking
+// side k onto side q backwards, then the reflection in side q's geodesic, in Klein's coordinates.
+template <class T>
+Eigen::Matrix<T, 3, 3> hyperbolic_pairing(const param::PolygonDomain& d, std::size_t k) {
+  using M3 = Eigen::Matrix<T, 3, 3>;
+  using V3 = Eigen::Matrix<T, 3, 1>;
+  const std::size_t n = d.sides(), q = d.partner(k);
+  const T pi = std::numbers::pi_v<T>, nn = static_cast<T>(n);
+  auto angle = [&](std::size_t j) { return -pi / 2 - pi / nn + 2 * pi * static_cast<T>(j % n) / nn; };
+  const T klein = klein_radius<T>(n);
+  M3 to_klein = M3::Identity(), from_klein = M3::Identity();
+  to_klein(0, 0) = to_klein(1, 1) = klein;
+  from_klein(0, 0) = from_klein(1, 1) = 1 / klein;
+  const T twice = angle(k) + angle(q + 1);
+  M3 mirror = M3::Identity();
+  mirror.template topLeftCorner<2, 2>() << std::cos(twice), std::sin(twice), std::sin(twice), -std::cos(twice);
+  // the Minkowski reflection in the plane through the origin and side q's chord, normal (m, d)
+  // for the chord m.x = d
+  const T mid = angle(q) + pi / nn, dist = klein * std::cos(pi / nn);
+  const V3 normal(std::cos(mid), std::sin(mid), dist), lowered(std::cos(mid), std::sin(mid), -dist);
+  const M3 reflect = M3::Identity() - 2 * normal * lowered.transpose() / (1 - dist * dist);
+  return from_klein * reflect * to_klein * mirror;
+}
+
 // The polygon with its side pairings: the closed surface both maps live on. Genus 1: the unit
 // square glued by translations, a flat torus. Genus g >= 2: the regular 4g-gon with angles
 // 2 pi / 4g in Klein's model of the hyperbolic plane, glued by the isometries of its Fuchsian
@@ -84,7 +117,7 @@ struct Glued {
   bool hyperbolic = false;
   double klein = 1;                 // ideal coordinates times this are Klein's
   std::vector<Motion> pairing;      // side k onto its partner, parameter t -> 1 - t
-  std::vector<Motion> to_corner;    // per corner k: the group element taking corner 0 to it
+  std::vector<Eigen::Matrix<long double, 3, 3>> corner_walk;  // per corner k: the group element taking corner 0 to it
   Eigen::Matrix3d to_klein = Eigen::Matrix3d::Identity();  // ideal coordinates -> Klein's (genus >= 2)
   std::vector<Eigen::Matrix2d> fan, fan_inverse;  // per sector: ideal -> rounded, and back
   Point2 centre;
@@ -98,25 +131,9 @@ struct Glued {
       const double pi = std::numbers::pi, nn = static_cast<double>(n);
       auto angle = [&](std::size_t k) { return -pi / 2 - pi / nn + 2 * pi * static_cast<double>(k % n) / nn; };
       for (std::size_t k = 0; k < n; ++k) ideal.corners[k] = {std::cos(angle(k)), std::sin(angle(k))};
-      // circumradius tanh R with cosh R = cot(pi / n) cot(angle / 2), the angle 2 pi / n
-      const double c = 1 / std::tan(pi / nn);
-      klein = std::sqrt(1 - 1 / (c * c * c * c));
+      klein = klein_radius<double>(n);
       to_klein(0, 0) = to_klein(1, 1) = klein;
-      Eigen::Matrix3d from_klein = Eigen::Matrix3d::Identity();
-      from_klein(0, 0) = from_klein(1, 1) = 1 / klein;
-      for (std::size_t k = 0; k < n; ++k) {
-        const std::size_t q = d.partner(k);
-        // the polygon's mirror symmetry taking side k onto side q backwards ...
-        const double twice = angle(k) + angle(q + 1);
-        Eigen::Matrix3d mirror = Eigen::Matrix3d::Identity();
-        mirror.topLeftCorner<2, 2>() << std::cos(twice), std::sin(twice), std::sin(twice), -std::cos(twice);
-        // ... then the reflection in side q's geodesic: the Minkowski reflection in the plane
-        // through the origin and that chord, normal (m, d) for the chord m.x = d
-        const double mid = angle(q) + pi / nn, dist = klein * std::cos(pi / nn);
-        const Eigen::Vector3d normal(std::cos(mid), std::sin(mid), dist), lowered(std::cos(mid), std::sin(mid), -dist);
-        const Eigen::Matrix3d reflect = Eigen::Matrix3d::Identity() - 2 * normal * lowered.transpose() / (1 - dist * dist);
-        pairing.push_back({from_klein * reflect * to_klein * mirror});
-      }
+      for (std::size_t k = 0; k < n; ++k) pairing.push_back({hyperbolic_pairing<double>(d, k)});
     }
     for (std::size_t k = 0; k < n; ++k) {
       Eigen::Matrix2d from, to;
@@ -126,8 +143,13 @@ struct Glued {
       fan_inverse.push_back(fan.back().inverse());
     }
     // corner 0 is the start of side 0; pairing k takes corner k to corner partner(k) + 1 and
-    // corner k + 1 to corner partner(k): walk the corners' cycle
-    to_corner.assign(n, Motion{});
+    // corner k + 1 to corner partner(k): walk the corners' cycle. The products are formed in
+    // long double: a walk of up to 4g - 1 pairings drifts by rounding in double (1.5e-7 at genus
+    // 9, where the base's corner copies are checked to 1e-9).
+    using Matrix3l = Eigen::Matrix<long double, 3, 3>;
+    std::vector<Matrix3l> walk(n, Matrix3l::Identity()), step(n);
+    for (std::size_t k = 0; k < n; ++k)
+      step[k] = hyperbolic ? hyperbolic_pairing<long double>(d, k) : Matrix3l(pairing[k].m.cast<long double>());
     std::vector<char> reached(n, 0);
     reached[0] = 1;
     for (bool grew = true; grew;) {
@@ -137,11 +159,18 @@ struct Glued {
         const std::pair<std::size_t, std::size_t> steps[2] = {{k, (q + 1) % n}, {(k + 1) % n, q}};
         for (const auto& [from, to] : steps)
           if (reached[from] && !reached[to]) {
-            to_corner[to] = compose(pairing[k], to_corner[from]);
+            walk[to] = step[k] * walk[from];
             reached[to] = grew = 1;
           }
       }
     }
+    corner_walk = std::move(walk);
+  }
+  // The group element taking corner `from` to corner `to` (the base's corner copies), formed in
+  // long double: near the disk's rim the two walks' entries are large (about 1e4 at genus 9)
+  // and the product in double is off by 7e-7 there.
+  Motion corner_to_corner(std::size_t to, std::size_t from) const {
+    return {(corner_walk[to] * corner_walk[from].inverse()).cast<double>()};
   }
   std::size_t sides() const { return ideal.sides(); }
   // Positive inside, in units of length, for side k's line (ideal polygon).
@@ -464,7 +493,7 @@ class Relaxation {
         if (v == base_) {
           // a corner copy of the base: the group element between the two corners
           const std::size_t from = static_cast<std::size_t>(at.side), to = static_cast<std::size_t>(e_.border[d.idx()].side);
-          ch[k] = compose(glued_.to_corner[to], glued_.to_corner[from].inverse());
+          ch[k] = glued_.corner_to_corner(to, from);
         } else {
           ch[k] = glued_.pairing[static_cast<std::size_t>(at.side)];
         }
