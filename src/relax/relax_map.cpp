@@ -68,6 +68,11 @@ struct Motion {
 };
 // a o b
 Motion compose(const Motion& a, const Motion& b) { return {a.m * b.m}; }
+// m(p), evaluated in long double (near the disk's rim the homogeneous coordinates cancel).
+Point2 apply(const Eigen::Matrix<long double, 3, 3>& m, Point2 p) {
+  const Eigen::Matrix<long double, 3, 1> h = m * Eigen::Matrix<long double, 3, 1>(p.x, p.y, 1);
+  return {static_cast<double>(h[0] / h[2]), static_cast<double>(h[1] / h[2])};
+}
 
 // The regular 4g-gon (n sides, angles 2 pi / n) in Klein's model: its circumradius tanh R, with
 // cosh R = cot(pi / n) cot(angle / 2).
@@ -118,6 +123,7 @@ struct Glued {
   double klein = 1;                 // ideal coordinates times this are Klein's
   std::vector<Motion> pairing;      // side k onto its partner, parameter t -> 1 - t
   std::vector<Eigen::Matrix<long double, 3, 3>> corner_walk;  // per corner k: the group element taking corner 0 to it
+  std::vector<Eigen::Matrix<long double, 3, 3>> pairing_l, pairing_inverse_l;  // pairing k and its inverse, in long double
   Eigen::Matrix3d to_klein = Eigen::Matrix3d::Identity();  // ideal coordinates -> Klein's (genus >= 2)
   std::vector<Eigen::Matrix2d> fan, fan_inverse;  // per sector: ideal -> rounded, and back
   Point2 centre;
@@ -165,12 +171,8 @@ struct Glued {
       }
     }
     corner_walk = std::move(walk);
-  }
-  // The group element taking corner `from` to corner `to` (the base's corner copies), formed in
-  // long double: near the disk's rim the two walks' entries are large (about 1e4 at genus 9)
-  // and the product in double is off by 7e-7 there.
-  Motion corner_to_corner(std::size_t to, std::size_t from) const {
-    return {(corner_walk[to] * corner_walk[from].inverse()).cast<double>()};
+    pairing_l = step;
+    for (const Matrix3l& m : step) pairing_inverse_l.push_back(m.inverse());
   }
   std::size_t sides() const { return ideal.sides(); }
   // Positive inside, in units of length, for side k's line (ideal polygon).
@@ -231,24 +233,26 @@ struct Glued {
     for (std::size_t i = 0; i < c.size(); ++i) a += cross(c[i], c[(i + 1) % c.size()]);
     return a;
   }
-  // The group element g stands for, recomputed from a few side pairings. A chart composed with
-  // the motions of many seam crossings drifts by rounding (measured 3e-8 on a genus-3 map after
-  // 80 steps), enough for the same tile to be taken for two when the map is cut again. g's tile
-  // is the one holding g(centre): walking there from the centre crosses the sides whose
-  // pairings make it.
-  Motion snap(const Motion& g) const {
+  // The group element g stands for, recomputed from a few side pairings (in long double). A
+  // chart composed with the motions of many seam crossings drifts by rounding (measured 3e-8 on
+  // a genus-3 map after 80 steps in double), enough for the same tile to be taken for two when
+  // the map is cut again. g's tile is the one holding g(centre): walking there from the centre
+  // crosses the sides whose pairings make it. Left alone where the walk does not come back to
+  // the centre (a tile that meets the polygon at a corner only: the walk passes that corner).
+  Eigen::Matrix<long double, 3, 3> snap(const Eigen::Matrix<long double, 3, 3>& g) const {
     if (!hyperbolic) return g;
-    const Point2 c = Point2{0, 0}, at = g(c);
+    const Point2 c = Point2{0, 0}, at = Motion{g.cast<double>()}(c);
     Point2 end;
     Motion w;
-    if (!follow(c, at - c, end, w) || distance(end, c) > 1e-6) return g;  // not near a group element: left alone
-    return w.inverse();
+    Eigen::Matrix<long double, 3, 3> wl = Eigen::Matrix<long double, 3, 3>::Identity();
+    if (!follow(c, at - c, end, w, &wl) || distance(end, c) > 1e-6) return g;
+    return wl.inverse();
   }
-
   // From p (in the polygon) moved by v across the sides it meets: the end point in the polygon
   // and the motion W with W(p + v) = that point (the pairings crossed, in order). The motions
   // keep lines straight, so the rest of the way is the segment to the moved end point.
-  bool follow(Point2 p, Point2 v, Point2& end, Motion& w) const {
+  // (wl, if given, gets W formed in long double.)
+  bool follow(Point2 p, Point2 v, Point2& end, Motion& w, Eigen::Matrix<long double, 3, 3>* wl = nullptr) const {
     w = Motion{};
     Point2 b = p + v;
     std::size_t entered = SIZE_MAX;
@@ -273,6 +277,7 @@ struct Glued {
       p = s(p + first * (b - p));
       b = s(b);
       w = compose(s, w);
+      if (wl) *wl = pairing_l[side] * *wl;
       entered = ideal.partner(side);
     }
     return false;
@@ -337,6 +342,10 @@ struct State {
   std::vector<Point3> image;               // per surface vertex, on the source (unit area)
   std::vector<std::array<Vertex, 3>> corner_vertex;  // per face, counter-clockwise in its chart
   std::vector<std::array<Motion, 3>> chart;  // per face corner
+  // The same motions as formed, in long double (chart is their rounding): a chart is a product
+  // of the pairings its vertex crossed, entries near 1e4 at genus 9; composed in double over a
+  // relaxation's steps it drifted by 6e-6 and the cut along the seams failed.
+  std::vector<std::array<Eigen::Matrix<long double, 3, 3>, 3>> chart_l;
   double energy = 0;
 
   Point2 at(std::size_t f, int i) const {
@@ -359,6 +368,7 @@ struct PieceVertex {
 struct Piece {
   Motion tile;  // the tile's motion: chart = tile(polygon)
   std::vector<PieceVertex> vertices;
+  Eigen::Matrix<long double, 3, 3> tile_l;  // the tile's motion as formed, in long double
 };
 
 double polygon_area(const std::vector<PieceVertex>& v) {
@@ -372,12 +382,15 @@ double polygon_perimeter(const std::vector<PieceVertex>& v) {
   return l;
 }
 
-// The face triangle (chart points x) clipped to tile(P), Sutherland-Hodgman with carriers.
-std::vector<PieceVertex> clip(const Glued& g, const std::array<Point2, 3>& x, const Motion& tile) {
+// The face triangle (chart points x) clipped to tile(P), Sutherland-Hodgman with carriers. The
+// tile's corners are placed in long double: near the disk's rim its entries are large and the
+// homogeneous coordinates cancel.
+std::vector<PieceVertex> clip(const Glued& g, const std::array<Point2, 3>& x, const Eigen::Matrix<long double, 3, 3>& tile) {
+  auto place = [&](Point2 p) { return apply(tile, p); };
   std::vector<PieceVertex> poly;
   for (int i = 0; i < 3; ++i) poly.push_back({x[static_cast<std::size_t>(i)], i, -1, -1, i});
   for (std::size_t k = 0; k < g.sides() && !poly.empty(); ++k) {
-    const Point2 a = tile(g.ideal.corner(k)), e = tile(g.ideal.corner(k + 1)) - a;
+    const Point2 a = place(g.ideal.corner(k)), e = place(g.ideal.corner(k + 1)) - a;
     const double len = std::hypot(e.x, e.y);
     auto inside = [&](Point2 p) { return cross(e, p - a) / len; };
     std::vector<PieceVertex> out;
@@ -481,6 +494,8 @@ class Relaxation {
     for (Face f : disk.faces()) {
       std::array<Vertex, 3> cv{};
       std::array<Motion, 3> ch{};
+      std::array<Eigen::Matrix<long double, 3, 3>, 3> chl;
+      chl.fill(Eigen::Matrix<long double, 3, 3>::Identity());
       int i = 0;
       for (Halfedge h : disk.halfedges_around_face(disk.halfedge(f))) {
         const Vertex d = disk.target(h);
@@ -493,14 +508,16 @@ class Relaxation {
         if (v == base_) {
           // a corner copy of the base: the group element between the two corners
           const std::size_t from = static_cast<std::size_t>(at.side), to = static_cast<std::size_t>(e_.border[d.idx()].side);
-          ch[k] = glued_.corner_to_corner(to, from);
+          chl[k] = glued_.corner_walk[to] * glued_.corner_walk[from].inverse();
         } else {
-          ch[k] = glued_.pairing[static_cast<std::size_t>(at.side)];
+          chl[k] = glued_.pairing_l[static_cast<std::size_t>(at.side)];
         }
+        ch[k] = {chl[k].cast<double>()};
         if (distance(ch[k](s_.p[v.idx()]), glued_.from_domain(e_.uv[d.idx()])) > 1e-9) return "a seam vertex's copies are not paired by their sides";
       }
       s_.corner_vertex.push_back(cv);
       s_.chart.push_back(ch);
+      s_.chart_l.push_back(chl);
     }
     corners_of_.assign(n, {});
     for (std::size_t f = 0; f < s_.corner_vertex.size(); ++f)
@@ -614,10 +631,16 @@ class Relaxation {
       if (!(e < s_.energy)) continue;
       for (std::size_t v = 0; v < s_.p.size(); ++v) {
         if (moved[v].m == Eigen::Matrix3d::Identity()) continue;
-        const Motion back = moved[v].inverse();
+        // the same walk again, its product formed in long double
+        Eigen::Matrix<long double, 3, 3> w = Eigen::Matrix<long double, 3, 3>::Identity();
+        Point2 end;
+        Motion again;
+        glued_.follow(s_.p[v], alpha * d[v], end, again, &w);
+        const Eigen::Matrix<long double, 3, 3> back = w.inverse();
         for (const auto& [f, i] : corners_of_[v]) {
-          Motion& chart = s_.chart[f][static_cast<std::size_t>(i)];
-          chart = glued_.snap(compose(chart, back));
+          const std::size_t k = static_cast<std::size_t>(i);
+          s_.chart_l[f][k] = glued_.snap(Eigen::Matrix<long double, 3, 3>(s_.chart_l[f][k] * back));
+          s_.chart[f][k] = {s_.chart_l[f][k].cast<double>()};
         }
       }
       s_.p = std::move(p);
@@ -690,6 +713,7 @@ class Relaxation {
         const Point2 moved = lin({t.m(0, 2), t.m(1, 2)}) + lattice[s_.corner_vertex[f][k].idx()];
         t.m(0, 2) = moved.x;
         t.m(1, 2) = moved.y;
+        s_.chart_l[f][k] = t.m.cast<long double>();
       }
   }
 
@@ -809,6 +833,8 @@ class Relaxation {
 
 // Clipped points this close to a face corner are that corner (polygon coordinates).
 constexpr double kCornerSnap = 1e-11;
+// How far apart two tiles' copies of their common side may lie (polygon coordinates).
+constexpr double kSideDrift = 1e-7;
 
 std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::size_t& crossing_count) const {
   const std::size_t n = surface_.number_of_vertices(), faces = s_.corner_vertex.size();
@@ -827,22 +853,35 @@ std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::s
     std::array<Point2, 3> x{};
     for (int i = 0; i < 3; ++i) x[static_cast<std::size_t>(i)] = s_.at(f, i);
     const double area = cross(x[1] - x[0], x[2] - x[0]) / 2;
-    std::vector<Motion> tiles;
-    const Point2 mid = 0.5 * (glued_.ideal.corner(0) + glued_.ideal.corner(1)), inner = 0.5 * mid;
-    auto add_tile = [&](const Motion& t) {
-      for (const Motion& u : tiles)
-        if (distance(u(mid), t(mid)) < 1e-7 && distance(u(inner), t(inner)) < 1e-7) return false;
+    // A tile is known by where it puts the face: the face's centroid in that tile's copy of the
+    // polygon. Two tiles are one when those places agree to kSameTile: a tile can be reached
+    // both ways round a face's corner, and the two products of up to 2g pairings (entries near
+    // 1e4 at genus 9) agree to their rounding only. Distinct tiles put the face near distinct
+    // corners or sides, at least 2 sin(pi / 4g) apart (0.098 at genus 16). The products are
+    // formed in long double: in double, at genus 9, the two ways differed by 2e-5 there and
+    // neighbouring tiles' copies of their common side by 1e-8.
+    constexpr double kSameTile = 1e-3;
+    using Matrix3l = Eigen::Matrix<long double, 3, 3>;
+    const Point2 centroid = (1.0 / 3) * (x[0] + x[1] + x[2]);
+    std::vector<Matrix3l> tiles;
+    std::vector<Point2> placed;  // per tile, the centroid's preimage
+    auto add_tile = [&](const Matrix3l& t) {
+      const Point2 here = Motion{t.cast<double>()}.inverse()(centroid);
+      for (const Point2& q : placed)
+        if (distance(q, here) < kSameTile) return false;
       tiles.push_back(t);
+      placed.push_back(here);
       return true;
     };
     for (int i = 0; i < 3; ++i)
-      add_tile(s_.chart[f][static_cast<std::size_t>(i)]);
+      add_tile(s_.chart_l[f][static_cast<std::size_t>(i)]);
     bool covered = false;
     for (std::size_t round = 0; round < glued_.sides() && !covered; ++round) {
       std::vector<Piece> found;
       double sum = 0, perimeter = 0;
-      for (const Motion& t : tiles) {
-        std::vector<PieceVertex> poly = clip(glued_, x, t);
+      for (const Matrix3l& tl : tiles) {
+        const Motion t{tl.cast<double>()};
+        std::vector<PieceVertex> poly = clip(glued_, x, tl);
         // Points within rounding of a face corner are that corner.
         std::vector<PieceVertex> clean;
         for (PieceVertex pv : poly) {
@@ -861,22 +900,26 @@ std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::s
         if (clean.size() < 3 || polygon_area(clean) <= 1e-14 * area) continue;
         sum += polygon_area(clean);
         perimeter += polygon_perimeter(clean);
-        found.push_back({t, std::move(clean)});
+        found.push_back({t, std::move(clean), tl});
       }
-      // The tiles' sides agree to rounding only, and points within kCornerSnap of a corner were
-      // moved onto it: each such move changes a piece's area by up to kCornerSnap times its
-      // perimeter, which on a sliver is more than any fraction of its area.
-      if (std::abs(sum - area) <= 1e-6 * area + kCornerSnap * perimeter) {
+      // Every tile across a side from a piece is added until none is new: a tile meeting the
+      // face in a sliver (a sector of a polygon corner near one of its edges) is a piece too,
+      // whose crossings the triangle across that edge sees.
+      bool grew = false;
+      for (const Piece& pc : found)
+        for (const PieceVertex& pv : pc.vertices)
+          if (pv.out >= 3) grew = add_tile(pc.tile_l * glued_.pairing_inverse_l[static_cast<std::size_t>(pv.out - 3)]) || grew;
+      if (grew) continue;
+      // The tiles' sides agree to rounding only (at high genus neighbouring tiles' copies of
+      // their common side are apart by their products' rounding), and points within
+      // kCornerSnap of a corner were moved onto it: each changes a piece's area by up to that
+      // distance times its perimeter, which on a sliver is more than any fraction of its area.
+      if (std::abs(sum - area) <= 1e-6 * area + kSideDrift * perimeter) {
         pieces[f] = std::move(found);
         covered = true;
         break;
       }
-      if (sum > area) return fail("tiles overlap inside a target triangle");
-      bool grew = false;
-      for (const Piece& pc : found)
-        for (const PieceVertex& pv : pc.vertices)
-          if (pv.out >= 3) grew = add_tile(compose(pc.tile, glued_.pairing[static_cast<std::size_t>(pv.out - 3)].inverse())) || grew;
-      if (!grew) return fail("a target triangle is not covered by the tiles it meets");
+      return fail(sum > area ? "tiles overlap inside a target triangle" : "a target triangle is not covered by the tiles it meets");
     }
     if (!covered) return fail("a target triangle meets too many tiles");
   }
@@ -898,7 +941,8 @@ std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::s
     std::array<Point2, 3> x{};
     for (int i = 0; i < 3; ++i) x[static_cast<std::size_t>(i)] = s_.at(f, i);
     for (const Piece& pc : pieces[f]) {
-      const Motion back = pc.tile.inverse();
+      const Eigen::Matrix<long double, 3, 3> back_l = pc.tile_l.inverse();
+      auto back = [&](Point2 z) { return apply(back_l, z); };
       for (const PieceVertex& pv : pc.vertices) {
         if (pv.corner >= 0) continue;
         if (pv.side == -2) {
@@ -924,7 +968,7 @@ std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::s
       for (const Seen& sn : list) {
         // (the same point of the same seam; near a corner two seams' crossings may be close)
         if (!distinct.empty() && std::abs(distinct.back().lambda - sn.lambda) < 1e-5 && distinct.back().side == sn.side &&
-            std::abs(distinct.back().s - sn.s) < 1e-7)
+            std::abs(distinct.back().s - sn.s) < 1e-6)
           continue;
         distinct.push_back(sn);
       }
@@ -1003,7 +1047,8 @@ std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::s
   std::vector<std::pair<std::uint32_t, std::uint32_t>> seam_edges;
   for (std::size_t f = 0; f < faces; ++f) {
     for (const Piece& pc : pieces[f]) {
-      const Motion back = pc.tile.inverse();
+      const Eigen::Matrix<long double, 3, 3> back_l = pc.tile_l.inverse();
+      auto back = [&](Point2 z) { return apply(back_l, z); };
       std::vector<Point2> uv;
       std::vector<DiskKey> keys;
       std::vector<char> seam_next;  // the edge to the next vertex runs along a side

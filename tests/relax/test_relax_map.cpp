@@ -77,6 +77,26 @@ BOOST_DATA_TEST_CASE(relaxed_torus_maps_keep_certificate_and_class, bdata::make(
   BOOST_TEST(relaxed.meta.target_vertex_at.size() >= target.number_of_vertices());
 }
 
+// Genus 9 (a 36-gon): the base's corner copies are paired by group elements that are products
+// of up to 35 side pairings with entries near 1e4, and each chart is a product of the pairings
+// its vertex crossed. Formed in double they drifted (by 7e-7, and 6e-6 over the relaxation's
+// steps), and the relaxation stopped before its first step ("a seam vertex's copies are not
+// paired by their sides"), then the source's cut took one tile for two. Onto itself the raw map
+// is the identity, which relaxing cannot improve: both sides' relaxations run and the raw map
+// stays because nothing is lower. (The source's cut still fails at this genus: two crossings
+// of one seam closer than its parameters' grid, which the report says.)
+BOOST_AUTO_TEST_CASE(a_genus_9_self_map_relaxes_through_every_stage) {
+  const mesh::Mesh m = fixtures::load_fixture({"couplingdown.off", true, 9});
+  const map::SurfaceMap relaxed = map::map_surfaces(m, m, options(map::MapOptions::Relax::Always));
+  BOOST_TEST_REQUIRE(relaxed.certificate.valid(), relaxed.certificate.problem);
+  BOOST_TEST(relaxed.relaxation.source_iterations > 0);
+  BOOST_TEST((relaxed.relaxation.source_relaxed || !relaxed.relaxation.source_status.empty()));
+  BOOST_TEST(relaxed.relaxation.target_iterations > 0);
+  BOOST_TEST(relaxed.relaxation.status == "relaxing did not lower the energy");
+  BOOST_TEST(relaxed.relaxation.energy_before < 1.0 + 1e-9);  // the identity
+  BOOST_TEST(relaxed.computed == relaxed.predicted);
+}
+
 // On the torus any class is an automorphism of the flat torus applied before relaxing: the
 // measured f* is the one asked for.
 BOOST_AUTO_TEST_CASE(any_torus_class_is_realized) {
