@@ -700,9 +700,17 @@ SurfaceMap map_surfaces(const topology::BasisSet& ss, const topology::BasisSet& 
     kept.timings.metamesh += dropped.timings.metamesh;
     kept.timings.homology += dropped.timings.homology;
     if (!keep) return std::nullopt;
-    const std::string why = out.certificate.valid() ? what + " kept: its measured symmetric Dirichlet energy (" + std::to_string(other) +
-                                                          ") is below " + rival + "'s (" + std::to_string(current) + ")"
-                                                    : what + " kept: " + rival + " failed its certificate (" + out.certificate.problem + ")";
+    std::string why;
+    if (!out.certificate.valid())
+      why = what + " kept: " + rival + " failed its certificate (" + out.certificate.problem + ")";
+    else if (other < current)
+      why = what + " kept: its measured symmetric Dirichlet energy (" + std::to_string(other) + ") is below " + rival + "'s (" + std::to_string(current) + ")";
+    else if (other == current)
+      why = what + " kept: its measured symmetric Dirichlet energy equals " + rival + "'s (" + std::to_string(current) + ")";
+    else  // the landmarks decided (relax::choose_candidate)
+      why = what + " kept: nearer the landmarks (mean " + std::to_string(alt.landmark_mean()) + " of the diagonal against " + rival + "'s " +
+            std::to_string(out.landmark_mean()) + "), though its measured symmetric Dirichlet energy (" + std::to_string(other) + ") is above " +
+            rival + "'s (" + std::to_string(current) + ")";
     out = std::move(alt);
     return why;
   };
