@@ -244,4 +244,38 @@ BOOST_AUTO_TEST_CASE(double_precision_failures_are_repaired_or_reported) {
   BOOST_TEST(precise > 0u);
 }
 
+// An embedding that fails names the side of the map it was made for, so that the command can
+// name that side's file (the target's failure was reported against the source's file). The
+// nested triangles above, without any repair, fail in double.
+BOOST_AUTO_TEST_CASE(a_failed_embedding_names_its_side) {
+  const topology::BasisSet set = fixtures::two_bases({"double_torus.off", false, 2});
+  const SlicedSurface s = slice_along_basis(set, 0);
+  EmbedOptions bare;
+  bare.max_refinement_steps = 0;
+  bare.max_precise_vertices = 0;
+  bare.uniform_fallback = false;
+  std::size_t failed = 0;
+  for (mesh::Face f : s.surface.faces()) {
+    if (failed >= 2) break;
+    const auto c = corners_of(s.surface, f);
+    const mesh::Point3 centre = CGAL::centroid(s.surface.point(c[0]), s.surface.point(c[1]), s.surface.point(c[2]));
+    const SlicedSurface nested = nest(s, f, centre, 13, 0.05);
+    for (int side : {0, 1}) {
+      try {
+        embed_side(side, nested, bare);
+      } catch (const EmbeddingError& err) {
+        BOOST_TEST(err.side == side);
+        BOOST_TEST(!err.certificate.valid());
+        ++failed;
+      }
+    }
+    try {
+      embed_disk(nested, bare);
+    } catch (const EmbeddingError& err) {
+      BOOST_TEST(err.side == -1);  // made for no map
+    }
+  }
+  BOOST_TEST(failed >= 2u);  // both sides seen failing
+}
+
 BOOST_AUTO_TEST_SUITE_END()
