@@ -342,10 +342,15 @@ struct State {
   std::vector<Point3> image;               // per surface vertex, on the source (unit area)
   std::vector<std::array<Vertex, 3>> corner_vertex;  // per face, counter-clockwise in its chart
   std::vector<std::array<Motion, 3>> chart;  // per face corner
-  // The same motions as formed, in long double (chart is their rounding): a chart is a product
-  // of the pairings its vertex crossed, entries near 1e4 at genus 9; composed in double over a
-  // relaxation's steps it drifted by 6e-6 and the cut along the seams failed.
+  // Genus >= 2: the same motions as formed, in long double (chart is their rounding): a chart
+  // is a product of the pairings its vertex crossed, entries near 1e4 at genus 9; composed in
+  // double over a relaxation's steps it drifted by 6e-6 and the cut along the seams failed.
+  // (Empty on the torus, whose charts are translations by lattice vectors, exact in double.)
   std::vector<std::array<Eigen::Matrix<long double, 3, 3>, 3>> chart_l;
+  // The chart of face f's corner k as formed.
+  Eigen::Matrix<long double, 3, 3> chart_formed(std::size_t f, std::size_t k) const {
+    return chart_l.empty() ? Eigen::Matrix<long double, 3, 3>(chart[f][k].m.cast<long double>()) : chart_l[f][k];
+  }
   double energy = 0;
 
   Point2 at(std::size_t f, int i) const {
@@ -517,7 +522,7 @@ class Relaxation {
       }
       s_.corner_vertex.push_back(cv);
       s_.chart.push_back(ch);
-      s_.chart_l.push_back(chl);
+      if (glued_.hyperbolic) s_.chart_l.push_back(chl);
     }
     corners_of_.assign(n, {});
     for (std::size_t f = 0; f < s_.corner_vertex.size(); ++f)
@@ -631,6 +636,13 @@ class Relaxation {
       if (!(e < s_.energy)) continue;
       for (std::size_t v = 0; v < s_.p.size(); ++v) {
         if (moved[v].m == Eigen::Matrix3d::Identity()) continue;
+        if (s_.chart_l.empty()) {  // the torus: translations
+          for (const auto& [f, i] : corners_of_[v]) {
+            Motion& chart = s_.chart[f][static_cast<std::size_t>(i)];
+            chart = compose(chart, moved[v].inverse());
+          }
+          continue;
+        }
         // the same walk again, its product formed in long double
         Eigen::Matrix<long double, 3, 3> w = Eigen::Matrix<long double, 3, 3>::Identity();
         Point2 end;
@@ -713,7 +725,6 @@ class Relaxation {
         const Point2 moved = lin({t.m(0, 2), t.m(1, 2)}) + lattice[s_.corner_vertex[f][k].idx()];
         t.m(0, 2) = moved.x;
         t.m(1, 2) = moved.y;
-        s_.chart_l[f][k] = t.m.cast<long double>();
       }
   }
 
@@ -874,7 +885,7 @@ std::optional<param::DiskEmbedding> Relaxation::cut(std::string& problem, std::s
       return true;
     };
     for (int i = 0; i < 3; ++i)
-      add_tile(s_.chart_l[f][static_cast<std::size_t>(i)]);
+      add_tile(s_.chart_formed(f, static_cast<std::size_t>(i)));
     bool covered = false;
     for (std::size_t round = 0; round < glued_.sides() && !covered; ++round) {
       std::vector<Piece> found;
