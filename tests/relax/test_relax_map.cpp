@@ -90,7 +90,10 @@ BOOST_AUTO_TEST_CASE(a_genus_9_self_map_relaxes_through_every_stage) {
   const map::SurfaceMap relaxed = map::map_surfaces(m, m, options(map::MapOptions::Relax::Always));
   BOOST_TEST_REQUIRE(relaxed.certificate.valid(), relaxed.certificate.problem);
   BOOST_TEST(relaxed.relaxation.source_iterations > 0);
-  BOOST_TEST((relaxed.relaxation.source_relaxed || !relaxed.relaxation.source_status.empty()));
+  // the source's cut gets past the three failures that rounding in double caused
+  for (const char* earlier : {"tiles overlap inside a target triangle", "the polygon's corners meet more than one target triangle",
+                              "the two triangles of an edge see different seam crossings"})
+    BOOST_TEST(relaxed.relaxation.source_status != earlier);
   BOOST_TEST(relaxed.relaxation.target_iterations > 0);
   BOOST_TEST(relaxed.relaxation.status == "relaxing did not lower the energy");
   BOOST_TEST(relaxed.relaxation.energy_before < 1.0 + 1e-9);  // the identity
