@@ -143,7 +143,7 @@ bool LocalGlobalStep::solve(Eigen::VectorXd& solution) {
   for (int u = 0; u < unknowns; ++u) triplets_.emplace_back(u, u, mu);
   Eigen::SparseMatrix<double> A(unknowns, unknowns);
   assemble(A);
-  if (vertices_ <= kDirectVertices) {
+  if (!truncated(vertices_)) {
     if (!analyzed_) {
       direct_.analyzePattern(A);
       analyzed_ = true;

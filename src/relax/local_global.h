@@ -30,6 +30,19 @@ using Mat32 = Eigen::Matrix<double, 3, 2>;
 // images' chords on the other surface do not see it (a long thin triangle over a curved part).
 inline constexpr double kParameterizationWeight = 0.05;
 
+// The share of a map stage's last step carried into its next (heavy-ball momentum) where the
+// steps are truncated solves (LocalGlobalStep::truncated): conjugate gradients cut
+// short leave the smooth part of each step behind, and the stage crawls (108 map steps on the
+// 25k bumpy torus, the last ones lowering the energy by 1e-4 of itself). With 0.7 of the last
+// step kept it stopped after 55 steps at a lower energy; 0.9 overshot into a worse minimum
+// (1.54 against 1.005). Exact steps (smaller meshes) do not crawl: there momentum only moved
+// the result (the bumpy torus' worst error 5.5% against 4.8%, the elk's SD 4.2 against 4.0),
+// and the evening of each embedding keeps plain steps (it moved the elk's map to SD 6.4), as
+// does the cut disk's relaxation with features (relax/disk_relax.cpp: on armadillo onto the
+// bull refined, 26k + 25k vertices, 8 features, momentum relaxed in 18.5 s against 15.1 s, to
+// SD 254 against 247).
+inline constexpr double kMomentum = 0.7;
+
 // The first time t > 0 at which a planar triangle with edges e1 + t d1, e2 + t d2 (from one
 // corner) turns over: the smallest positive root of cross(e1 + t d1, e2 + t d2), or +infinity.
 double first_flip(const Eigen::Vector2d& e1, const Eigen::Vector2d& e2, const Eigen::Vector2d& d1, const Eigen::Vector2d& d2);
@@ -76,8 +89,12 @@ class LocalGlobalStep {
   // pattern analysed once), conjugate gradients from the last step's moves above. False when
   // the solve failed.
   bool solve(Eigen::VectorXd& moves);
+  // The model's right-hand side: minus its gradient at no move (valid after solve).
+  const Eigen::VectorXd& rhs() const { return rhs_; }
 
   static constexpr std::size_t kDirectVertices = 10000;
+  // Whether a step of `vertices` moving vertices is solved by truncated conjugate gradients.
+  static bool truncated(std::size_t vertices) { return vertices > kDirectVertices; }
 
  private:
   std::size_t vertices_ = 0;

@@ -534,6 +534,7 @@ class Relaxation {
   // cannot be found or the energy is not finite.
   bool aim(const SourceImage* onto) {
     onto_ = onto;
+    velocity_.clear();
     const double area = surface_area(surface_);
     rest_self_ = rest_shapes(surface_, s_.corner_vertex, std::sqrt(glued_.area() / area));
     rest_onto_ = rest_shapes(surface_, s_.corner_vertex, std::sqrt(1.0 / area));
@@ -620,8 +621,24 @@ class Relaxation {
     if (!step_.solve(solution)) return false;
     std::vector<Point2> d(s_.p.size());
     for (std::size_t v = 0; v < s_.p.size(); ++v) d[v] = Point2{solution[2 * v], solution[2 * v + 1]};
+    // The map stage of a large mesh carries a share of its last step into the next (heavy-ball
+    // momentum), unless that step now points uphill (the model's gradient against it: a restart).
+    if (onto_ && LocalGlobalStep::truncated(d.size()) && velocity_.size() == d.size()) {
+      double downhill = 0;
+      for (std::size_t v = 0; v < d.size(); ++v) downhill += step_.rhs()[2 * v] * velocity_[v].x + step_.rhs()[2 * v + 1] * velocity_[v].y;
+      if (downhill > 0) {
+        std::vector<Point2> fast(d.size());
+        for (std::size_t v = 0; v < d.size(); ++v) fast[v] = d[v] + kMomentum * velocity_[v];
+        if (search(fast)) return true;
+      }
+    }
+    velocity_.clear();
+    return search(d);
+  }
 
-    // Largest step before a triangle flips in its chart, then halve until the energy goes down.
+  // The line search along d: the largest step before a triangle flips in its chart, then
+  // halved until the energy goes down. False when no step lowers it.
+  bool search(const std::vector<Point2>& d) {
     double alpha = std::min(1.0, 0.8 * flip_bound(d));
     for (int halvings = 0; halvings < 20; ++halvings, alpha /= 2) {
       std::vector<Point2> p = s_.p;
@@ -655,6 +672,11 @@ class Relaxation {
           s_.chart[f][k] = {s_.chart_l[f][k].cast<double>()};
         }
       }
+      velocity_.resize(onto_ ? d.size() : 0);
+      for (std::size_t v = 0; v < velocity_.size(); ++v) {
+        const Eigen::Vector2d m = moved[v].jacobian(s_.p[v] + alpha * d[v]) * Eigen::Vector2d(alpha * d[v].x, alpha * d[v].y);
+        velocity_[v] = {m[0], m[1]};
+      }
       s_.p = std::move(p);
       s_.image = std::move(image);
       s_.energy = e;
@@ -687,7 +709,10 @@ class Relaxation {
   }
 
   State state() const { return s_; }
-  void set_state(State s) { s_ = std::move(s); }
+  void set_state(State s) {
+    s_ = std::move(s);
+    velocity_.clear();
+  }
 
   // The flat metric that best fits the surface over the polygon: the area-weighted mean of the
   // metric each chart triangle carries (its map to space, pulled back), at determinant 1.
@@ -712,6 +737,7 @@ class Relaxation {
   // det 1) of R^2 / Z^2, which changes the homotopy class by A and nothing else.
   // (and then by the translation `shift`)
   void apply_linear(const std::array<long, 4>& a, Point2 shift = {}) {
+    velocity_.clear();
     auto lin = [&](Point2 x) { return Point2{static_cast<double>(a[0]) * x.x + static_cast<double>(a[1]) * x.y, static_cast<double>(a[2]) * x.x + static_cast<double>(a[3]) * x.y}; };
     std::vector<Point2> lattice(s_.p.size());
     for (std::size_t v = 0; v < s_.p.size(); ++v) {
@@ -732,6 +758,7 @@ class Relaxation {
   // that distance (when none of its triangles turns over), so that the cut along the sides
   // leaves no sliver whose shape the rounding of the seam's side parameters would spoil.
   void keep_off_seams(double fraction) {
+    velocity_.clear();
     std::vector<double> shortest(s_.p.size(), std::numeric_limits<double>::infinity());
     for (std::size_t f = 0; f < s_.corner_vertex.size(); ++f)
       for (int i = 0; i < 3; ++i) {
@@ -840,6 +867,7 @@ class Relaxation {
   LocalGlobalStep step_;
   std::vector<std::pair<std::uint32_t, Point3>> landmarks_;
   double landmark_weight_ = 0;
+  std::vector<Point2> velocity_;  // the last step's moves, in the charts they ended in
 };
 
 // Clipped points this close to a face corner are that corner (polygon coordinates).
