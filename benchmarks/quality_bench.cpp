@@ -19,7 +19,8 @@
 // the cut disk), libcgal-demo's mannequin-devil (a head open at the neck: genus 0,
 // one boundary, no feature file needed), the bundled bumpy torus (no symmetry), torus (rotationally symmetric: its truth cannot
 // be told from its shape), bumpy double torus, double and triple torus, libcgal-demo's elk, and the
-// bumpy torus at ~25k + ~25k vertices (the speed goal's size). Closed pairs are also mapped with
+// bumpy torus and the bumpy double torus at ~25k + ~25k vertices (the speed goal's size, genus 1
+// and 2). Closed pairs are also mapped with
 // the same three spread points as landmarks (soft, relax/landmarks.h): auto-3lm (--homotopy auto
 // --landmarks) for genus >= 1, 3lm (--landmarks) for closed genus 0.
 // Usage: quality_bench [--csv FILE] [--work DIR] [--topomap PATH] [--only NAME] [--modes M1,M2,...]
@@ -311,7 +312,9 @@ int main(int argc, char** argv) {
                                        {"bumpy_double", data + "/bumpy_double_torus.off", 5000},
                                        {"double_torus", data + "/double_torus.off", 5000},
                                        {"triple_torus", data + "/triple_torus.off", 7000},
-                                       {"bumpy_25k", data + "/bumpy_torus.off", 21800, 21800}};
+                                       {"bumpy_25k", data + "/bumpy_torus.off", 21800, 21800},
+                                       // the speed goal is stated for genus 2
+                                       {"bumpy2_25k", data + "/bumpy_double_torus.off", 21800, 21800}};
   std::ofstream out(csv);
   out << "pair,genus,mode,source_vertices,target_vertices,exit,gt_error_mean,gt_error_p95,gt_error_max,sd_mean,sd_p95,truth_sd_mean,"
          "metamesh_ratio,relaxed,seconds,peak_mb,gt_error_mean_up_to_symmetry\n";
