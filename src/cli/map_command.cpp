@@ -282,6 +282,16 @@ int run_map(const Arguments& args) {
     std::cout << "topomap map: genus " << m.genus << ", rotate " << m.rotate << ", bases " << m.source_basis << "/" << m.target_basis;
   if (options.preview) std::cout << " (preview: vertex correspondence and colours, no meta-mesh)";
   else std::cout << ": meta-mesh of " << m.meta.mesh.number_of_vertices() << " vertices, " << m.meta.mesh.number_of_faces() << " faces; certified" << (fm ? ", every feature aligned" : "");
+  if (!options.preview) {
+    // the geometry first: the map's mean distortion on its meta-mesh, and whether it was relaxed
+    std::ostringstream sd;
+    sd.precision(4);
+    sd << m.distortion.symmetric_dirichlet.mean;
+    std::cout << "; symmetric Dirichlet " << sd.str()
+              << (options.relax == map::MapOptions::Relax::Never ? " (--no-relax)"
+                  : m.relaxation.relaxed                         ? " (relaxed)"
+                                                                 : " (the raw map: relaxation.status in report.json says why)");
+  }
   if (!options.preview && std::isfinite(m.landmark_mean()))
   {
     std::ostringstream pct;

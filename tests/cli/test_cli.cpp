@@ -199,6 +199,15 @@ BOOST_AUTO_TEST_CASE(outputs_are_deterministic) {
     for (int run = 0; run < 2; ++run) {
       const Run r = topomap(args + " -o '" + (dir / name / std::to_string(run)).string() + "'");
       BOOST_TEST_REQUIRE(r.code == 0, name << ": " << r.err);
+      if (name == "basis" || name == "param") continue;
+      // The summary line states the map's mean distortion as report.json has it, and whether
+      // the map was relaxed.
+      const auto j = nlohmann::json::parse(slurp(dir / name / std::to_string(run) / "report.json"));
+      std::ostringstream sd;
+      sd.precision(4);
+      sd << j["distortion"]["symmetric_dirichlet"]["mean"].get<double>();
+      const std::string said = "; symmetric Dirichlet " + sd.str() + (j["relaxation"]["relaxed"].get<bool>() ? " (relaxed)" : " (the raw map");
+      BOOST_TEST(r.out.find(said) != std::string::npos, name << ": " << r.out << " lacks " << said);
     }
     expect_same_outputs(dir / name / "0", dir / name / "1", name);
   }
