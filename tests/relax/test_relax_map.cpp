@@ -2,17 +2,18 @@
 #include <boost/test/data/monomorphic.hpp>
 #include <boost/test/data/test_case.hpp>
 #include <boost/test/unit_test.hpp>
-#include <CGAL/Subdivision_method_3/subdivision_methods_3.h>
 
 #include "map/surface_map.h"
-#include "relax/local_global.h"
 #include "mesh/build_mesh.h"
 #include "mesh/topology_report.h"
+#include "relax/local_global.h"
 #include "relax/progressive_sphere.h"
 #include "relax/sphere_map.h"
 #include "support/deformed_copy.h"
 #include "support/ground_truth.h"
 #include "support/mesh_fixtures.h"
+
+#include <CGAL/Subdivision_method_3/subdivision_methods_3.h>
 
 #include <algorithm>
 #include <filesystem>
