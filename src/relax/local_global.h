@@ -34,13 +34,13 @@ inline constexpr double kParameterizationWeight = 0.05;
 // steps are truncated solves (LocalGlobalStep::truncated): conjugate gradients cut
 // short leave the smooth part of each step behind, and the stage crawls (108 map steps on the
 // 25k bumpy torus, the last ones lowering the energy by 1e-4 of itself). With 0.7 of the last
-// step kept it stopped after 55 steps at a lower energy; 0.9 overshot into a worse minimum
-// (1.54 against 1.005). Exact steps (smaller meshes) do not crawl: there momentum only moved
-// the result (the bumpy torus' worst error 5.5% against 4.8%, the elk's SD 4.2 against 4.0),
-// and the evening of each embedding keeps plain steps (it moved the elk's map to SD 6.4), as
-// does the cut disk's relaxation with features (relax/disk_relax.cpp: on armadillo onto the
-// bull refined, 26k + 25k vertices, 8 features, momentum relaxed in 18.5 s against 15.1 s, to
-// SD 254 against 247).
+// step kept it stopped after 55 steps at a lower energy; 0.9 (measured without the restart)
+// overshot into a worse minimum (1.54 against 1.005). Exact steps (smaller meshes) do not
+// crawl: there momentum only moved the result (the bumpy torus' worst error 5.5% against 4.8%,
+// the elk's SD 4.2 against 4.0), and the evening of each embedding keeps plain steps (it moved
+// the elk's map to SD 6.4), as does the cut disk's relaxation with features
+// (relax/disk_relax.cpp: on armadillo onto the bull refined, 26k + 25k vertices, 8 features,
+// momentum relaxed in 18.5 s against 15.1 s, to SD 254 against 247).
 inline constexpr double kMomentum = 0.7;
 
 // The first time t > 0 at which a planar triangle with edges e1 + t d1, e2 + t d2 (from one

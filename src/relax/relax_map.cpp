@@ -623,7 +623,7 @@ class Relaxation {
     for (std::size_t v = 0; v < s_.p.size(); ++v) d[v] = Point2{solution[2 * v], solution[2 * v + 1]};
     // The map stage of a large mesh carries a share of its last step into the next (heavy-ball
     // momentum), unless that step now points uphill (the model's gradient against it: a restart).
-    if (onto_ && LocalGlobalStep::truncated(d.size()) && velocity_.size() == d.size()) {
+    if (carries_momentum() && velocity_.size() == d.size()) {
       double downhill = 0;
       for (std::size_t v = 0; v < d.size(); ++v) downhill += step_.rhs()[2 * v] * velocity_[v].x + step_.rhs()[2 * v + 1] * velocity_[v].y;
       if (downhill > 0) {
@@ -635,6 +635,10 @@ class Relaxation {
     velocity_.clear();
     return search(d);
   }
+
+  // Whether the steps carry momentum (relax/local_global.h, kMomentum): the map stage's, when
+  // they are truncated solves.
+  bool carries_momentum() const { return onto_ && LocalGlobalStep::truncated(s_.p.size()); }
 
   // The line search along d: the largest step before a triangle flips in its chart, then
   // halved until the energy goes down. False when no step lowers it.
@@ -672,7 +676,7 @@ class Relaxation {
           s_.chart[f][k] = {s_.chart_l[f][k].cast<double>()};
         }
       }
-      velocity_.resize(onto_ ? d.size() : 0);
+      velocity_.resize(carries_momentum() ? d.size() : 0);
       for (std::size_t v = 0; v < velocity_.size(); ++v) {
         const Eigen::Vector2d m = moved[v].jacobian(s_.p[v] + alpha * d[v]) * Eigen::Vector2d(alpha * d[v].x, alpha * d[v].y);
         velocity_[v] = {m[0], m[1]};
