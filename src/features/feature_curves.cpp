@@ -423,6 +423,52 @@ std::vector<double> polyline_penalty(const Mesh& m, const std::vector<Point3>& l
   return out;
 }
 
+// Whether each of joins[first..] (from any of its first vertices to its second) still has an
+// edge path through unblocked vertices once `path` is blocked too.
+bool later_joinable(const Mesh& m, const std::vector<char>& blocked, const topology::Loop& path,
+                    const std::vector<std::pair<std::vector<Vertex>, Vertex>>& joins, std::size_t first) {
+  if (first >= joins.size()) return true;
+  std::vector<char> wall = blocked;
+  for (Halfedge h : path) wall[m.source(h).idx()] = wall[m.target(h).idx()] = 1;
+  std::vector<std::uint32_t> component(m.number_of_vertices(), UINT32_MAX);
+  std::uint32_t count = 0;
+  std::vector<std::uint32_t> stack;
+  for (Vertex v : m.vertices()) {
+    if (wall[v.idx()] || component[v.idx()] != UINT32_MAX) continue;
+    component[v.idx()] = count;
+    stack.push_back(v.idx());
+    while (!stack.empty()) {
+      const Vertex u(stack.back());
+      stack.pop_back();
+      for (Vertex w : m.vertices_around_target(m.halfedge(u)))
+        if (!wall[w.idx()] && component[w.idx()] == UINT32_MAX) {
+          component[w.idx()] = count;
+          stack.push_back(w.idx());
+        }
+    }
+    ++count;
+  }
+  // the regions next to a vertex (a blocked one joins only through its unblocked neighbours)
+  auto regions = [&](Vertex v, std::set<std::uint32_t>& out) {
+    for (Vertex w : m.vertices_around_target(m.halfedge(v)))
+      if (component[w.idx()] != UINT32_MAX) out.insert(component[w.idx()]);
+  };
+  for (std::size_t j = first; j < joins.size(); ++j) {
+    const auto& [from, to] = joins[j];
+    bool adjacent = false;
+    std::set<std::uint32_t> a, b;
+    for (Vertex f : from) {
+      regions(f, a);
+      for (Vertex w : m.vertices_around_target(m.halfedge(f))) adjacent = adjacent || w == to;
+    }
+    regions(to, b);
+    bool meet = adjacent;
+    for (std::uint32_t c : a) meet = meet || b.count(c);
+    if (!meet) return false;
+  }
+  return true;
+}
+
 double mean_edge_length(const Mesh& m) {
   double sum = 0;
   for (auto e : m.edges()) sum += edge_length(m, m.halfedge(e));
@@ -456,11 +502,36 @@ CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves, const s
     }
   CutTree t;
   const double scale = guide ? mean_edge_length(m) : 1.0;
+  // Every tether's ends, in the order routed below (from any of the first to the second), for
+  // the guided paths to keep the later ones joinable.
+  std::vector<std::pair<std::vector<Vertex>, Vertex>> joins;
+  if (guide) {
+    if (!closed && !curves.empty()) joins.push_back({markers.empty() ? rim : std::vector<Vertex>{markers[0]}, curves[0].vertices.front()});
+    for (std::size_t i = 1; i < curves.size(); ++i) joins.push_back({{curves[i - 1].vertices.back()}, curves[i].vertices.front()});
+    for (std::size_t j = 1; j < b && j < markers.size(); ++j) {
+      std::vector<Vertex> from;
+      if (j == 1) {
+        from = {curves.empty() ? markers[0] : curves.back().vertices.back()};
+      } else {
+        for (Halfedge h : boundary_walk(m, markers[j - 1]))
+          if (m.source(h) != markers[j - 1]) from.push_back(m.source(h));
+      }
+      joins.push_back({from, markers[j]});
+    }
+  }
   auto add_tether = [&](const std::vector<Vertex>& from, Vertex to, const std::string& what) {
     const std::size_t k = t.tether_count();
     std::vector<double> penalty;
     if (guide && k < guide->size()) penalty = polyline_penalty(m, (*guide)[k], scale);
-    const std::optional<topology::Loop> p = shortest_path(m, from, to, blocked, penalty.empty() ? nullptr : &penalty);
+    std::optional<topology::Loop> p = shortest_path(m, from, to, blocked, penalty.empty() ? nullptr : &penalty);
+    if (p && !penalty.empty() && k < joins.size() && joins[k].second == to && !later_joinable(m, blocked, *p, joins, k + 1)) {
+      // The guided path runs along another one and walls off a later tether's end (the plain
+      // path, shortest, seldom does): this tether is routed plain if that leaves them joinable.
+      if (std::optional<topology::Loop> plain = shortest_path(m, from, to, blocked); plain && later_joinable(m, blocked, *plain, joins, k + 1)) {
+        p = std::move(plain);
+        ++t.unguided_tethers;
+      }
+    }
     if (!p || p->empty()) throw FeatureError("cannot join " + what + " by an edge path that avoids the other features");
     for (Halfedge h : *p) blocked[m.target(h).idx()] = 1;
     blocked[m.source(p->front()).idx()] = 1;

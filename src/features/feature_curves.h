@@ -124,6 +124,9 @@ struct CutTree {
   // Two features on a closed genus-0 surface: the one tether between them split at its middle
   // vertex into two paths (a polygon needs three sides); it was routed (and guided) as one.
   bool split = false;
+  // Guided (below): the tethers routed plain, their guided path having walled off a later
+  // tether's end where the plain path did not.
+  std::size_t unguided_tethers = 0;
   std::size_t tether_count() const { return static_cast<std::size_t>(std::count(role.begin(), role.end(), -1)); }
   std::vector<double> disc_corners;     // a disc without features: where its sides meet, as shares of its boundary's length
 };
@@ -139,7 +142,9 @@ struct CutTree {
 // (the image of the partner surface's tether under a map made without the tree): each tether is
 // then the shortest path under lengths that grow with the squared distance from its polyline, in
 // units of the mean edge length, so it runs beside the polyline wherever the other features
-// leave room. The tree's shape and validity are those of the unguided tree.
+// leave room, unless that walls off the end of a later tether (no edge path left between its
+// ends) where the plain path does not: then that tether is the plain one. The
+// tree's shape and validity are those of the unguided tree.
 using TetherGuide = std::vector<std::vector<Point3>>;
 CutTree cut_tree(const Mesh& mesh, const std::vector<FeatureCurve>& curves, const std::vector<Vertex>& boundary_markers = {},
                  const std::vector<double>& disc_corners = {}, const TetherGuide* guide = nullptr);

@@ -261,6 +261,111 @@ BOOST_AUTO_TEST_CASE(guided_tethers_follow_their_polyline) {
   BOOST_TEST((cow.target(guided.paths.front().back()) == curves[1].vertices.front()));
 }
 
+// A guide that would wall off a later tether's end is not followed there: two points A and B and
+// a curve C on the cow, the tree A -> B -> C's start; the first tether's polyline comes to the
+// middle of C's one side, runs round C's start through the vertices next to C and back along the
+// other side, so that the path following it would leave C's start no free neighbour. That tether
+// is routed plain (counted), and the tree is made.
+BOOST_AUTO_TEST_CASE(a_guide_that_walls_off_a_later_tether_is_not_followed) {
+  const mesh::Mesh cow = fixtures::load_fixture(kCow);
+  // C: a walk of 12 edges whose faces' rim is one simple loop (the first such start of a few)
+  std::vector<std::size_t> c;
+  std::set<std::uint32_t> on_c;
+  std::vector<mesh::Vertex> loop;
+  for (std::size_t from : {1800, 1500, 1200, 900, 600, 300}) {
+    std::set<std::size_t> avoid;
+    c = walk_from(cow, from, 12, avoid);
+    on_c = std::set<std::uint32_t>(c.begin(), c.end());
+    auto in_star = [&](mesh::Face f) {
+      for (mesh::Vertex v : cow.vertices_around_face(cow.halfedge(f)))
+        if (on_c.count(v.idx())) return true;
+      return false;
+    };
+    std::map<std::uint32_t, mesh::Halfedge> rim_from;  // rim halfedge by its source
+    std::size_t rim = 0;
+    for (mesh::Halfedge h : cow.halfedges())
+      if (!cow.is_border(h) && in_star(cow.face(h)) && !in_star(cow.face(cow.opposite(h)))) {
+        rim_from[cow.source(h).idx()] = h;
+        ++rim;
+      }
+    if (rim_from.size() != rim) continue;  // pinched
+    loop = {cow.source(rim_from.begin()->second)};
+    for (std::size_t guard = 0; guard < rim; ++guard) {
+      const mesh::Vertex next = cow.target(rim_from.at(loop.back().idx()));
+      if (next == loop.front()) break;
+      loop.push_back(next);
+    }
+    if (loop.size() == rim) break;
+    loop.clear();
+  }
+  BOOST_TEST_REQUIRE(!loop.empty());
+  // each loop vertex's place along C (its nearest C vertex's index): the loop from one side's
+  // middle round C's start (index 0) to the other side's middle
+  auto along = [&](mesh::Vertex v) {
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < c.size(); ++i)
+      if (CGAL::squared_distance(cow.point(v), cow.point(mesh::Vertex(c[i]))) < CGAL::squared_distance(cow.point(v), cow.point(mesh::Vertex(c[best]))))
+        best = i;
+    return best;
+  };
+  const std::size_t n = loop.size();
+  std::size_t start = 0;  // a loop vertex at C's start
+  for (std::size_t i = 0; i < n; ++i)
+    if (along(loop[i]) == 0) start = i;
+  std::size_t lo = start, hi = start;  // walk out both ways to the middle
+  while (along(loop[(lo + n - 1) % n]) <= 8 && (lo + n - 1) % n != hi) lo = (lo + n - 1) % n;
+  while (along(loop[(hi + 1) % n]) <= 8 && (hi + 1) % n != lo) hi = (hi + 1) % n;
+  std::vector<mesh::Vertex> u;
+  for (std::size_t i = lo; i != hi; i = (i + 1) % n) u.push_back(loop[i]);
+  u.push_back(loop[hi]);
+  BOOST_TEST_REQUIRE(u.size() >= 10u);
+  // A and B: about eight edges out from the two middles, each nearer its own
+  std::vector<char> none(cow.number_of_vertices(), 0);
+  auto hops = [&](mesh::Vertex from) {
+    std::vector<std::size_t> d(cow.number_of_vertices(), SIZE_MAX);
+    std::vector<mesh::Vertex> queue{from};
+    d[from.idx()] = 0;
+    for (std::size_t i = 0; i < queue.size(); ++i)
+      for (mesh::Vertex w : cow.vertices_around_target(cow.halfedge(queue[i])))
+        if (d[w.idx()] == SIZE_MAX && !on_c.count(w.idx())) {
+          d[w.idx()] = d[queue[i].idx()] + 1;
+          queue.push_back(w);
+        }
+    return d;
+  };
+  const std::vector<std::size_t> d_lo = hops(u.front()), d_hi = hops(u.back());
+  auto out_from = [&](const std::vector<std::size_t>& mine, const std::vector<std::size_t>& other) {
+    mesh::Vertex best = u.front();
+    long score = -1000000;
+    for (mesh::Vertex v : cow.vertices())
+      if (mine[v.idx()] == 8 && other[v.idx()] != SIZE_MAX && static_cast<long>(other[v.idx()]) > score) {
+        score = static_cast<long>(other[v.idx()]);
+        best = v;
+      }
+    return best;
+  };
+  const mesh::Vertex a = out_from(d_lo, d_hi), b = out_from(d_hi, d_lo);
+  BOOST_TEST_MESSAGE("A " << a.idx() << ", B " << b.idx() << ", C from " << c.front() << "; the polyline's loop part " << u.size() << " of the "
+                           << loop.size() << " vertices next to C");
+  const std::vector<FeatureCurve> curves = resolve_curves(cow, specs_of({{a.idx()}, {b.idx()}, c}), true);
+  BOOST_TEST_CHECKPOINT("the plain tree");
+  const CutTree plain = cut_tree(cow, curves);
+  BOOST_TEST(plain.unguided_tethers == 0u);
+  // the polyline: A to the first middle, the loop round C's start, the second middle to B
+  const auto leg_a = shortest_path(cow, {a}, u.front(), none), leg_b = shortest_path(cow, {u.back()}, b, none);
+  BOOST_TEST_REQUIRE((leg_a && leg_b));
+  std::vector<mesh::Point3> line{cow.point(a)};
+  for (mesh::Halfedge h : *leg_a) line.push_back(cow.point(cow.target(h)));
+  for (std::size_t i = 1; i < u.size(); ++i) line.push_back(cow.point(u[i]));
+  for (mesh::Halfedge h : *leg_b) line.push_back(cow.point(cow.target(h)));
+  const TetherGuide guide{line};
+  BOOST_TEST_CHECKPOINT("the guided tree");
+  const CutTree guided = cut_tree(cow, curves, {}, {}, &guide);
+  BOOST_TEST(guided.unguided_tethers == 1u);
+  BOOST_TEST((guided.paths.front() == plain.paths.front()));
+  BOOST_TEST(guided.tether_count() == plain.tether_count());
+}
+
 BOOST_AUTO_TEST_CASE(a_boundary_joins_the_tree_as_one_unpaired_side) {
   const mesh::Mesh face = fixtures::load_fixture(kNefertiti);
   // Two interior vertices far from the rim and from each other.
