@@ -110,10 +110,10 @@ int main(int argc, char** argv) {
   const std::string fcsv = csv.substr(0, csv.rfind('.')) + "_features.csv";
   std::ofstream fout(fcsv);
   fout << "pair,mode,source_vertices,target_vertices,features,boundaries,genus_after_features,metamesh_vertices,features_s,embeddings_s,"
-          "relax_s,overlay_s,metamesh_s,alignment_s,total_s,peak_rss_mb,certified,aligned,relaxed,sd_mean\n";
+          "guide_s,relax_s,overlay_s,metamesh_s,alignment_s,total_s,peak_rss_mb,certified,aligned,relaxed,sd_mean\n";
   std::cout << '\n' << std::left << std::setw(22) << "feature pair" << std::right << std::setw(8) << "mode" << std::setw(8) << "src V"
             << std::setw(8) << "tgt V" << std::setw(5) << "n" << std::setw(4) << "g'" << std::setw(9) << "meta V" << std::setw(8) << "feat"
-            << std::setw(8) << "embed" << std::setw(8) << "relax" << std::setw(9) << "overlay" << std::setw(8) << "meta" << std::setw(8)
+            << std::setw(8) << "guide" << std::setw(8) << "embed" << std::setw(8) << "relax" << std::setw(9) << "overlay" << std::setw(8) << "meta" << std::setw(8)
             << "total" << std::setw(7) << "MB" << std::setw(9) << "SD" << "  ok\n";
   // n well-spread vertices (Euclidean farthest-point sampling from vertex 0), each starting a
   // curve of `edges` edges that keeps clear of the others.
@@ -192,7 +192,7 @@ int main(int argc, char** argv) {
       std::size_t meta, n, b;
       long g;
       bool ok, aligned, relaxed;
-      double sd;
+      double sd, guide;  // guide: the tether guide's seconds (part of the features stage)
     };
     // The paper's construction (raw, --no-relax) and the default relaxed in the cut disk.
     for (const bool relax : {false, true}) {
@@ -204,7 +204,7 @@ int main(int argc, char** argv) {
       const map::SurfaceMap& x = m.map;
       return Result{x.timings, bench::seconds_since(t0), x.meta.mesh.number_of_vertices(), m.features.curves + m.features.points,
                     m.features.boundaries, m.features.expected_doubled_genus, x.certificate.valid(), x.certificate.features_aligned,
-                    x.relaxation.relaxed, x.distortion.symmetric_dirichlet.mean};
+                    x.relaxation.relaxed, x.distortion.symmetric_dirichlet.mean, m.features.guide_seconds};
     });
     if (!r) {
       std::cerr << "map_bench: the feature map " << p.name << " failed\n";
@@ -214,12 +214,12 @@ int main(int argc, char** argv) {
     const char* mode = relax ? "relaxed" : "raw";
     std::cout << std::left << std::setw(22) << p.name << std::right << std::setw(8) << mode << std::setw(8) << s.number_of_vertices()
               << std::setw(8) << t.number_of_vertices() << std::setw(5) << x.n << std::setw(4) << x.g << std::setw(9) << x.meta << std::fixed
-              << std::setprecision(2) << std::setw(8) << x.t.features << std::setw(8) << x.t.embeddings << std::setw(8) << x.t.relax
+              << std::setprecision(2) << std::setw(8) << x.t.features << std::setw(8) << x.guide << std::setw(8) << x.t.embeddings << std::setw(8) << x.t.relax
               << std::setw(9) << x.t.overlay << std::setw(8) << x.t.metamesh << std::setw(8) << x.total << std::setprecision(0) << std::setw(7)
               << r->second << std::setprecision(2) << std::setw(9) << x.sd << "  " << (x.ok && x.aligned ? "yes" : "NO")
               << (relax && !x.relaxed ? " (raw kept)" : "") << '\n';
     fout << p.name << ',' << mode << ',' << s.number_of_vertices() << ',' << t.number_of_vertices() << ',' << x.n << ',' << x.b << ','
-         << x.g << ',' << x.meta << ',' << x.t.features << ',' << x.t.embeddings << ',' << x.t.relax << ',' << x.t.overlay << ','
+         << x.g << ',' << x.meta << ',' << x.t.features << ',' << x.guide << ',' << x.t.embeddings << ',' << x.t.relax << ',' << x.t.overlay << ','
          << x.t.metamesh << ',' << x.t.homology << ',' << x.total << ',' << r->second << ',' << x.ok << ',' << x.aligned << ','
          << x.relaxed << ',' << x.sd << '\n';
     }

@@ -4,7 +4,13 @@
 #include "mesh/topology_report.h"
 #include "param/slice_basis.h"
 #include "relax/disk_relax.h"
+#include "relax/progressive_sphere.h"
 #include "topology/canonical_basis.h"
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Polygon_mesh_processing/locate.h>
 
 #include <algorithm>
 #include <chrono>
@@ -376,25 +382,60 @@ bool map_points_on_sphere(const Mesh& source, const Mesh& target, const std::vec
 // The map the target's tethers follow (genus 0, relaxing): one made without the cut tree, so
 // that its images of the source's tethers are where the target's should run. A disc: the
 // featureless disc map (its boundary's start searched, relaxed); closed: the sphere map with
-// the features as landmarks (each point, each curve's ends and quarters). nullopt, `why` saying
-// so, when there is none or it failed: the tethers are then shortest paths on each side alone.
-std::optional<map::SurfaceMap> guide_map(const Mesh& source, const Mesh& target, const std::vector<FeatureCurve>& sc,
-                                         const std::vector<FeatureCurve>& tc, std::size_t boundaries,
-                                         const FeatureMapOptions& options, std::string& why);
+// the features as landmarks (each point, each curve's ends and quarters), made between coarse
+// copies of both meshes when both are large (the guide only steers shortest paths; at full size
+// it took 70 s of the 90 s a 26k + 25k pair with 8 curves took). nullopt, `why` saying so, when
+// there is none or it failed: the tethers are then shortest paths on each side alone.
+struct Guide {
+  map::SurfaceMap map;
+  std::optional<relax::CoarseMesh> source_coarse;  // the map's source is this copy of the source (else the source)
+  std::array<std::size_t, 2> vertices{0, 0};        // of the meshes the map was made between
+};
+
+std::optional<Guide> guide_map(const Mesh& source, const Mesh& target, const std::vector<FeatureCurve>& sc,
+                               const std::vector<FeatureCurve>& tc, std::size_t boundaries, const FeatureMapOptions& options,
+                               std::string& why);
 
 // Per tether of `tree` (on the source), the polyline its vertices' images under `guide` make on
-// the target.
-TetherGuide tether_images(const Mesh& source, const CutTree& tree, const map::SurfaceMap& guide) {
-  // the guide's surface may have more vertices than the input (cuts, refinement): each input
+// the target (near it, where the guide is coarse: a vertex off the coarse source is located on
+// it, its image the mean of its face's corners' images by its weights there).
+TetherGuide tether_images(const Mesh& source, const CutTree& tree, const Guide& guide) {
+  const map::SurfaceMap& g = guide.map;
+  const Mesh& on = guide.source_coarse ? guide.source_coarse->mesh : source;
+  // the guide's surface may have more vertices than its input (cuts, refinement): each input
   // vertex is the surface vertex located at it alone
-  std::vector<std::uint32_t> surface_vertex(source.number_of_vertices(), UINT32_MAX);
-  for (std::size_t s = 0; s < guide.source_input.size(); ++s)
-    if (guide.source_input[s].size() == 1 && guide.source_input[s].front().second == 1.0)
-      surface_vertex.at(guide.source_input[s].front().first.idx()) = static_cast<std::uint32_t>(s);
-  auto image = [&](Vertex v) {
-    const std::uint32_t s = surface_vertex[v.idx()];
-    if (s == UINT32_MAX || s >= guide.meta.source_vertex_at.size()) throw std::logic_error("tether_images: an input vertex is no surface vertex");
-    return guide.meta.target_position[guide.meta.source_vertex_at[s].idx()];
+  std::vector<std::uint32_t> surface_vertex(on.number_of_vertices(), UINT32_MAX);
+  for (std::size_t s = 0; s < g.source_input.size(); ++s)
+    if (g.source_input[s].size() == 1 && g.source_input[s].front().second == 1.0)
+      surface_vertex.at(g.source_input[s].front().first.idx()) = static_cast<std::uint32_t>(s);
+  auto image_of = [&](std::uint32_t v) {
+    const std::uint32_t s = surface_vertex.at(v);
+    if (s == UINT32_MAX || s >= g.meta.source_vertex_at.size()) throw std::logic_error("tether_images: an input vertex is no surface vertex");
+    return g.meta.target_position[g.meta.source_vertex_at[s].idx()];
+  };
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<mesh::Kernel, CGAL::AABB_face_graph_triangle_primitive<Mesh>>>;
+  std::unique_ptr<Tree> tree_of_coarse;
+  std::vector<std::uint32_t> coarse_of;  // per source vertex, the coarse vertex it is (UINT32_MAX: none)
+  if (guide.source_coarse) {
+    tree_of_coarse = std::make_unique<Tree>();
+    CGAL::Polygon_mesh_processing::build_AABB_tree(on, *tree_of_coarse);
+    coarse_of.assign(source.number_of_vertices(), UINT32_MAX);
+    for (std::size_t i = 0; i < guide.source_coarse->original.size(); ++i) coarse_of.at(guide.source_coarse->original[i]) = static_cast<std::uint32_t>(i);
+  }
+  auto image = [&](Vertex v) -> Point3 {
+    if (!guide.source_coarse) return image_of(v.idx());
+    if (coarse_of[v.idx()] != UINT32_MAX) return image_of(coarse_of[v.idx()]);
+    const auto at = CGAL::Polygon_mesh_processing::locate_with_AABB_tree(source.point(v), *tree_of_coarse, on);
+    const mesh::Halfedge h = on.halfedge(at.first);
+    const std::array<Vertex, 3> corner{on.source(h), on.target(h), on.target(on.next(h))};
+    double x = 0, y = 0, z = 0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Point3 p = image_of(corner[k].idx());
+      x += at.second[k] * p.x();
+      y += at.second[k] * p.y();
+      z += at.second[k] * p.z();
+    }
+    return {x, y, z};
   };
   TetherGuide out;
   for (std::size_t i = 0; i < tree.paths.size(); ++i) {
@@ -410,13 +451,14 @@ TetherGuide tether_images(const Mesh& source, const CutTree& tree, const map::Su
   return out;
 }
 
-std::optional<map::SurfaceMap> guide_map(const Mesh& source, const Mesh& target, const std::vector<FeatureCurve>& sc,
-                                         const std::vector<FeatureCurve>& tc, std::size_t boundaries,
-                                         const FeatureMapOptions& options, std::string& why) {
+std::optional<Guide> guide_map(const Mesh& source, const Mesh& target, const std::vector<FeatureCurve>& sc,
+                               const std::vector<FeatureCurve>& tc, std::size_t boundaries, const FeatureMapOptions& options,
+                               std::string& why) {
   try {
-    std::optional<map::SurfaceMap> g;
+    Guide out;
+    out.vertices = {source.number_of_vertices(), target.number_of_vertices()};
     if (boundaries == 1) {
-      g = map_disc_searching_start(source, target, {}, {}, options).map;
+      out.map = map_disc_searching_start(source, target, {}, {}, options).map;
     } else if (boundaries == 0) {
       map::MapOptions mo;
       mo.embed = options.embed;
@@ -429,23 +471,52 @@ std::optional<map::SurfaceMap> guide_map(const Mesh& source, const Mesh& target,
         while (k + 1 < run.size() && std::abs(run[k + 1] - t * run.back()) <= std::abs(run[k] - t * run.back())) ++k;
         return c.vertices[k];
       };
+      std::vector<relax::Landmark> landmarks;
       for (std::size_t i = 0; i < sc.size(); ++i) {
         const int samples = sc[i].is_point() ? 1 : 5;
         for (int k = 0; k < samples; ++k) {
           const double t = samples == 1 ? 0.0 : static_cast<double>(k) / (samples - 1);
-          mo.relaxation.landmarks.push_back({at_share(source, sc[i], t), at_share(target, tc[i], t)});
+          landmarks.push_back({at_share(source, sc[i], t), at_share(target, tc[i], t)});
         }
       }
-      g = map::map_surfaces(source, target, mo);
+      if (source.number_of_vertices() > options.coarse_guide_above && target.number_of_vertices() > options.coarse_guide_above) {
+        // coarse copies keeping every landmark, which is renumbered onto them
+        auto coarse = [&](const Mesh& m, const std::vector<Vertex>& keep) {
+          std::vector<char> flag(m.number_of_vertices(), 0);
+          for (Vertex v : keep) flag[v.idx()] = 1;
+          std::optional<relax::CoarseMesh> c = relax::coarsen(m, options.guide_vertices, flag);
+          if (!c) throw std::runtime_error("the mesh could not be coarsened");
+          return std::move(*c);
+        };
+        std::vector<Vertex> ks, kt;
+        for (const relax::Landmark& l : landmarks) {
+          ks.push_back(l.source);
+          kt.push_back(l.target);
+        }
+        relax::CoarseMesh cs = coarse(source, ks), ct = coarse(target, kt);
+        auto renumber = [](const relax::CoarseMesh& c, Vertex v) {
+          const auto it = std::find(c.original.begin(), c.original.end(), v.idx());
+          if (it == c.original.end()) throw std::logic_error("guide_map: a landmark was collapsed");
+          return Vertex(static_cast<Mesh::size_type>(it - c.original.begin()));
+        };
+        for (relax::Landmark& l : landmarks) l = {renumber(cs, l.source), renumber(ct, l.target)};
+        mo.relaxation.landmarks = landmarks;
+        out.map = map::map_surfaces(cs.mesh, ct.mesh, mo);
+        out.vertices = {cs.mesh.number_of_vertices(), ct.mesh.number_of_vertices()};
+        out.source_coarse = std::move(cs);
+      } else {
+        mo.relaxation.landmarks = landmarks;
+        out.map = map::map_surfaces(source, target, mo);
+      }
     } else {
       why = "no guide for " + std::to_string(boundaries) + " boundary loops";
       return std::nullopt;
     }
-    if (!g->certificate.valid()) {
-      why = "the guide map did not certify: " + g->certificate.problem;
+    if (!out.map.certificate.valid()) {
+      why = "the guide map did not certify: " + out.map.certificate.problem;
       return std::nullopt;
     }
-    return g;
+    return out;
   } catch (const std::exception& e) {
     why = std::string("the guide map failed: ") + e.what();
     return std::nullopt;
@@ -724,8 +795,9 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
   std::optional<TetherGuide> guide;
   if (rs.genus == 0 && options.relax && !options.preview && ts.tether_count() > 0) {
     const auto tg = std::chrono::steady_clock::now();
-    if (const std::optional<map::SurfaceMap> g = guide_map(source, target, sc, tc, fa.boundaries, options, fa.guide_status))
+    if (const std::optional<Guide> g = guide_map(source, target, sc, tc, fa.boundaries, options, fa.guide_status))
       try {
+        fa.guide_vertices = g->vertices;
         guide = tether_images(source, ts, *g);
       } catch (const std::logic_error& e) {
         fa.guide_status = e.what();
@@ -741,15 +813,19 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
     return f.map.certificate.valid() ? f.map.distortion.symmetric_dirichlet.mean : std::numeric_limits<double>::infinity();
   };
   std::optional<FeatureMap> guided;
+  std::size_t unguided = 0;
   try {
-    // the guided routing can leave a later tether no way through where the plain one did not
+    // the guided routing can still leave a later tether no way through (where the plain path
+    // for that tether walls it off too)
     const CutTree tg = cut_tree(target, tc, tb, ts.disc_corners, &*guide);
+    unguided = tg.unguided_tethers;
     guided = tg.paths == tt.paths ? plain : map_along_trees(source, target, sc, tc, sb, tb, rs, ts, tg, options, out, t_start);
   } catch (const std::exception& e) {
     plain.features.guide_status = std::string("the guided tethers failed: ") + e.what();
     return plain;
   }
   const double e_plain = energy(plain), e_guided = energy(*guided);
+  plain.features.unguided_tethers = guided->features.unguided_tethers = unguided;
   FeatureMap& kept = e_guided <= e_plain ? *guided : plain;
   kept.features.tethers_guided = &kept == &*guided;
   kept.features.tether_energies = {e_plain, e_guided};

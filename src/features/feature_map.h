@@ -32,6 +32,7 @@
 #include "features/feature_curves.h"
 #include "map/surface_map.h"
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -60,6 +61,10 @@ struct FeatureMapOptions {
   // bases of each side and every rotation (then source_basis, target_basis and rotate are not
   // read). FeatureError when it is not among them.
   std::optional<map::Matrix> homology;
+  // Closed genus 0, relaxed: the map that guides the target's tethers is made between coarse
+  // copies of guide_vertices vertices a side when both meshes have more than coarse_guide_above
+  // (at 26k + 25k the full-size guide took 66 s; the copies 4 s).
+  std::size_t coarse_guide_above = 8000, guide_vertices = 1500;
 };
 inline constexpr std::size_t kFeatureHomologyBases = 3;
 
@@ -77,6 +82,11 @@ struct FeatureAlignment {
   std::vector<double> tether_energies;
   std::string guide_status;
   double guide_seconds = 0;
+  // The guide map's mesh sizes (source, target): the inputs', or their coarse copies' for large
+  // closed pairs (0: no guide made); and the target tethers routed plain in the guided tree
+  // because following the guide walled off a later tether's end.
+  std::array<std::size_t, 2> guide_vertices{0, 0};
+  std::size_t unguided_tethers = 0;
   std::vector<int> word;                   // the polygon's side letters
   std::size_t refinements = 0;             // midpoint refinements the genus >= 1 cut needed
   std::vector<bool> aligned;               // per feature

@@ -46,10 +46,12 @@ class Hierarchy {
   // Collapses down to the tetrahedron: shortest edges first, each keeping the surface a
   // manifold (the link condition) and, while it can, every face it changes well shaped in space
   // (each level is evened against its own triangles). False when stuck.
-  bool simplify() {
+  // Stops at `stop` vertices; a vertex `keep` marks is never the one removed.
+  bool simplify(std::size_t stop = 4, const std::vector<char>* keep = nullptr) {
+    auto kept = [&](std::uint32_t w) { return keep && (*keep)[w]; };
     // quality floors, loosened in turn (the last: topology only)
     for (double floor : {0.25, 0.1, 0.0, -1.0}) {
-      for (bool progress = true; progress && alive_vertices_ > 4;) {
+      for (bool progress = true; progress && alive_vertices_ > stop;) {
         progress = false;
         using Item = std::pair<double, std::pair<std::uint32_t, std::uint32_t>>;
         std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
@@ -59,14 +61,14 @@ class Hierarchy {
               const std::uint32_t a = face_[f][k], b = face_[f][(k + 1) % 3];
               if (a < b) queue.push({(p_[a] - p_[b]).squaredNorm(), {a, b}});
             }
-        while (!queue.empty() && alive_vertices_ > 4) {
+        while (!queue.empty() && alive_vertices_ > stop) {
           mesh::check_interrupt();
           const auto [length, edge] = queue.top();
           queue.pop();
           const auto [a, b] = edge;
-          if (!vertex_alive_[a] || !vertex_alive_[b]) continue;
+          if (!vertex_alive_[a] || !vertex_alive_[b] || (kept(a) && kept(b))) continue;
           // the direction whose new triangles are better shaped
-          const double qa = collapse_quality(a, b), qb = collapse_quality(b, a);
+          const double qa = kept(a) ? -3 : collapse_quality(a, b), qb = kept(b) ? -3 : collapse_quality(b, a);
           const auto [u, v] = qa >= qb ? std::pair{a, b} : std::pair{b, a};
           if (!(std::max(qa, qb) >= floor) && floor >= 0) continue;
           if (!(std::max(qa, qb) > -2)) continue;  // not a manifold collapse
@@ -75,9 +77,26 @@ class Hierarchy {
           for (std::uint32_t w : neighbours(v)) queue.push({(p_[v] - p_[w]).squaredNorm(), {std::min(v, w), std::max(v, w)}});
         }
       }
-      if (alive_vertices_ == 4) return true;
+      if (alive_vertices_ <= stop) return true;
     }
     return false;
+  }
+
+  // The live level as a mesh, and per level vertex the vertex of the full mesh it is.
+  mesh::BuiltMesh level(std::vector<std::uint32_t>& original) const {
+    std::vector<std::uint32_t> index(p_.size(), UINT32_MAX);
+    std::vector<mesh::Point3> points;
+    original.clear();
+    for (std::uint32_t v = 0; v < p_.size(); ++v)
+      if (vertex_alive_[v]) {
+        index[v] = static_cast<std::uint32_t>(original.size());
+        original.push_back(v);
+        points.emplace_back(p_[v][0], p_[v][1], p_[v][2]);
+      }
+    std::vector<std::array<std::uint32_t, 3>> triangles;
+    for (std::uint32_t f = 0; f < face_.size(); ++f)
+      if (face_alive_[f]) triangles.push_back({index[face_[f][0]], index[face_[f][1]], index[face_[f][2]]});
+    return mesh::build_manifold_mesh(points, triangles);
   }
 
   // The tetrahedron on the sphere, then every collapse undone, `even` run each time the
@@ -259,22 +278,12 @@ class Hierarchy {
   }
 
   bool even_level(const EvenSphere& even) {
-    std::vector<std::uint32_t> index(p_.size(), UINT32_MAX), original;
-    std::vector<mesh::Point3> points;
-    for (std::uint32_t v = 0; v < p_.size(); ++v)
-      if (vertex_alive_[v]) {
-        index[v] = static_cast<std::uint32_t>(original.size());
-        original.push_back(v);
-        points.emplace_back(p_[v][0], p_[v][1], p_[v][2]);
-      }
-    std::vector<std::array<std::uint32_t, 3>> triangles;
-    for (std::uint32_t f = 0; f < face_.size(); ++f)
-      if (face_alive_[f]) triangles.push_back({index[face_[f][0]], index[face_[f][1]], index[face_[f][2]]});
-    const mesh::BuiltMesh level = mesh::build_manifold_mesh(points, triangles);
-    if (!level.ok()) return false;
+    std::vector<std::uint32_t> original;
+    const mesh::BuiltMesh at = level(original);
+    if (!at.ok()) return false;
     std::vector<Vec3> x;
     for (std::uint32_t v : original) x.push_back(x_[v]);
-    even(level.mesh, original, x);
+    even(at.mesh, original, x);
     for (std::size_t i = 0; i < original.size(); ++i) x_[original[i]] = x[i];
     return orientation() > 0;
   }
@@ -294,6 +303,17 @@ std::optional<std::vector<Eigen::Vector3d>> progressive_sphere(const mesh::Mesh&
   Hierarchy h(m);
   if (!h.simplify()) return std::nullopt;
   return h.refine(even);
+}
+
+std::optional<CoarseMesh> coarsen(const mesh::Mesh& m, std::size_t vertices, const std::vector<char>& keep) {
+  if (m.number_of_vertices() < 4 || keep.size() != m.number_of_vertices()) return std::nullopt;
+  Hierarchy h(m);
+  h.simplify(std::max<std::size_t>(vertices, 4), &keep);
+  CoarseMesh out;
+  mesh::BuiltMesh at = h.level(out.original);
+  if (!at.ok()) return std::nullopt;
+  out.mesh = std::move(at.mesh);
+  return out;
 }
 
 }  // namespace topomap::relax

@@ -29,4 +29,14 @@ using EvenSphere = std::function<void(const mesh::Mesh& level, const std::vector
 // to a tetrahedron (not a closed genus-0 manifold) or a vertex finds no place.
 std::optional<std::vector<Eigen::Vector3d>> progressive_sphere(const mesh::Mesh& m, const EvenSphere& even);
 
+// A coarser copy of a closed genus-0 mesh: the collapses above, stopped once `vertices` are
+// left (or where they stall), none removing a vertex `keep` marks (one flag per vertex of m).
+// Its vertices are some of m's, at their places: original[i] is the vertex of m that coarse
+// vertex i is. nullopt when the level left is no manifold (not expected of a closed genus-0 m).
+struct CoarseMesh {
+  mesh::Mesh mesh;
+  std::vector<std::uint32_t> original;
+};
+std::optional<CoarseMesh> coarsen(const mesh::Mesh& m, std::size_t vertices, const std::vector<char>& keep);
+
 }  // namespace topomap::relax

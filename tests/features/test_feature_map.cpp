@@ -352,6 +352,64 @@ BOOST_AUTO_TEST_CASE(open_surfaces_without_feature_curves, *boost::unit_test::la
   BOOST_TEST(mesh::compute_topology_report(fm.map.meta.mesh).euler_characteristic == -1);
 }
 
+// The guide map between coarse copies (what pairs above 8000 vertices a side get): homer onto its
+// deformed, shuffled copy with three curves at their true partners, the copies asked for at
+// 1500 vertices. The guide is made on them, its tree beats the plain one (measured: SD 1.318
+// against 1.390), the map is certified, the curves aligned, and it is near the truth: 1.6% mean,
+// 10.7% max (the full-size guide here: 0.9%, 5.5%, SD 1.123, in 9.5 s against 2.1 s).
+BOOST_AUTO_TEST_CASE(a_large_pairs_tether_guide_is_made_on_coarse_copies) {
+  const mesh::Mesh a = fixtures::load_fixture({"homer.off", true, 0});
+  const fixtures::DeformedCopy c = fixtures::deformed_copy(a, 11);
+  std::vector<std::uint32_t> in_b(c.order.size());
+  for (std::uint32_t i = 0; i < c.order.size(); ++i) in_b[c.order[i]] = i;
+  // three curves of four edges, from spread vertices, clear of each other
+  std::set<std::uint32_t> near;
+  std::vector<FeatureSpec> specs;
+  const std::uint32_t n = static_cast<std::uint32_t>(a.number_of_vertices());
+  for (std::uint32_t from : {0u, n / 3, 2 * n / 3}) {
+    std::vector<std::size_t> walk{from};
+    for (int k = 0; k < 4; ++k)
+      for (mesh::Vertex w : a.vertices_around_target(a.halfedge(mesh::Vertex(static_cast<mesh::Mesh::size_type>(walk.back()))))) {
+        bool clear = !near.count(w.idx()) && std::find(walk.begin(), walk.end(), w.idx()) == walk.end();
+        for (mesh::Vertex x : a.vertices_around_target(a.halfedge(w)))
+          clear = clear && (x.idx() == walk.back() || std::find(walk.begin(), walk.end(), x.idx()) == walk.end());
+        if (clear) {
+          walk.push_back(w.idx());
+          break;
+        }
+      }
+    BOOST_TEST_REQUIRE(walk.size() == 5u);
+    for (std::size_t v : walk)
+      for (mesh::Vertex x : a.vertices_around_target(a.halfedge(mesh::Vertex(static_cast<mesh::Mesh::size_type>(v))))) near.insert(x.idx());
+    FeatureSpec f;
+    f.name = "c" + std::to_string(from);
+    f.source.vertices = walk;
+    for (std::size_t v : walk) f.target.vertices.push_back(in_b[v]);
+    specs.push_back(f);
+  }
+  const std::vector<FeatureCurve> sc = resolve_curves(a, specs, true), tc = resolve_curves(c.b, specs, false);
+  FeatureMapOptions o;
+  o.coarse_guide_above = 2000;
+  const FeatureMap fm = map_with_features(a, c.b, sc, tc, o);
+  BOOST_TEST_REQUIRE(fm.map.certificate.valid(), fm.map.certificate.problem);
+  BOOST_TEST(fm.map.certificate.features_aligned);
+  BOOST_TEST(fm.features.guide_status.empty(), fm.features.guide_status);
+  BOOST_TEST(fm.features.guide_vertices[0] == 1500u);
+  BOOST_TEST(fm.features.guide_vertices[1] == 1500u);
+  BOOST_TEST(fm.features.tether_energies.size() == 2u);
+  const auto [mean, worst] = fixtures::ground_truth_error(fm.map, a, c);
+  BOOST_TEST_MESSAGE("homer, 3 curves, coarse guide: ground-truth error mean " << mean << ", max " << worst << ", symmetric Dirichlet "
+                                                                              << fm.map.distortion.symmetric_dirichlet.mean << " (guided "
+                                                                              << fm.features.tethers_guided << ", energies "
+                                                                              << fm.features.tether_energies[0] << ", "
+                                                                              << fm.features.tether_energies[1] << "), guide "
+                                                                              << fm.features.guide_seconds << " s");
+  BOOST_TEST(fm.features.tethers_guided);
+  BOOST_TEST(fm.features.tether_energies[1] < fm.features.tether_energies[0]);
+  BOOST_TEST(mean <= 0.02);
+  BOOST_TEST(worst <= 0.12);
+}
+
 BOOST_AUTO_TEST_CASE(topologies_it_cannot_map_are_refused, *boost::unit_test::label("quick")) {
   const mesh::Mesh cow = fixtures::load_fixture(kCowBull.source), bull = fixtures::load_fixture(kCowBull.target);
   const mesh::Mesh torus = fixtures::load_fixture({"torus.off", false, 1});

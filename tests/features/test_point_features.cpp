@@ -115,6 +115,8 @@ BOOST_AUTO_TEST_CASE(a_disc_with_three_points_follows_the_featureless_map) {
   const FeatureMap fm = map_with_features(a, c.b, sc, tc);
   BOOST_TEST_REQUIRE(fm.map.certificate.valid(), fm.map.certificate.problem);
   BOOST_TEST(fm.features.tethers_guided, fm.features.guide_status);
+  BOOST_TEST(fm.features.guide_vertices[0] == a.number_of_vertices());  // a disc's guide: full size
+  BOOST_TEST(fm.features.guide_vertices[1] == c.b.number_of_vertices());
   BOOST_TEST(fm.features.tethers == 3u);
   BOOST_TEST(fm.features.boundaries_aligned.size() == 1u);
   BOOST_TEST(fm.features.boundaries_aligned[0]);

@@ -323,6 +323,29 @@ BOOST_AUTO_TEST_CASE(the_sphere_embedding_turns_no_triangle_over) {
   BOOST_TEST(!relax::progressive_sphere(fixtures::load_fixture({"torus.off", false, 1}), nothing).has_value());
 }
 
+// A coarse copy (the collapses of the sphere embedding, stopped early): homer down to 1000
+// vertices, closed genus 0 still, every vertex one of homer's at its place, the marked ones kept.
+BOOST_AUTO_TEST_CASE(a_coarse_copy_keeps_the_marked_vertices_and_the_topology) {
+  const mesh::Mesh homer = fixtures::load_fixture({"homer.off", true, 0});
+  std::vector<char> keep(homer.number_of_vertices(), 0);
+  std::vector<std::uint32_t> marked;
+  for (std::uint32_t v = 0; v < homer.number_of_vertices(); v += 97) {
+    keep[v] = 1;
+    marked.push_back(v);
+  }
+  const std::optional<relax::CoarseMesh> c = relax::coarsen(homer, 1000, keep);
+  BOOST_TEST_REQUIRE(c.has_value());
+  BOOST_TEST(c->mesh.number_of_vertices() == 1000u);
+  BOOST_TEST(c->original.size() == c->mesh.number_of_vertices());
+  const mesh::TopologyReport r = mesh::compute_topology_report(c->mesh);
+  BOOST_TEST(r.genus == 0);
+  BOOST_TEST(r.boundary_loops.empty());
+  BOOST_TEST(r.components == 1u);
+  for (mesh::Vertex v : c->mesh.vertices()) BOOST_TEST((c->mesh.point(v) == homer.point(mesh::Vertex(c->original[v.idx()]))));
+  for (std::uint32_t v : marked) BOOST_TEST((std::find(c->original.begin(), c->original.end(), v) != c->original.end()));
+  BOOST_TEST(!relax::coarsen(homer, 1000, std::vector<char>(3, 0)).has_value());  // one flag per vertex
+}
+
 // The same inputs give the same map twice, to the bit (torus and, over the hyperbolic polygon,
 // genus 2).
 const Pair kDeterminismPairs[] = {{{"torus.off", false, 1}, {"elk.off", true, 1}}, {{"double_torus.off", false, 2}, {"eight.off", true, 2}}};
