@@ -291,7 +291,7 @@ bool write_map_outputs(const fs::path& dir, const MapRun& run, const std::vector
     j["tethers"] = {{"count", fa.tethers}, {"source_edges", fa.source_tether_edges}, {"target_edges", fa.target_tether_edges},
                     {"guided", fa.tethers_guided}};
     if (!fa.guide_status.empty() || fa.guide_seconds > 0) {
-      j["tethers"]["guide"] = {{"seconds", fa.guide_seconds}, {"vertices", {fa.guide_vertices[0], fa.guide_vertices[1]}},
+      j["tethers"]["guide"] = {{"seconds", fa.guide_seconds}, {"vertices", {fa.guide_vertices[0], fa.guide_vertices[1]}}, {"energy", fa.guide_energy},
                                {"unguided_tethers", fa.unguided_tethers}};
       if (!fa.guide_status.empty()) j["tethers"]["guide"]["status"] = fa.guide_status;
     }

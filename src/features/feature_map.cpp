@@ -798,6 +798,7 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
     if (const std::optional<Guide> g = guide_map(source, target, sc, tc, fa.boundaries, options, fa.guide_status))
       try {
         fa.guide_vertices = g->vertices;
+        fa.guide_energy = g->map.distortion.symmetric_dirichlet.mean;
         guide = tether_images(source, ts, *g);
       } catch (const std::logic_error& e) {
         fa.guide_status = e.what();

@@ -86,6 +86,7 @@ struct FeatureAlignment {
   // closed pairs (0: no guide made); and the target tethers routed plain in the guided tree
   // because following the guide walled off a later tether's end.
   std::array<std::size_t, 2> guide_vertices{0, 0};
+  double guide_energy = 0;  // the guide map's mean symmetric Dirichlet (on its meta-mesh)
   std::size_t unguided_tethers = 0;
   std::vector<int> word;                   // the polygon's side letters
   std::size_t refinements = 0;             // midpoint refinements the genus >= 1 cut needed

@@ -403,7 +403,7 @@ BOOST_AUTO_TEST_CASE(a_large_pairs_tether_guide_is_made_on_coarse_copies) {
                                                                               << fm.features.tethers_guided << ", energies "
                                                                               << fm.features.tether_energies[0] << ", "
                                                                               << fm.features.tether_energies[1] << "), guide "
-                                                                              << fm.features.guide_seconds << " s");
+                                                                              << fm.features.guide_seconds << " s, its SD " << fm.features.guide_energy);
   BOOST_TEST(fm.features.tethers_guided);
   BOOST_TEST(fm.features.tether_energies[1] < fm.features.tether_energies[0]);
   BOOST_TEST(mean <= 0.02);
