@@ -423,10 +423,17 @@ std::vector<double> polyline_penalty(const Mesh& m, const std::vector<Point3>& l
   return out;
 }
 
-// Whether each of joins[first..] (from any of its first vertices to its second) still has an
-// edge path through unblocked vertices once `path` is blocked too.
-bool later_joinable(const Mesh& m, const std::vector<char>& blocked, const topology::Loop& path,
-                    const std::vector<std::pair<std::vector<Vertex>, Vertex>>& joins, std::size_t first) {
+// A tether to route: from any of `from` to `to`; `what` names the two it joins.
+struct Join {
+  std::vector<Vertex> from;
+  Vertex to;
+  std::string what;
+};
+
+// Whether each of joins[first..] still has an edge path through unblocked vertices once `path`
+// is blocked too.
+bool later_joinable(const Mesh& m, const std::vector<char>& blocked, const topology::Loop& path, const std::vector<Join>& joins,
+                    std::size_t first) {
   if (first >= joins.size()) return true;
   std::vector<char> wall = blocked;
   for (Halfedge h : path) wall[m.source(h).idx()] = wall[m.target(h).idx()] = 1;
@@ -454,14 +461,14 @@ bool later_joinable(const Mesh& m, const std::vector<char>& blocked, const topol
       if (component[w.idx()] != UINT32_MAX) out.insert(component[w.idx()]);
   };
   for (std::size_t j = first; j < joins.size(); ++j) {
-    const auto& [from, to] = joins[j];
+    const Join& join = joins[j];
     bool adjacent = false;
     std::set<std::uint32_t> a, b;
-    for (Vertex f : from) {
+    for (Vertex f : join.from) {
       regions(f, a);
-      for (Vertex w : m.vertices_around_target(m.halfedge(f))) adjacent = adjacent || w == to;
+      for (Vertex w : m.vertices_around_target(m.halfedge(f))) adjacent = adjacent || w == join.to;
     }
-    regions(to, b);
+    regions(join.to, b);
     bool meet = adjacent;
     for (std::uint32_t c : a) meet = meet || b.count(c);
     if (!meet) return false;
@@ -502,29 +509,33 @@ CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves, const s
     }
   CutTree t;
   const double scale = guide ? mean_edge_length(m) : 1.0;
-  // Every tether's ends, in the order routed below (from any of the first to the second), for
-  // the guided paths to keep the later ones joinable.
-  std::vector<std::pair<std::vector<Vertex>, Vertex>> joins;
-  if (guide) {
-    if (!closed && !curves.empty()) joins.push_back({markers.empty() ? rim : std::vector<Vertex>{markers[0]}, curves[0].vertices.front()});
-    for (std::size_t i = 1; i < curves.size(); ++i) joins.push_back({{curves[i - 1].vertices.back()}, curves[i].vertices.front()});
-    for (std::size_t j = 1; j < b && j < markers.size(); ++j) {
-      std::vector<Vertex> from;
-      if (j == 1) {
-        from = {curves.empty() ? markers[0] : curves.back().vertices.back()};
-      } else {
-        for (Halfedge h : boundary_walk(m, markers[j - 1]))
-          if (m.source(h) != markers[j - 1]) from.push_back(m.source(h));
-      }
-      joins.push_back({from, markers[j]});
+  auto rim_from = [&](Vertex x) { return boundary_walk(m, x); };
+  auto name = [&](std::size_t i) { return describe(i, curves[i].name); };
+  // The tethers, in the order routed below: on a surface with boundary first from the first
+  // boundary to the first feature, then from each feature to the next, then from the last
+  // feature to each further boundary's marker (a middle boundary is left from another of its
+  // vertices, which splits it into two sides).
+  std::vector<Join> joins;
+  if (!closed && !curves.empty()) joins.push_back({markers.empty() ? rim : std::vector<Vertex>{markers[0]}, curves[0].vertices.front(), "the boundary and " + name(0)});
+  for (std::size_t i = 1; i < curves.size(); ++i) joins.push_back({{curves[i - 1].vertices.back()}, curves[i].vertices.front(), name(i - 1) + " and " + name(i)});
+  for (std::size_t j = 1; j < b; ++j) {
+    std::vector<Vertex> from;
+    if (j == 1) {
+      from = {curves.empty() ? markers[0] : curves.back().vertices.back()};
+    } else {
+      for (Halfedge h : rim_from(markers[j - 1]))
+        if (m.source(h) != markers[j - 1]) from.push_back(m.source(h));
     }
+    joins.push_back({from, markers[j], (j == 1 && !curves.empty() ? name(curves.size() - 1) : "boundary " + std::to_string(j)) + " and boundary " + std::to_string(j + 1)});
   }
-  auto add_tether = [&](const std::vector<Vertex>& from, Vertex to, const std::string& what) {
+  // Routes the next of `joins`.
+  auto add_tether = [&] {
     const std::size_t k = t.tether_count();
+    const auto& [from, to, what] = joins.at(k);
     std::vector<double> penalty;
     if (guide && k < guide->size()) penalty = polyline_penalty(m, (*guide)[k], scale);
     std::optional<topology::Loop> p = shortest_path(m, from, to, blocked, penalty.empty() ? nullptr : &penalty);
-    if (p && !penalty.empty() && k < joins.size() && joins[k].second == to && !later_joinable(m, blocked, *p, joins, k + 1)) {
+    if (p && !penalty.empty() && !later_joinable(m, blocked, *p, joins, k + 1)) {
       // The guided path runs along another one and walls off a later tether's end (the plain
       // path, shortest, seldom does): this tether is routed plain if that leaves them joinable.
       if (std::optional<topology::Loop> plain = shortest_path(m, from, to, blocked); plain && later_joinable(m, blocked, *plain, joins, k + 1)) {
@@ -539,8 +550,6 @@ CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves, const s
     t.paths.push_back(*p);
     t.role.push_back(-1);
   };
-  auto rim_from = [&](Vertex x) { return boundary_walk(m, x); };
-  auto name = [&](std::size_t i) { return describe(i, curves[i].name); };
   if (!closed && curves.empty()) {
     const Vertex start = markers.empty() ? rim.front() : markers[0];
     if (b == 1) {
@@ -568,27 +577,19 @@ CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves, const s
     }
     t.boundaries.push_back(rim_from(start));
   } else if (!closed) {
-    add_tether(markers.empty() ? rim : std::vector<Vertex>{markers[0]}, curves[0].vertices.front(), "the boundary and " + name(0));
+    add_tether();
     t.boundaries.push_back(rim_from(m.source(t.paths.front().front())));
   }
   for (std::size_t i = 0; i < curves.size(); ++i) {
-    if (i > 0) add_tether({curves[i - 1].vertices.back()}, curves[i].vertices.front(), name(i - 1) + " and " + name(i));
+    if (i > 0) add_tether();
     if (!curves[i].is_point()) {
       t.paths.push_back(curves[i].path);
       t.role.push_back(static_cast<int>(i));
     }
   }
-  // Further boundaries chained after the last feature: arrive at each marker; a middle boundary
-  // is left from another of its vertices, which splits it into two sides.
+  // Further boundaries chained after the last feature; a middle one split where its tether left.
   for (std::size_t j = 1; j < b; ++j) {
-    std::vector<Vertex> from;
-    if (j == 1) {
-      from = {curves.empty() ? markers[0] : curves.back().vertices.back()};
-    } else {
-      for (Halfedge h : rim_from(markers[j - 1]))
-        if (m.source(h) != markers[j - 1]) from.push_back(m.source(h));
-    }
-    add_tether(from, markers[j], (j == 1 && !curves.empty() ? name(curves.size() - 1) : "boundary " + std::to_string(j)) + " and boundary " + std::to_string(j + 1));
+    add_tether();
     if (j >= 2) {
       const Vertex y = m.source(t.paths.back().front());
       const topology::Loop whole = rim_from(markers[j - 1]);

@@ -63,7 +63,7 @@ struct FeatureMapOptions {
   std::optional<map::Matrix> homology;
   // Closed genus 0, relaxed: the map that guides the target's tethers is made between coarse
   // copies of guide_vertices vertices a side when both meshes have more than coarse_guide_above
-  // (at 26k + 25k the full-size guide took 66 s; the copies 4 s).
+  // (at 26k + 25k the full-size guide took 70 s; the copies 4.4 s).
   std::size_t coarse_guide_above = 8000, guide_vertices = 1500;
 };
 inline constexpr std::size_t kFeatureHomologyBases = 3;

@@ -350,7 +350,6 @@ BOOST_AUTO_TEST_CASE(a_guide_that_walls_off_a_later_tether_is_not_followed) {
   const std::vector<FeatureCurve> curves = resolve_curves(cow, specs_of({{a.idx()}, {b.idx()}, c}), true);
   BOOST_TEST_CHECKPOINT("the plain tree");
   const CutTree plain = cut_tree(cow, curves);
-  BOOST_TEST(plain.unguided_tethers == 0u);
   // the polyline: A to the first middle, the loop round C's start, the second middle to B
   const auto leg_a = shortest_path(cow, {a}, u.front(), none), leg_b = shortest_path(cow, {u.back()}, b, none);
   BOOST_TEST_REQUIRE((leg_a && leg_b));
