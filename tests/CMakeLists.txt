@@ -60,6 +60,7 @@ topomap_add_test(test_base_search SOURCES map/test_base_search.cpp LIBS topomap:
 topomap_add_test(test_relax_map SOURCES relax/test_relax_map.cpp LIBS topomap::map CGAL::CGAL Eigen3::Eigen LABELS "relax;real-data")
 topomap_add_test(test_feature_curves SOURCES features/test_feature_curves.cpp LIBS topomap::features LABELS "features;real-data")
 topomap_add_test(test_feature_map SOURCES features/test_feature_map.cpp LIBS topomap::features CGAL::CGAL LABELS "features;real-data")
+topomap_add_test(test_closed_curves SOURCES features/test_closed_curves.cpp LIBS topomap::features CGAL::CGAL LABELS "features;real-data")
 topomap_add_test(test_point_features SOURCES features/test_point_features.cpp LIBS topomap::features CGAL::CGAL LABELS "features;real-data")
 
 # `topomap view`: the server over the loopback (C++), the page in headless Chromium (node +
@@ -99,9 +100,10 @@ endif()
 # are not even built by default there: `cmake --build build-sanitize --target test_relax_map`; likewise test_point_features);
 # test_cli's quick cases (help, refusals, bad files, a tiny map verified and tampered) run there
 # as test_cli_quick, test_feature_map's (the genus-1 pair relaxed in its cut disk, points on the
-# sphere, discs, refusals) as test_feature_map_quick.
+# sphere, discs, refusals) as test_feature_map_quick, test_closed_curves' (parsing, refusals, the
+# torus and the coarse double torus) as test_closed_curves_quick.
 if(TOPOMAP_SANITIZE)
-  foreach(t test_cli test_feature_map test_surface_map test_relax_map test_disk_embedding test_point_features)
+  foreach(t test_cli test_feature_map test_closed_curves test_surface_map test_relax_map test_disk_embedding test_point_features)
     set_property(TEST ${t} APPEND PROPERTY LABELS slow)
   endforeach()
   set_target_properties(test_surface_map test_relax_map test_disk_embedding test_point_features PROPERTIES EXCLUDE_FROM_ALL TRUE)
@@ -109,4 +111,6 @@ if(TOPOMAP_SANITIZE)
   set_tests_properties(test_cli_quick PROPERTIES LABELS cli)
   add_test(NAME test_feature_map_quick COMMAND test_feature_map --log_level=test_suite --run_test=@quick)
   set_tests_properties(test_feature_map_quick PROPERTIES LABELS features)
+  add_test(NAME test_closed_curves_quick COMMAND test_closed_curves --log_level=test_suite --run_test=@quick)
+  set_tests_properties(test_closed_curves_quick PROPERTIES LABELS features)
 endif()

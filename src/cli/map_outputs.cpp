@@ -300,16 +300,19 @@ bool write_map_outputs(const fs::path& dir, const MapRun& run, const std::vector
       j["tethers"]["energies"] = {{"unguided", e(fa.tether_energies[0])}, {"guided", e(fa.tether_energies[1])}};
     }
     j["polygon_sides"] = fa.word.size();
+    j["refinements"] = fa.refinements;  // midpoint subdivisions of both meshes (genus >= 1) so that loops, tether and features pass each other
     json list = json::array();
     for (std::size_t i = 0; i < fm->source_curves.size(); ++i) {
       auto file_indices = [&](int side, const features::FeatureCurve& fc) {
         std::vector<std::size_t> v;
         for (mesh::Vertex x : fc.vertices) v.push_back(meshes[side]->input_vertex.empty() ? x.idx() : meshes[side]->input_vertex[x.idx()]);
+        if (fc.closed) v.push_back(v.front());  // as in the feature file: a closed curve ends where it starts
         return v;
       };
       list.push_back({{"name", fm->source_curves[i].name},
                       {"source_vertices", file_indices(0, fm->source_curves[i])},
                       {"target_vertices", file_indices(1, fm->target_curves[i])},
+                      {"closed", fm->source_curves[i].closed},
                       {"aligned", i < fa.aligned.size() ? json(static_cast<bool>(fa.aligned[i])) : json(nullptr)}});
     }
     j["feature_curves_list"] = list;

@@ -329,11 +329,19 @@ std::vector<FeatureCurve> resolve_curves(const Mesh& m, const std::vector<Featur
     FeatureCurve c;
     c.name = specs[i].name;
     std::vector<char> used(m.number_of_vertices(), 0);
+    auto file_index = [&](Vertex v) { return std::to_string(file_vertex.empty() ? v.idx() : file_vertex[v.idx()]); };
     auto append = [&](Vertex v) {
-      if (used[v.idx()]) throw FeatureError(where + " is self-intersecting: it passes vertex " + std::to_string(file_vertex.empty() ? v.idx() : file_vertex[v.idx()]) + " twice" +
-                                            (v == c.vertices.front() ? " (closed curves are not supported: cut one into two features)" : ""));
+      if (used[v.idx()]) throw FeatureError(where + " is self-intersecting: it passes vertex " + file_index(v) + " twice");
       used[v.idx()] = 1;
       c.vertices.push_back(v);
+    };
+    // The list's last vertex is its first again: a closed curve, whose last edge is its closing
+    // edge (not in c.path).
+    auto close = [&](Vertex v) {
+      if (c.vertices.size() < 3)
+        throw FeatureError(where + " returns to vertex " + file_index(v) + " after " + std::to_string(c.vertices.size()) +
+                           " vertices: a closed curve needs three at least");
+      c.closed = true;
     };
     if (!spec.by_points()) {
       for (std::size_t k = 0; k < spec.vertices.size(); ++k) {
@@ -345,6 +353,10 @@ std::vector<FeatureCurve> resolve_curves(const Mesh& m, const std::vector<Featur
           if (h == Mesh::null_halfedge())
             throw FeatureError(where + " is not an edge path: vertices " + std::to_string(spec.vertices[k - 1]) + " and " +
                                std::to_string(spec.vertices[k]) + " are not joined by an edge");
+          if (k + 1 == spec.vertices.size() && it->second == c.vertices.front() && c.vertices.size() > 1) {
+            close(it->second);
+            break;
+          }
           c.path.push_back(h);
         }
         append(it->second);
@@ -365,23 +377,28 @@ std::vector<FeatureCurve> resolve_curves(const Mesh& m, const std::vector<Featur
           continue;
         }
         if (v == c.vertices.back()) continue;  // two points snapped to one vertex
-        if (used[v.idx()]) append(v);          // reports the self-intersection
+        const bool closing = k + 1 == spec.points.size() && v == c.vertices.front() && c.vertices.size() > 1;
+        if (used[v.idx()] && !closing) append(v);  // reports the self-intersection
         std::vector<char> blocked = used;
         const std::optional<topology::Loop> p2 = shortest_path(m, {c.vertices.back()}, v, blocked);
         if (!p2) throw FeatureError(where + ": points " + std::to_string(k) + " and " + std::to_string(k + 1) + " cannot be joined without crossing the curve");
-        for (Halfedge h : *p2) {
-          c.path.push_back(h);
-          append(m.target(h));
+        for (std::size_t j = 0; j < p2->size(); ++j) {
+          if (closing && j + 1 == p2->size()) {
+            close(v);
+            break;
+          }
+          c.path.push_back((*p2)[j]);
+          append(m.target((*p2)[j]));
         }
       }
     }
     for (Vertex v : c.vertices) {
       if (on_boundary(m, v))
-        throw FeatureError(where + " is on a boundary of the surface (vertex " + std::to_string(file_vertex.empty() ? v.idx() : file_vertex[v.idx()]) +
+        throw FeatureError(where + " is on a boundary of the surface (vertex " + file_index(v) +
                            "): boundaries are features already");
       if (owner[v.idx()] >= 0)
         throw FeatureError(where + " touches or crosses " + describe(static_cast<std::size_t>(owner[v.idx()]), specs[static_cast<std::size_t>(owner[v.idx()])].name) +
-                           " at vertex " + std::to_string(file_vertex.empty() ? v.idx() : file_vertex[v.idx()]));
+                           " at vertex " + file_index(v));
     }
     for (Vertex v : c.vertices) owner[v.idx()] = static_cast<int>(i);
     curves.push_back(std::move(c));
@@ -495,9 +512,9 @@ CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves, const s
   if (!markers.empty() && markers.size() != b)
     throw FeatureError(std::to_string(markers.size()) + " boundary markers for " + std::to_string(b) + " boundary loops");
   const bool closed = b == 0;
-  if (closed && report.genus == 0 && curves.size() < 2)
+  if (closed && report.genus == 0 && curves.size() < 2 && !(curves.size() == 1 && curves[0].closed))
     throw FeatureError("a closed genus-0 surface needs at least two features for a curve (got " + std::to_string(curves.size()) +
-                       "): one curve alone does not open it into a polygon; add another feature (a point will do)");
+                       "): one open curve alone does not open it into a polygon; add another feature (a point will do)");
   std::vector<char> blocked(m.number_of_vertices(), 0);
   for (const FeatureCurve& c : curves)
     for (Vertex v : c.vertices) blocked[v.idx()] = 1;
@@ -582,10 +599,26 @@ CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves, const s
   }
   for (std::size_t i = 0; i < curves.size(); ++i) {
     if (i > 0) add_tether();
-    if (!curves[i].is_point()) {
+    if (curves[i].is_point()) continue;
+    if (!curves[i].closed) {
       t.paths.push_back(curves[i].path);
       t.role.push_back(static_cast<int>(i));
+      continue;
     }
+    // A closed curve: cut along its path in two halves, split at the vertex nearest half its
+    // length; its closing edge stays whole. That edge then joins two polygon corners with the
+    // two halves' copies between them on one hand and at least two sides on the other, so it is
+    // a chord straight in both disks between the same two corners: aligned exactly.
+    const topology::Loop& whole = curves[i].path;
+    std::vector<double> run{0};
+    for (Halfedge h : whole) run.push_back(run.back() + edge_length(m, h));
+    std::size_t mid = 1;
+    while (mid + 1 < whole.size() && std::abs(run[mid + 1] - run.back() / 2) < std::abs(run[mid] - run.back() / 2)) ++mid;
+    t.paths.emplace_back(whole.begin(), whole.begin() + static_cast<std::ptrdiff_t>(mid));
+    t.paths.emplace_back(whole.begin() + static_cast<std::ptrdiff_t>(mid), whole.end());
+    t.role.push_back(static_cast<int>(i));
+    t.role.push_back(static_cast<int>(i));
+    t.chords.push_back(curves[i].closing());
   }
   // Further boundaries chained after the last feature; a middle one split where its tether left.
   for (std::size_t j = 1; j < b; ++j) {

@@ -8,7 +8,9 @@
 // with C either {"vertices": [i, j, ...]} (an edge path, vertex indices as numbered in the mesh
 // file) or {"points": [[x, y, z], ...]} (each point snapped to its nearest vertex, consecutive
 // ones joined by shortest edge paths). A curve of one vertex or one point is a point feature: the
-// map sends that vertex exactly onto its partner.
+// map sends that vertex exactly onto its partner. A list that ends where it starts (its first
+// vertex or point again, three vertices at least between) is a closed curve: an eye rim, a neck
+// line; its partner must be closed too, and the map sends the loop onto it, start onto start.
 //
 // Everything here is combinatorial except snapping (nearest vertex, distance to the surface) and
 // the choice of shortest paths (edge lengths); neither decides topology.
@@ -70,17 +72,24 @@ struct SnapOptions {
 };
 
 // A feature curve on one mesh: its vertices in order (one for a point feature) and its edges.
+// A closed curve keeps its vertices once each; its last edge, from vertices.back() back to
+// vertices.front(), is not in `path` (the cut tree cuts along `path` only and keeps that edge
+// whole as a chord of the polygon, see cut_tree).
 struct FeatureCurve {
   std::string name;
   std::vector<Vertex> vertices;
   topology::Loop path;  // vertices.size() - 1 halfedges
+  bool closed = false;
   bool is_point() const { return vertices.size() == 1; }
+  // The closing edge's ends (back, front) of a closed curve.
+  std::pair<Vertex, Vertex> closing() const { return {vertices.back(), vertices.front()}; }
 };
 
 // Resolves the `side` ("source" or "target") curves of `specs` on `mesh` and validates them
 // together. `file_vertex` is mesh vertex -> file vertex index (LoadedMesh::input_vertex; empty:
 // the identity). Throws FeatureError naming the curve: a vertex index not in the mesh, not an
-// edge path, self-intersecting (a vertex twice, or closed), touching or crossing another feature
+// edge path, self-intersecting (a vertex twice, but for a closed curve's last, which is its first),
+// a closed curve of fewer than three vertices, touching or crossing another feature
 // (sharing a vertex), on a boundary of the surface, a point too far from the surface.
 std::vector<FeatureCurve> resolve_curves(const Mesh& mesh, const std::vector<FeatureSpec>& specs, bool source,
                                          const std::vector<std::size_t>& file_vertex = {}, const SnapOptions& options = {});
@@ -129,12 +138,16 @@ struct CutTree {
   std::size_t unguided_tethers = 0;
   std::size_t tether_count() const { return static_cast<std::size_t>(std::count(role.begin(), role.end(), -1)); }
   std::vector<double> disc_corners;     // a disc without features: where its sides meet, as shares of its boundary's length
+  // Per closed curve, its closing edge (ends as FeatureCurve::closing): not cut, a chord of the
+  // polygon between two corners (the curve's path is two paths here, split near its middle).
+  std::vector<std::pair<Vertex, Vertex>> chords;
 };
 
 // \pre curves validated by resolve_curves, markers by resolve_boundaries, on `mesh`; mesh
 // connected. Throws FeatureError when two consecutive pieces cannot be joined, when a surface
 // with two or more boundary loops has no markers, or when the tree would not cut a closed
-// surface into a polygon (fewer than two features on a closed genus-0 surface).
+// surface into a polygon (fewer than two features on a closed genus-0 surface, unless the one
+// feature is a closed curve).
 // A disc without features (one boundary, no curve) is no tree: its boundary, from the marker,
 // in three sides cut near `disc_corners` (shares of its length; thirds when empty).
 //

@@ -40,9 +40,11 @@ EdgeKey key(std::uint32_t a, std::uint32_t b) { return {std::min(a, b), std::max
 std::vector<std::set<EdgeKey>> meta_edges_along(const map::SurfaceMap& m, const map::GluedOverlay& g, bool of_source,
                                                const std::vector<FeatureCurve>& curves) {
   std::map<EdgeKey, std::size_t> feature_of;  // surface edge -> feature (input vertices keep their numbers)
-  for (std::size_t i = 0; i < curves.size(); ++i)
+  for (std::size_t i = 0; i < curves.size(); ++i) {
     for (std::size_t k = 0; k + 1 < curves[i].vertices.size(); ++k)
       feature_of[key(curves[i].vertices[k].idx(), curves[i].vertices[k + 1].idx())] = i;
+    if (curves[i].closed) feature_of[key(curves[i].closing().first.idx(), curves[i].closing().second.idx())] = i;
+  }
   const param::DiskEmbedding& e = of_source ? m.source : m.target;
   const exact::TriangulationTopology& topo = of_source ? *g.ta : *g.tb;
   std::vector<std::set<EdgeKey>> along(curves.size());
@@ -58,6 +60,47 @@ std::vector<std::set<EdgeKey>> meta_edges_along(const map::SurfaceMap& m, const 
 }
 
 
+// The faces on the side of a closed curve that is a disc (Euler characteristic 1), or nullopt
+// when neither side is one: the curve runs round a handle (does not separate), or has handles
+// on both sides.
+std::optional<std::vector<char>> disc_side(const Mesh& m, const FeatureCurve& c) {
+  std::vector<char> wall(m.number_of_edges(), 0), side(m.number_of_faces(), 0);
+  for (Halfedge h : c.path) wall[m.edge(h).idx()] = 1;
+  wall[m.edge(m.halfedge(c.closing().first, c.closing().second)).idx()] = 1;
+  std::vector<mesh::Face> stack{*m.faces().begin()};
+  side[stack.back().idx()] = 1;
+  while (!stack.empty()) {
+    const mesh::Face f = stack.back();
+    stack.pop_back();
+    for (Halfedge h : m.halfedges_around_face(m.halfedge(f))) {
+      if (wall[m.edge(h).idx()] || m.is_border(m.opposite(h))) continue;
+      const mesh::Face g = m.face(m.opposite(h));
+      if (!side[g.idx()]) {
+        side[g.idx()] = 1;
+        stack.push_back(g);
+      }
+    }
+  }
+  for (char inside : {char(1), char(0)}) {
+    std::set<std::uint32_t> v, e;
+    long faces = 0;
+    for (mesh::Face f : m.faces()) {
+      if (side[f.idx()] != inside) continue;
+      ++faces;
+      for (Halfedge h : m.halfedges_around_face(m.halfedge(f))) {
+        v.insert(m.target(h).idx());
+        e.insert(m.edge(h).idx());
+      }
+    }
+    if (faces > 0 && static_cast<long>(v.size()) - static_cast<long>(e.size()) + faces == 1) {
+      if (!inside)
+        for (char& x : side) x = !x;
+      return side;
+    }
+  }
+  return std::nullopt;
+}
+
 // A canonical basis whose loops keep clear of the feature tree, and the cut graph made of it, a
 // tether T0 from the base into one corner of the polygon, and the tree (genus >= 1).
 struct BasisCut {
@@ -66,6 +109,7 @@ struct BasisCut {
   std::vector<char> blocked;                     // loop and feature vertices of set.mesh
   std::vector<std::vector<Vertex>> first_steps;  // per polygon corner: T0's possible first vertices
   std::vector<topology::Loop> paths;             // a1 b1 ... ag bg, T0, then the tree's paths
+  std::vector<std::pair<Vertex, Vertex>> chords; // the tree's (closed curves' closing edges; same vertices on set.mesh)
   // Classes (input generator coordinates) of the enumeration's basis 0, the frame f* is given in,
   // and of the basis the cut is made of.
   map::Matrix frame_classes, own_classes;
@@ -86,8 +130,16 @@ std::vector<char> tree_vertices(const Mesh& m, const CutTree& tree, const std::v
 topology::BasisSet bases_clear_of(const Mesh& m, const CutTree& tree, const std::vector<FeatureCurve>& curves, std::size_t count) {
   Vertex base = Mesh::null_vertex();
   const std::vector<char> on_tree = tree_vertices(m, tree, curves);
+  // (not inside a closed curve: the loops could not leave the disc it bounds)
+  std::vector<char> in_disc(m.number_of_vertices(), 0);
+  for (const FeatureCurve& c : curves)
+    if (c.closed)
+      if (const std::optional<std::vector<char>> disc = disc_side(m, c))
+        for (mesh::Face f : m.faces())
+          if ((*disc)[f.idx()])
+            for (Vertex x : m.vertices_around_face(m.halfedge(f))) in_disc[x.idx()] = 1;
   for (Vertex v : m.vertices()) {
-    bool clear = !on_tree[v.idx()];
+    bool clear = !on_tree[v.idx()] && !in_disc[v.idx()];
     for (Vertex w : m.vertices_around_target(m.halfedge(v))) clear = clear && !on_tree[w.idx()];
     if (clear && (base == Mesh::null_vertex() || m.degree(v) > m.degree(base))) base = v;
   }
@@ -98,6 +150,7 @@ topology::BasisSet bases_clear_of(const Mesh& m, const CutTree& tree, const std:
   options.count = count;
   for (const topology::Loop& p : tree.paths)
     for (Halfedge h : p) options.keep_clear.emplace_back(m.source(h), m.target(h));
+  options.keep_clear.insert(options.keep_clear.end(), tree.chords.begin(), tree.chords.end());  // kept whole
   try {
     return topology::canonical_bases(m, base, options);
   } catch (const std::exception& e) {
@@ -141,6 +194,9 @@ BasisCut cut_of(const Mesh& m, const CutTree& tree, const std::vector<FeatureCur
     }
     out.tree_paths.push_back(q);
   }
+  for (const auto& [u, w] : tree.chords)
+    if (s.halfedge(u, w) == Mesh::null_halfedge()) throw FeatureError("the canonical basis crossed a closed curve's closing edge");
+  out.chords = tree.chords;
   for (Vertex v : m.vertices())
     if (on_tree[v.idx()]) out.blocked[v.idx()] = 1;  // the tree, point features included
   // Per corner of the polygon (a copy of the base in the cut disk): the free vertices one edge
@@ -232,6 +288,13 @@ std::vector<FeatureCurve> refine_curves(const Mesh& m, const Refined& r, const s
       d.path.push_back(r.mesh.halfedge(m.source(h), mid));
       d.path.push_back(r.mesh.halfedge(mid, m.target(h)));
     }
+    if (c.closed) {  // the closing edge's first half joins the path; its second half closes it
+      const auto [u, w] = c.closing();
+      const Vertex mid(n + m.edge(m.halfedge(u, w)).idx());
+      d.path.push_back(r.mesh.halfedge(u, mid));
+      d.vertices.push_back(mid);
+      d.closed = true;
+    }
     out.push_back(std::move(d));
   }
   return out;
@@ -267,7 +330,7 @@ FeatureCutGraph feature_cut_graph(const Mesh& mesh, const std::vector<FeatureCur
     out.mesh = mesh;
     out.paths = tree.paths;
     out.labels = tree_labels();
-    out.word = param::slice_along_paths(mesh, identity_locations(mesh), tree.paths, tree.boundaries).word;
+    out.word = param::slice_along_paths(mesh, identity_locations(mesh), tree.paths, tree.boundaries, tree.chords).word;
     return out;
   }
   BasisCut c = cut_of(mesh, tree, curves, bases_clear_of(mesh, tree, curves, 1), 0);
@@ -283,7 +346,7 @@ FeatureCutGraph feature_cut_graph(const Mesh& mesh, const std::vector<FeatureCur
   }
   out.labels.push_back("tether 0");
   for (const std::string& l : tree_labels()) out.labels.push_back(l);
-  out.word = param::slice_along_paths(c.set.mesh, c.set.input_location, c.paths).word;
+  out.word = param::slice_along_paths(c.set.mesh, c.set.input_location, c.paths, {}, c.chords).word;
   return out;
 }
 
@@ -585,8 +648,8 @@ FeatureMap map_along_trees(const Mesh& source, const Mesh& target, const std::ve
   std::optional<BasisCut> bs, bt;
   map::Matrix predicted_own;
   if (rs.genus == 0) {
-    m.source = param::embed_side(0, param::slice_along_paths(source, identity_locations(source), ts.paths, ts.boundaries), options.embed);
-    m.target = param::embed_side(1, param::slice_along_paths(target, identity_locations(target), tt.paths, tt.boundaries), options.embed);
+    m.source = param::embed_side(0, param::slice_along_paths(source, identity_locations(source), ts.paths, ts.boundaries, ts.chords), options.embed);
+    m.target = param::embed_side(1, param::slice_along_paths(target, identity_locations(target), tt.paths, tt.boundaries, tt.chords), options.embed);
   } else {
     // Genus >= 1: the canonical basis (clear of the features) joined to the feature tree by T0;
     // on meshes too coarse for that, both are refined at edge midpoints first (up to twice).
@@ -605,7 +668,6 @@ FeatureMap map_along_trees(const Mesh& source, const Mesh& target, const std::ve
         set_s = bases_clear_of(surf[0], tree_s, align_s, count_s);
         set_t = bases_clear_of(surf[1], tree_t, align_t, count_t);
       } catch (const FeatureError& e) {
-        if (level == 2) throw;
         why = e.what();
       }
       bs.reset();
@@ -619,8 +681,13 @@ FeatureMap map_along_trees(const Mesh& source, const Mesh& target, const std::ve
                                " bases routed clear of the features on each side at any rotation tau (--source-basis, --target-basis and --rotate choose among those)");
           choice = *c;
         }
-        bs = cut_of(surf[0], tree_s, align_s, *set_s, choice.source_basis);
-        bt = cut_of(surf[1], tree_t, align_t, *set_t, choice.target_basis);
+        try {  // (the routed loops can still touch the tree where the mesh is coarse)
+          bs = cut_of(surf[0], tree_s, align_s, *set_s, choice.source_basis);
+          bt = cut_of(surf[1], tree_t, align_t, *set_t, choice.target_basis);
+        } catch (const FeatureError& e) {
+          bs.reset();
+          why = e.what();
+        }
       }
       // The tree hangs from the same corner of both polygons: the first one from which T0
       // reaches the first feature on both surfaces. tau relabels the target's loops, which
@@ -657,8 +724,8 @@ FeatureMap map_along_trees(const Mesh& source, const Mesh& target, const std::ve
     }
     m.timings.bases = seconds_since(t0);
     t0 = std::chrono::steady_clock::now();
-    m.source = param::embed_side(0, param::slice_along_paths(bs->set.mesh, bs->set.input_location, bs->paths), options.embed);
-    m.target = param::embed_side(1, param::slice_along_paths(bt->set.mesh, bt->set.input_location, bt->paths), options.embed);
+    m.source = param::embed_side(0, param::slice_along_paths(bs->set.mesh, bs->set.input_location, bs->paths, {}, bs->chords), options.embed);
+    m.target = param::embed_side(1, param::slice_along_paths(bt->set.mesh, bt->set.input_location, bt->paths, {}, bt->chords), options.embed);
     compose(m.source.sliced.input_location, loc[0]);
     compose(m.target.sliced.input_location, loc[1]);
     fa.tethers += 1;
@@ -672,6 +739,16 @@ FeatureMap map_along_trees(const Mesh& source, const Mesh& target, const std::ve
   }
   if (m.source.sliced.word != m.target.sliced.word)
     throw FeatureError("the feature tree meets the two polygons at different corners; not supported for this pair yet");
+  // A closed curve's closing edge is a chord between two corners; they are the same corners on
+  // both sides unless the tree reaches the curve from its left on one surface and from its right
+  // on the other: then the features lie on different sides of it.
+  for (std::size_t k = 0, i = 0; k < m.source.sliced.chord_corners.size(); ++k, ++i) {
+    while (!sc[i].closed) ++i;
+    if (m.source.sliced.chord_corners[k] != m.target.sliced.chord_corners[k])
+      throw FeatureError("feature " + std::to_string(i + 1) + (sc[i].name.empty() ? "" : " ('" + sc[i].name + "')") +
+                         " is a closed curve with the other features on its left (as it runs) on one surface and on its right on the "
+                         "other: it is given in opposite directions on the two, or features lie across it on one");
+  }
   fa.word = m.source.sliced.word;
   m.source_input = m.source.sliced.input_location;
   m.target_input = m.target.sliced.input_location;
@@ -699,8 +776,10 @@ FeatureMap map_along_trees(const Mesh& source, const Mesh& target, const std::ve
   bool all = true;
   for (std::size_t i = 0; i < sc.size(); ++i) {
     auto meta = [&](const std::vector<Vertex>& at, Vertex v) { return at[v.idx()]; };
+    // (a closed curve's one fixed point is its start: its last vertex is one of the loop's,
+    // inside a side once the meshes were refined)
     bool ok = meta(m.meta.source_vertex_at, sc[i].vertices.front()) == meta(m.meta.target_vertex_at, tc[i].vertices.front()) &&
-              meta(m.meta.source_vertex_at, sc[i].vertices.back()) == meta(m.meta.target_vertex_at, tc[i].vertices.back());
+              (sc[i].closed || meta(m.meta.source_vertex_at, sc[i].vertices.back()) == meta(m.meta.target_vertex_at, tc[i].vertices.back()));
     if (!sc[i].is_point()) ok = ok && !a[i].empty() && a[i] == b[i];
     fa.aligned.push_back(ok);
     all = all && ok;
@@ -768,6 +847,18 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
       throw FeatureError("feature " + std::to_string(i + 1) + (sc[i].name.empty() ? "" : " ('" + sc[i].name + "')") + " is a " +
                          (sc[i].is_point() ? "point" : "curve") + " on the source but a " + (tc[i].is_point() ? "point" : "curve") +
                          " on the target");
+  for (std::size_t i = 0; i < sc.size(); ++i) {
+    const std::string what = "feature " + std::to_string(i + 1) + (sc[i].name.empty() ? "" : " ('" + sc[i].name + "')");
+    if (sc[i].closed != tc[i].closed)
+      throw FeatureError(what + " is a " + (sc[i].closed ? "closed" : "open") + " curve on the source but " + (tc[i].closed ? "closed" : "open") +
+                         " on the target (a closed curve's list ends at its first vertex again)");
+    if (sc[i].closed && rs.genus > 0)
+      for (int side = 0; side < 2; ++side)
+        if (!disc_side(side == 0 ? source : target, side == 0 ? sc[i] : tc[i]))
+          throw FeatureError(what + " is a closed curve that bounds no disc on the " + (side == 0 ? "source" : "target") +
+                             " (it runs round a handle, or has handles on both sides): on genus >= 1 a closed curve must bound a disc; "
+                             "give it open (without its last vertex)");
+  }
 
   FeatureMap out;
   out.source_curves = sc;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -36,13 +37,20 @@ struct Subdivided {
 // Splits every chord (an edge off the loops with both ends on loops) at its midpoint; faces that
 // lose an edge are re-triangulated by cutting off each corner between two midpoints, then
 // fanning from a midpoint. Vertices keep their numbers; loops are re-found by vertex pairs.
-Subdivided split_chords(const Mesh& m, const std::vector<InputLocation>& location, const std::vector<Loop>& loops) {
+// Edges in `kept` (vertex pairs) are left whole.
+Subdivided split_chords(const Mesh& m, const std::vector<InputLocation>& location, const std::vector<Loop>& loops,
+                        const std::vector<std::pair<Vertex, Vertex>>& kept = {}) {
   std::vector<char> on_loop(m.number_of_vertices(), 0), loop_edge(m.number_of_edges(), 0);
   for (const Loop& l : loops)
     for (Halfedge h : l) {  // both ends: an open path's last vertex is no edge's source
       on_loop[m.source(h).idx()] = on_loop[m.target(h).idx()] = 1;
       loop_edge[m.edge(h).idx()] = 1;
     }
+  for (const auto& [u, w] : kept) {
+    const Halfedge h = m.halfedge(u, w);
+    if (h == Mesh::null_halfedge()) throw std::invalid_argument("slice_along_paths: a chord to keep is not an edge");
+    loop_edge[m.edge(h).idx()] = 1;  // not split (and not cut: only the loops are)
+  }
   mesh::PolygonSoup soup;
   for (Vertex v : m.vertices()) {
     const auto& p = m.point(v);
@@ -234,7 +242,7 @@ SlicedSurface slice_along_loops(const Mesh& mesh, const std::vector<InputLocatio
 }
 
 SlicedSurface slice_along_paths(const Mesh& mesh, const std::vector<InputLocation>& input_location, const std::vector<Loop>& paths,
-                                const std::vector<Loop>& boundaries) {
+                                const std::vector<Loop>& boundaries, const std::vector<std::pair<Vertex, Vertex>>& kept_chords) {
   if (paths.empty() && boundaries.size() < 3) throw std::invalid_argument("slice_along_paths: no paths, and fewer than three boundary sides");
   if (input_location.size() != mesh.number_of_vertices()) throw std::invalid_argument("slice_along_paths: one input location per vertex");
   std::size_t border_edges = 0, boundary_edges = 0;
@@ -260,7 +268,7 @@ SlicedSurface slice_along_paths(const Mesh& mesh, const std::vector<InputLocatio
   // Chords are split against the paths and the boundaries alike; they come back in that order.
   std::vector<Loop> all = paths;
   all.insert(all.end(), boundaries.begin(), boundaries.end());
-  Subdivided sub = split_chords(mesh, input_location, all);
+  Subdivided sub = split_chords(mesh, input_location, all, kept_chords);
   SlicedSurface out;
   out.split_chords = sub.chords;
   out.surface = std::move(sub.mesh);
@@ -321,6 +329,24 @@ SlicedSurface slice_along_paths(const Mesh& mesh, const std::vector<InputLocatio
   std::rotate(sides.begin(), first, sides.end());
   for (const DiskSide& s : sides) out.word.push_back(s.letter);
   out.sides = std::move(sides);
+  // Each kept chord joins two corners that no one side joins (else its triangles would lie
+  // along that side in a convex map).
+  std::map<std::uint32_t, std::size_t> corner_at;  // disk vertex -> corner
+  for (std::size_t k = 0; k < out.sides.size(); ++k) corner_at[out.sides[k].vertices.front().idx()] = k;
+  for (const auto& [u, w] : kept_chords) {
+    std::optional<std::array<std::size_t, 2>> found;
+    for (Halfedge h : d.mesh.halfedges()) {
+      if (d.mesh.is_border(d.mesh.edge(h)) || d.original_vertex[d.mesh.source(h).idx()] != u || d.original_vertex[d.mesh.target(h).idx()] != w)
+        continue;
+      const auto a = corner_at.find(d.mesh.source(h).idx()), b = corner_at.find(d.mesh.target(h).idx());
+      if (a == corner_at.end() || b == corner_at.end()) throw std::invalid_argument("slice_along_paths: a kept chord does not join two corners");
+      found = std::array<std::size_t, 2>{a->second, b->second};
+    }
+    if (!found) throw std::invalid_argument("slice_along_paths: a kept chord is not an edge inside the disk");
+    const std::size_t n = out.sides.size(), gap = ((*found)[1] + n - (*found)[0]) % n;
+    if (gap < 2 || gap > n - 2) throw std::invalid_argument("slice_along_paths: a kept chord joins the two ends of one side");
+    out.chord_corners.push_back(*found);
+  }
   return out;
 }
 

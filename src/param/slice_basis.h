@@ -16,6 +16,7 @@
 #include "topology/canonical_basis.h"
 #include "topology/cut_mesh.h"
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -42,6 +43,9 @@ struct SlicedSurface {
   std::vector<DiskSide> sides;                          // 4g, counter-clockwise from the corner where a1 starts
   std::size_t split_chords = 0;
   std::vector<int> word;                                // the sides' letters (canonical for a basis)
+  // Per chord kept whole (slice_along_paths' kept_chords, in order): the corners its two ends
+  // are, as indices into `sides` (side k starts at corner k).
+  std::vector<std::array<std::size_t, 2>> chord_corners;
 };
 
 // \pre the loops are a canonical basis through `base` on `mesh`, as canonical_bases returns
@@ -61,8 +65,13 @@ SlicedSurface slice_along_loops(const Mesh& mesh, const std::vector<topology::In
 // the corner where path 1 runs forward; `loops` holds the paths (boundary sides refer to loop
 // index paths + i); `base` is the start of path 1. Throws std::invalid_argument naming what does
 // not hold (not a walk, paths sharing an edge, the cut not one disk, a side not one whole path).
+// `kept_chords` (vertex pairs joined by an edge off the paths, each from u to w): edges not split
+// although both ends are on the cut (a closed feature curve's closing edge). Each must join two
+// corners of the disk, not the two ends of one side (else std::invalid_argument); where
+// they land is SlicedSurface::chord_corners.
 SlicedSurface slice_along_paths(const Mesh& mesh, const std::vector<topology::InputLocation>& input_location,
-                                const std::vector<topology::Loop>& paths, const std::vector<topology::Loop>& boundaries = {});
+                                const std::vector<topology::Loop>& paths, const std::vector<topology::Loop>& boundaries = {},
+                                const std::vector<std::pair<Vertex, Vertex>>& kept_chords = {});
 
 // The basis `index` of a BasisSet. \pre index < set.bases.size()
 SlicedSurface slice_along_basis(const topology::BasisSet& set, std::size_t index);

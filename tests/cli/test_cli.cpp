@@ -850,6 +850,33 @@ BOOST_AUTO_TEST_CASE(map_with_only_point_features_on_the_sphere) {
   fs::remove_all(dir);
 }
 
+// A closed feature curve (its list ends at its first vertex again): the torus onto itself with
+// the ring round vertex 0 and a point. The report lists it closed, as the file gave it, and
+// verify checks every vertex of the loop lands on its partner.
+BOOST_AUTO_TEST_CASE(map_with_a_closed_feature_curve_verifies, *boost::unit_test::label("quick")) {
+  const fs::path dir = fs::temp_directory_path() / ("topomap_closed_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path f = dir / "closed.json";
+  std::ofstream(f) << R"({"features": [{"name": "ring", "source": {"vertices": [1758, 1761, 1763, 2010, 2011, 2143, 1758]},
+                                                            "target": {"vertices": [1758, 1761, 1763, 2010, 2011, 2143, 1758]}},
+                                          {"name": "far", "source": {"vertices": [1333]}, "target": {"vertices": [1333]}}]})";
+  const Run r = topomap("map " + data("torus.off") + " " + data("torus.off") + " --features '" + f.string() + "' -o '" + (dir / "out").string() + "'");
+  BOOST_TEST_REQUIRE(r.code == 0, r.err);
+  BOOST_TEST(r.out.find("every feature aligned") != std::string::npos, r.out);
+  const auto j = nlohmann::json::parse(slurp(dir / "out" / "report.json"));
+  BOOST_TEST(j["certificate"]["valid"].get<bool>());
+  BOOST_TEST(j["feature_curves_list"][0]["closed"].get<bool>());
+  BOOST_TEST(j["feature_curves_list"][0]["source_vertices"].size() == 7u);
+  BOOST_TEST(j["feature_curves_list"][0]["source_vertices"][0] == j["feature_curves_list"][0]["source_vertices"][6]);
+  BOOST_TEST(!j["feature_curves_list"][1]["closed"].get<bool>());
+  BOOST_TEST(j["refinements"].get<int>() >= 0);
+  const Run v = topomap("verify '" + (dir / "out").string() + "'");
+  BOOST_TEST(v.code == 0, v.out << v.err);
+  BOOST_TEST(v.out.find("every feature curve vertex lands on its partner curve (16 vertices, 0 off)") != std::string::npos, v.out);
+  fs::remove_all(dir);
+}
+
 // Surfaces with boundary need no feature file: a disc onto itself (its boundary's start on the
 // target searched for: the identity is found) and head.off's three boundaries paired by a file
 // with only a "boundaries" list.
@@ -908,6 +935,11 @@ BOOST_AUTO_TEST_CASE(bad_feature_files_exit_1_naming_the_curve, *boost::unit_tes
        "a point will do"},
       {R"({"features": [{"name": "p", "source": {"vertices": [5]}, "target": {"vertices": [5]}}, {"name": "q", "source": {"vertices": [5]}, "target": {"vertices": [9]}}]})",
        "touches or crosses feature 1 ('p')"},
+      {R"({"features": [{"name": "eye", "source": {"vertices": [514, 499, 485, 486, 487, 501, 514]}, "target": {"vertices": [5]}},
+                        {"name": "q", "source": {"vertices": [9]}, "target": {"vertices": [9]}}]})",
+       "feature 1 ('eye') is a curve on the source but a point on the target"},
+      {R"({"features": [{"name": "eye", "source": {"vertices": [514, 499, 514]}, "target": {"vertices": [5]}}]})",
+       "feature 1 ('eye') (source) returns to vertex 514 after 2 vertices: a closed curve needs three at least"},
   };
   for (const Case& c : cases) {
     const Run r = run_with(c.json);
@@ -929,6 +961,14 @@ BOOST_AUTO_TEST_CASE(bad_feature_files_exit_1_naming_the_curve, *boost::unit_tes
   BOOST_TEST(rot.code == 1);  // genus 0 has no polygon to turn: out of range, in one line
   BOOST_TEST(lines(rot.err) == 1u, rot.err);
   BOOST_TEST(rot.err.find("--rotate 1 is out of range") != std::string::npos, rot.err);
+  // A curve closed on one side only.
+  const Run half = run_with(R"({"features": [{"name": "eye", "source": {"vertices": [514, 499, 485, 486, 487, 501, 514]},
+                                                              "target": {"vertices": [514, 499, 485, 486, 487, 501]}},
+                                             {"name": "q", "source": {"vertices": [9]}, "target": {"vertices": [9]}}]})",
+                            "cow.off", "cow.off");
+  BOOST_TEST(half.code == 1);
+  BOOST_TEST(lines(half.err) == 1u, half.err);
+  BOOST_TEST(half.err.find("feature 1 ('eye') is a closed curve on the source but open on the target") != std::string::npos, half.err);
   fs::remove_all(dir);
 }
 

@@ -118,7 +118,12 @@ BOOST_AUTO_TEST_CASE(each_invalid_curve_is_refused_naming_it) {
       break;
     }
   closed.push_back(a[0]);
-  BOOST_TEST(contains(err({closed}), "closed curves are not supported"));
+  // back at its start: a closed curve (test_closed_curves), unless it goes on from there
+  const std::vector<FeatureCurve> loop = resolve_curves(cow, specs_of({closed}), true);
+  BOOST_TEST(loop[0].closed);
+  BOOST_TEST(loop[0].vertices.size() == 3u);
+  closed.push_back(a[1]);
+  BOOST_TEST(contains(err({closed}), "self-intersecting: it passes vertex " + std::to_string(a[0]) + " twice"));
   BOOST_TEST(contains(err({a, {a[2]}}), "touches or crosses feature 1 ('f1')"));
   // Points: snapped, joined by shortest paths; too far from the surface is refused.
   FeatureSpec p;

@@ -8,6 +8,7 @@
 #include "param_fixtures.h"
 #include "topology/tree_cotree.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -147,6 +148,43 @@ BOOST_AUTO_TEST_CASE(loops_that_are_not_a_canonical_basis_are_rejected) {
   // Wrong input locations.
   BOOST_CHECK_THROW(slice_along_loops(set.mesh, {}, set.base, b.loops), std::invalid_argument);
   BOOST_CHECK_THROW(slice_along_basis(set, 7), std::invalid_argument);
+}
+
+// A chord kept whole (a closed feature curve's closing edge): on a sphere, the ring round a
+// vertex cut in two halves, the ring's last edge kept. It joins the two leaf corners, which two
+// sides separate each way, and stays one edge. Cut as one path instead, the same edge would
+// join the two ends of one side (a fold in any convex map), and is refused.
+BOOST_AUTO_TEST_CASE(kept_chords_join_two_corners) {
+  const mesh::Mesh m = fixtures::load_fixture({"sphere966.off", true, 0});
+  mesh::Vertex centre(0);
+  while (m.degree(centre) < 6) centre = mesh::Vertex(centre.idx() + 1);
+  std::vector<mesh::Vertex> ring;
+  for (mesh::Halfedge h : m.halfedges_around_target(m.halfedge(centre))) ring.push_back(m.source(h));
+  topology::Loop first, second, whole;
+  const std::size_t mid = ring.size() / 2;
+  for (std::size_t k = 0; k + 1 < ring.size(); ++k) {
+    const mesh::Halfedge h = m.halfedge(ring[k], ring[k + 1]);
+    BOOST_TEST_REQUIRE((h != mesh::Mesh::null_halfedge()));
+    (k < mid ? first : second).push_back(h);
+    whole.push_back(h);
+  }
+  std::vector<topology::InputLocation> at;
+  for (mesh::Vertex v : m.vertices()) at.push_back({{v, 1.0}});
+  const std::pair<mesh::Vertex, mesh::Vertex> chord{ring.back(), ring.front()};
+  const SlicedSurface s = slice_along_paths(m, at, {first, second}, {}, {chord});
+  BOOST_TEST(s.sides.size() == 4u);
+  BOOST_TEST_REQUIRE(s.chord_corners.size() == 1u);
+  const auto [a, b] = s.chord_corners[0];
+  BOOST_TEST((s.disk.original_vertex[s.sides[a].vertices.front().idx()] == chord.first));
+  BOOST_TEST((s.disk.original_vertex[s.sides[b].vertices.front().idx()] == chord.second));
+  BOOST_TEST((a + 4 - b) % 4 == 2u);  // opposite corners of the square
+  BOOST_TEST((s.surface.halfedge(chord.first, chord.second) != mesh::Mesh::null_halfedge()));  // not split
+  // without the chord kept, it is split like any other
+  const SlicedSurface plain = slice_along_paths(m, at, {first, second});
+  BOOST_TEST((plain.surface.halfedge(chord.first, chord.second) == mesh::Mesh::null_halfedge()));
+  BOOST_TEST(plain.split_chords == s.split_chords + 1);
+  BOOST_CHECK_THROW(slice_along_paths(m, at, {whole}, {}, {chord}), std::invalid_argument);
+  BOOST_CHECK_THROW(slice_along_paths(m, at, {first, second}, {}, {{ring[0], ring[2]}}), std::invalid_argument);  // no edge
 }
 
 BOOST_AUTO_TEST_SUITE_END()
