@@ -286,6 +286,12 @@ BOOST_AUTO_TEST_CASE(closed_curves_on_a_torus, *boost::unit_test::label("quick")
   check_certified(fd);
   check_alignment(fd, d.a, d.c.b);
   BOOST_TEST(fd.features.refinements >= 1u);
+  // A loop whose last vertex has no free neighbour outside: the refusal says what to change.
+  const std::vector<std::size_t> tight = disc_rim(d.a, mesh::Face(0), 50);
+  const std::vector<FeatureSpec> on_tight{spec_of(d, "eye", tight), spec_of(d, "far", {379})};
+  const std::string stuck = message([&] { map_with_features(d.a, d.c.b, resolve_curves(d.a, on_tight, true), resolve_curves(d.c.b, on_tight, false), raw); });
+  BOOST_TEST(stuck.find("cannot join feature 1 ('eye') and feature 2 ('far')") != std::string::npos, stuck);
+  BOOST_TEST(stuck.find("start it elsewhere") != std::string::npos, stuck);
   // Round the handle: a greedy generator's loop from where its two tree paths part (simple).
   const topology::TreeCotree tree = topology::tree_cotree(p.a, mesh::Vertex(0));
   const mesh::Halfedge g = p.a.halfedge(tree.generators.front());
