@@ -15,8 +15,8 @@
 // Pairs: libcgal-demo's cow and homer (genus 0, mapped on the sphere; no auto mode, genus 0 has
 // one class; also with three point features, 3pt-raw (--no-relax: the paper's cut tree) and
 // 3pt-rel (on the sphere, pinned and relaxed): three spread B vertices, each with the A vertex
-// nearest its true preimage; and with six short feature curves, 6c-raw and 6c-rel, relaxed in
-// the cut disk), libcgal-demo's mannequin-devil (a head open at the neck: genus 0,
+// nearest its true preimage; with six short feature curves, 6c-raw and 6c-rel, relaxed in
+// the cut disk; and with one closed curve, a disc's rim, loop-raw and loop-rel), libcgal-demo's mannequin-devil (a head open at the neck: genus 0,
 // one boundary, no feature file needed), the bundled bumpy torus (no symmetry), torus (rotationally symmetric: its truth cannot
 // be told from its shape), bumpy double torus, double and triple torus, libcgal-demo's elk, and the
 // bumpy torus and the bumpy double torus at ~25k + ~25k vertices (the speed goal's size, genus 1
@@ -33,10 +33,13 @@
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Polygon_mesh_processing/compute_normal.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
 
 #include <nlohmann/json.hpp>
+
+#include <set>
 
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -57,6 +60,7 @@ namespace fs = std::filesystem;
 namespace PMP = CGAL::Polygon_mesh_processing;
 using mesh::Mesh;
 using mesh::Point3;
+using Vector3 = mesh::Kernel::Vector_3;
 
 namespace {
 
@@ -438,18 +442,85 @@ int main(int argc, char** argv) {
       }
       std::ofstream(curves) << nlohmann::json{{"features", f}}.dump(1) << '\n';
     }
-    for (const std::string mode : {"raw", "relaxed", "auto", "auto-3lm", "3lm", "3pt-raw", "3pt-rel", "6c-raw", "6c-rel"}) {
+    // Genus 0: one closed curve too (modes loop-raw, loop-rel; a neck line or an eye rim): on B
+    // the rim of a disc grown face by face from B's vertex 0 (or the first vertex far enough from
+    // a boundary) in order of distance, to 6% of the diagonal, each face taken only if the rim
+    // stays one simple loop; on A every third rim vertex's true preimage, as points (joined by
+    // shortest edge paths there).
+    const fs::path loop = work / (s.name + "_loop.json");
+    if (s.genus_zero) {
+      const double r = 0.06 * diagonal(p->b);
+      Mesh::Vertex_index c(0);
+      auto far_from_rim = [&](Mesh::Vertex_index v) {
+        for (auto w : p->b.vertices())
+          if (p->b.is_border(w) && CGAL::squared_distance(p->b.point(w), p->b.point(v)) < std::pow(2 * r, 2)) return false;
+        return true;
+      };
+      while (!far_from_rim(c)) c = Mesh::Vertex_index(c.idx() + 1);
+      const Mesh& m = p->b;
+      std::vector<char> in(m.number_of_faces(), 0), on_rim(m.number_of_vertices(), 0);
+      auto inside = [&](Mesh::Face_index f) { return f != Mesh::null_face() && in[f.idx()]; };
+      auto dist = [&](Mesh::Face_index f) {
+        double d = 0;
+        for (auto v : m.vertices_around_face(m.halfedge(f))) d = std::max(d, std::sqrt(CGAL::squared_distance(m.point(v), m.point(c))));
+        return d;
+      };
+      const Mesh::Face_index seed = m.face(m.halfedge(c));
+      in[seed.idx()] = 1;
+      for (auto v : m.vertices_around_face(m.halfedge(seed))) on_rim[v.idx()] = 1;
+      std::set<std::pair<double, std::uint32_t>> front;
+      auto offer = [&](Mesh::Face_index f) {
+        for (auto h : m.halfedges_around_face(m.halfedge(f)))
+          if (!m.is_border(m.opposite(h)) && !inside(m.face(m.opposite(h)))) front.insert({dist(m.face(m.opposite(h))), m.face(m.opposite(h)).idx()});
+      };
+      offer(seed);
+      while (!front.empty() && front.begin()->first <= r) {
+        const Mesh::Face_index f(front.begin()->second);
+        front.erase(front.begin());
+        if (inside(f)) continue;
+        int shared = 0;
+        Mesh::Halfedge_index across;
+        for (auto h : m.halfedges_around_face(m.halfedge(f)))
+          if (inside(m.face(m.opposite(h)))) ++shared, across = h;
+        if (!(shared == 2 || (shared == 1 && !on_rim[m.target(m.next(across)).idx()]))) continue;
+        in[f.idx()] = 1;
+        for (auto v : m.vertices_around_face(m.halfedge(f))) on_rim[v.idx()] = 1;
+        offer(f);
+      }
+      Mesh::Halfedge_index start;
+      for (auto f : m.faces())
+        if (in[f.idx()])
+          for (auto h : m.halfedges_around_face(m.halfedge(f)))
+            if (!inside(m.face(m.opposite(h)))) start = h;
+      nlohmann::json src = nlohmann::json::array(), dst = nlohmann::json::array();
+      for (Mesh::Halfedge_index h = start;;) {
+        const auto v = m.source(h);
+        const Point3 x = on_a(p->a, p->truth[v.idx()]);
+        if (dst.size() % 3 == 0) src.push_back({x.x(), x.y(), x.z()});  // (every third: sparse enough not to snap back on itself)
+        dst.push_back(v.idx());
+        Mesh::Halfedge_index n = m.next(h);
+        while (inside(m.face(m.opposite(n)))) n = m.next(m.opposite(n));
+        h = n;
+        if (h == start) break;
+      }
+      src.push_back(src.front());
+      dst.push_back(dst.front());
+      nlohmann::json f = nlohmann::json::array();
+      f.push_back({{"name", "loop"}, {"source", {{"points", src}}}, {"target", {{"vertices", dst}}}});
+      std::ofstream(loop) << nlohmann::json{{"features", f}}.dump(1) << '\n';
+    }
+    for (const std::string mode : {"raw", "relaxed", "auto", "auto-3lm", "3lm", "3pt-raw", "3pt-rel", "6c-raw", "6c-rel", "loop-raw", "loop-rel"}) {
       if (!modes.empty() && modes.find("," + mode + ",") == std::string::npos) continue;
       if (mode.starts_with("auto") && s.genus_zero) continue;  // genus 0 has one class
       if (mode == "3lm" && (!s.genus_zero || open)) continue;  // (landmarks are for closed surfaces)
-      if ((mode.starts_with("3pt") || mode.starts_with("6c")) && !s.genus_zero) continue;
+      if ((mode.starts_with("3pt") || mode.starts_with("6c") || mode.starts_with("loop")) && !s.genus_zero) continue;
       const fs::path dir = work / (s.name + "_" + mode);
       std::vector<std::string> cmd = {topomap_binary, "map", a.string(), b.string(), "-o", dir.string(), "--morph", "0.5"};
       if (mode.ends_with("raw")) cmd.push_back("--no-relax");
       if (mode == "relaxed") cmd.push_back("--relax");
-      if (mode.starts_with("3pt") || mode.starts_with("6c")) {
+      if (mode.starts_with("3pt") || mode.starts_with("6c") || mode.starts_with("loop")) {
         cmd.push_back("--features");
-        cmd.push_back((mode.starts_with("3pt") ? points : curves).string());
+        cmd.push_back((mode.starts_with("3pt") ? points : mode.starts_with("6c") ? curves : loop).string());
       }
       if (mode.starts_with("auto")) {
         cmd.push_back("--homotopy");
