@@ -126,6 +126,18 @@ void check_certified(const FeatureMap& fm) {
   BOOST_TEST((fm.map.computed == fm.map.predicted));
 }
 
+// The pair's map with `specs` (raw or relaxed), certified and aligned, its meta-mesh of Euler
+// characteristic chi.
+FeatureMap mapped_and_checked(const Pair& p, const std::vector<FeatureSpec>& specs, bool relax, int chi) {
+  FeatureMapOptions o;
+  o.relax = relax;
+  const FeatureMap fm = map_with_features(p.a, p.c.b, resolve_curves(p.a, specs, true), resolve_curves(p.c.b, specs, false), o);
+  check_certified(fm);
+  check_alignment(fm, p.a, p.c.b);
+  BOOST_TEST(mesh::compute_topology_report(fm.map.meta.mesh).euler_characteristic == chi);
+  return fm;
+}
+
 std::string message(const std::function<void()>& f) {
   try {
     f();
@@ -189,15 +201,9 @@ BOOST_AUTO_TEST_CASE(closed_curves_on_a_closed_genus_0_surface) {
                                                 std::vector<FeatureSpec>{spec_of(p, "far", {outside}), spec_of(p, "neck", rim)},
                                                 std::vector<FeatureSpec>{spec_of(p, "far", {outside}), spec_of(p, "neck", rim),
                                                                          spec_of(p, "in", {inside == SIZE_MAX ? outside : inside})}}) {
-    const std::vector<FeatureCurve> sc = resolve_curves(p.a, specs, true), tc = resolve_curves(p.c.b, specs, false);
     for (bool relax : {false, true}) {
       BOOST_TEST_CONTEXT(specs.size() << " features, " << (relax ? "relaxed" : "raw")) {
-        FeatureMapOptions o;
-        o.relax = relax;
-        const FeatureMap fm = map_with_features(p.a, p.c.b, sc, tc, o);
-        check_certified(fm);
-        check_alignment(fm, p.a, p.c.b);
-        BOOST_TEST(mesh::compute_topology_report(fm.map.meta.mesh).euler_characteristic == 2);
+        const FeatureMap fm = mapped_and_checked(p, specs, relax, 2);
         const auto [mean, worst] = fixtures::ground_truth_error(fm.map, p.a, p.c);
         BOOST_TEST_MESSAGE("ground-truth error mean " << mean << ", max " << worst << ", symmetric Dirichlet "
                                                       << fm.map.distortion.symmetric_dirichlet.mean);
@@ -219,9 +225,7 @@ BOOST_AUTO_TEST_CASE(a_closed_curve_on_a_disc, *boost::unit_test::label("quick")
   const Pair p = deformed_pair({"nefertiti.off", true, 0}, 5);
   const std::vector<std::size_t> rim = disc_rim(p.a, mesh::Face(500), 80);
   const std::vector<FeatureSpec> specs{spec_of(p, "eye", rim)};
-  const FeatureMap fm = map_with_features(p.a, p.c.b, resolve_curves(p.a, specs, true), resolve_curves(p.c.b, specs, false));
-  check_certified(fm);
-  check_alignment(fm, p.a, p.c.b);
+  const FeatureMap fm = mapped_and_checked(p, specs, true, 1);
   BOOST_TEST(fm.features.boundaries_aligned.size() == 1u);
   for (bool a : fm.features.boundaries_aligned) BOOST_TEST(a);
   const auto [mean, worst] = fixtures::ground_truth_error(fm.map, p.a, p.c);
@@ -262,17 +266,7 @@ BOOST_AUTO_TEST_CASE(closed_curves_on_a_torus, *boost::unit_test::label("quick")
   const std::size_t outside = (*std::max_element(rim.begin(), rim.end()) + p.a.number_of_vertices() / 2) % p.a.number_of_vertices();
   BOOST_TEST_REQUIRE(!on_rim.count(outside));
   const std::vector<FeatureSpec> specs{spec_of(p, "spot", rim), spec_of(p, "far", {outside})};
-  const std::vector<FeatureCurve> sc = resolve_curves(p.a, specs, true), tc = resolve_curves(p.c.b, specs, false);
-  for (bool relax : {false, true}) {
-    BOOST_TEST_CONTEXT((relax ? "relaxed" : "raw")) {
-      FeatureMapOptions o;
-      o.relax = relax;
-      const FeatureMap fm = map_with_features(p.a, p.c.b, sc, tc, o);
-      check_certified(fm);
-      check_alignment(fm, p.a, p.c.b);
-      BOOST_TEST(mesh::compute_topology_report(fm.map.meta.mesh).euler_characteristic == 0);
-    }
-  }
+  for (bool relax : {false, true}) BOOST_TEST_CONTEXT((relax ? "relaxed" : "raw")) { mapped_and_checked(p, specs, relax, 0); }
   // A coarse genus-2 pair with a curve round a quarter of it: the meshes are refined for the
   // loops to pass the curve (the closing edge split with the rest, the curve still closed), and
   // the basis starts outside the disc the curve bounds.
@@ -282,9 +276,7 @@ BOOST_AUTO_TEST_CASE(closed_curves_on_a_torus, *boost::unit_test::label("quick")
   const std::vector<FeatureSpec> on_d{spec_of(d, "eye", big), spec_of(d, "far", {379})};
   FeatureMapOptions raw;
   raw.relax = false;
-  const FeatureMap fd = map_with_features(d.a, d.c.b, resolve_curves(d.a, on_d, true), resolve_curves(d.c.b, on_d, false), raw);
-  check_certified(fd);
-  check_alignment(fd, d.a, d.c.b);
+  const FeatureMap fd = mapped_and_checked(d, on_d, false, -2);
   BOOST_TEST(fd.features.refinements >= 1u);
   // A loop whose last vertex has no free neighbour outside: the refusal says what to change.
   const std::vector<std::size_t> tight = disc_rim(d.a, mesh::Face(0), 50);
