@@ -674,10 +674,25 @@ FeatureMap map_along_trees(const Mesh& source, const Mesh& target, const std::ve
       bt.reset();
       if (set_s && set_t) {
         if (options.homology) {
-          // The first bases clear of the features, every rotation, in increasing i + j then tau.
-          const std::optional<map::Choice> c = map::realize_homology(*set_s, *set_t, *options.homology);
+          // The first bases clear of the features, every rotation, in increasing i + j then tau;
+          // not found, the search goes twice as deep, up to kFeatureHomologyMaxBases (basis 0,
+          // the frame, stays the same).
+          std::optional<map::Choice> c = map::realize_homology(*set_s, *set_t, *options.homology);
+          std::size_t searched = count_s;
+          while (!c && searched < kFeatureHomologyMaxBases) {
+            const std::size_t deeper = std::min(2 * searched, kFeatureHomologyMaxBases);
+            try {
+              topology::BasisSet more_s = bases_clear_of(surf[0], tree_s, align_s, deeper), more_t = bases_clear_of(surf[1], tree_t, align_t, deeper);
+              set_s = std::move(more_s);
+              set_t = std::move(more_t);
+            } catch (const FeatureError&) {
+              break;  // (no further bases clear of the features)
+            }
+            searched = deeper;
+            c = map::realize_homology(*set_s, *set_t, *options.homology);
+          }
           if (!c)
-            throw FeatureError("--homology: that class is not among the maps made of the first " + std::to_string(kFeatureHomologyBases) +
+            throw FeatureError("--homology: that class is not among the maps made of the first " + std::to_string(searched) +
                                " bases routed clear of the features on each side at any rotation tau (--source-basis, --target-basis and --rotate choose among those)");
           choice = *c;
         }

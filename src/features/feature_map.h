@@ -58,8 +58,9 @@ struct FeatureMapOptions {
   std::size_t source_basis = 0, target_basis = 0;
   // Closed genus >= 1: the class asked for (rows: images of the source frame basis' classes, in
   // the target frame basis' coordinates), searched for among the first kFeatureHomologyBases
-  // bases of each side and every rotation (then source_basis, target_basis and rotate are not
-  // read). FeatureError when it is not among them.
+  // bases of each side and every rotation, then twice as many while not found, up to
+  // kFeatureHomologyMaxBases (then source_basis, target_basis and rotate are not read).
+  // FeatureError when it is not among them.
   std::optional<map::Matrix> homology;
   // Closed genus 0, relaxed: the map that guides the target's tethers is made between coarse
   // copies of guide_vertices vertices a side when both meshes have more than coarse_guide_above
@@ -67,6 +68,9 @@ struct FeatureMapOptions {
   std::size_t coarse_guide_above = 8000, guide_vertices = 1500;
 };
 inline constexpr std::size_t kFeatureHomologyBases = 3;
+// --homology with features: the search goes twice as deep while the class is not found, up to
+// this many bases a side.
+inline constexpr std::size_t kFeatureHomologyMaxBases = 12;
 
 struct FeatureAlignment {
   std::size_t curves = 0, points = 0;      // feature curves and point features

@@ -803,9 +803,18 @@ BOOST_AUTO_TEST_CASE(map_with_features_aligns_them_and_verifies) {
   BOOST_TEST((jb["homology_matrix_measured"] == jb["homology_matrix"]));
   BOOST_TEST((jb["homology_matrix"] != jt["homology_matrix"]));
   BOOST_TEST(topomap("verify '" + basis_dir.string() + "'").code == 0);
+  // Deeper in the bases' enumeration (the search doubles while the class is not found).
+  const fs::path deep_dir = dir / "deep";
+  const Run deep = topomap("map " + data("torus.off") + " " + external("elk.off") + " --features " + data("features/torus_elk.json") +
+                           " --homology '[[5,2],[2,1]]' -o '" + deep_dir.string() + "'");
+  BOOST_TEST_REQUIRE(deep.code == 0, deep.err);
+  const auto jd = nlohmann::json::parse(slurp(deep_dir / "report.json"));
+  BOOST_TEST((jd["homology_matrix_measured"] == nlohmann::json::parse("[[5,2],[2,1]]")));
+  BOOST_TEST(jd["certificate"]["features_aligned"].get<bool>());
+  BOOST_TEST(topomap("verify '" + deep_dir.string() + "'").code == 0);
   // A class outside the search: one line naming what chooses among the classes inside it.
   const Run far = topomap("map " + data("torus.off") + " " + external("elk.off") + " --features " + data("features/torus_elk.json") +
-                          " --homology '[[5,2],[2,1]]' -o '" + (dir / "far").string() + "'");
+                          " --homology '[[1,7],[0,1]]' -o '" + (dir / "far").string() + "'");
   BOOST_TEST(far.code == 1);
   BOOST_TEST(far.err.find("--source-basis, --target-basis and --rotate choose") != std::string::npos, far.err);
   BOOST_TEST(!fs::exists(dir / "far" / "report.json"));

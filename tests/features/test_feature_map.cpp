@@ -203,7 +203,8 @@ BOOST_AUTO_TEST_CASE(rotations_combine_with_features) {
 // Basis choices with features: the cut made of another basis routed clear of the features on
 // each side gives another class, f* reported in the first clear bases' coordinates and measured
 // on the meta-mesh equal to the prediction; --homology finds the bases and rotation of a class
-// asked for (measured equal to it), and refuses one outside the search at once.
+// asked for (measured equal to it; the first 3 bases a side, then 6 and 12), and refuses one
+// outside the search within a second.
 BOOST_AUTO_TEST_CASE(basis_choices_and_homology_combine_with_features) {
   std::set<map::Matrix> classes;
   for (const auto& [i, j] : {std::pair<std::size_t, std::size_t>{0, 0}, {1, 0}, {0, 2}, {1, 1}}) {
@@ -222,7 +223,8 @@ BOOST_AUTO_TEST_CASE(basis_choices_and_homology_combine_with_features) {
     classes.insert(f.computed);
   }
   BOOST_TEST(classes.size() == 4u);
-  for (const map::Matrix& wanted : {map::Matrix{{2, 1}, {1, 1}}, map::Matrix{{0, 1}, {-1, 0}}}) {
+  // (the last one beyond the first three bases: the search goes deeper)
+  for (const map::Matrix& wanted : {map::Matrix{{2, 1}, {1, 1}}, map::Matrix{{0, 1}, {-1, 0}}, map::Matrix{{5, 2}, {2, 1}}}) {
     FeatureMapOptions o;
     o.homology = wanted;
     const Mapped m = map_pair(kTorusElk, o);
@@ -231,7 +233,7 @@ BOOST_AUTO_TEST_CASE(basis_choices_and_homology_combine_with_features) {
     BOOST_TEST((m.map.map.computed == wanted));
   }
   FeatureMapOptions far;
-  far.homology = map::Matrix{{5, 2}, {2, 1}};
+  far.homology = map::Matrix{{1, 7}, {0, 1}};
   BOOST_CHECK_THROW(map_pair(kTorusElk, far), FeatureError);
   FeatureMapOptions genus0;
   genus0.source_basis = 1;
