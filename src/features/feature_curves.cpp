@@ -535,9 +535,10 @@ CutTree cut_tree(const Mesh& m, const std::vector<FeatureCurve>& curves, const s
   std::vector<Join> joins;
   if (!closed && !curves.empty()) joins.push_back({markers.empty() ? rim : std::vector<Vertex>{markers[0]}, curves[0].vertices.front(), "the boundary and " + name(0)});
   // (a closed curve is joined at its first vertex and left from its last, which then need a free
-  // neighbour on the side the next feature is)
+  // neighbour on the side the next feature is; map_with_features walks it the other way, from the
+  // same start, where that fails)
   auto hint = [&](std::size_t i) {
-    return curves[i].closed ? " (" + name(i) + " is closed: it is joined at its first vertex and left from its last; start it elsewhere if those have no free neighbour towards the other feature)" : std::string();
+    return curves[i].closed ? " (" + name(i) + " is closed: it is joined at its first vertex and left from its last, or walked the other way its second; start it elsewhere if those have no free neighbour towards the other feature)" : std::string();
   };
   for (std::size_t i = 1; i < curves.size(); ++i)
     joins.push_back({{curves[i - 1].vertices.back()}, curves[i].vertices.front(), name(i - 1) + " and " + name(i) + hint(i - 1) + hint(i)});

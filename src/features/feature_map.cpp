@@ -60,6 +60,17 @@ std::vector<std::set<EdgeKey>> meta_edges_along(const map::SurfaceMap& m, const 
 }
 
 
+// The closed curves of `curves` walked the other way from their start: v0, vk, ..., v1.
+std::vector<FeatureCurve> walked_back(const Mesh& m, std::vector<FeatureCurve> curves) {
+  for (FeatureCurve& c : curves) {
+    if (!c.closed) continue;
+    std::reverse(c.vertices.begin() + 1, c.vertices.end());
+    c.path.clear();
+    for (std::size_t k = 0; k + 1 < c.vertices.size(); ++k) c.path.push_back(m.halfedge(c.vertices[k], c.vertices[k + 1]));
+  }
+  return curves;
+}
+
 // The faces on the side of a closed curve that is a disc (Euler characteristic 1), or nullopt
 // when neither side is one: the curve runs round a handle (does not separate), or has handles
 // on both sides.
@@ -840,10 +851,11 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
   return map_with_features(source, target, sc, tc, {}, {}, options);
 }
 
-FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::vector<FeatureCurve>& sc,
-                             const std::vector<FeatureCurve>& tc, const std::vector<Vertex>& sb, const std::vector<Vertex>& tb,
+FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::vector<FeatureCurve>& given_sc,
+                             const std::vector<FeatureCurve>& given_tc, const std::vector<Vertex>& sb, const std::vector<Vertex>& tb,
                              const FeatureMapOptions& options) {
   const auto t_start = std::chrono::steady_clock::now();
+  std::vector<FeatureCurve> sc = given_sc, tc = given_tc;  // (closed ones may be walked the other way below)
   const mesh::TopologyReport rs = mesh::compute_topology_report(source), rt = mesh::compute_topology_report(target);
   if (rs.genus != rt.genus)
     throw FeatureError("genus differs: source " + std::to_string(rs.genus) + ", target " + std::to_string(rt.genus));
@@ -878,6 +890,27 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
   FeatureMap out;
   out.source_curves = sc;
   out.target_curves = tc;
+  // The tree joins a closed curve at its first vertex and leaves it from its last; where that
+  // cannot be routed on one of the surfaces, both walk their closed curves the other way from
+  // the same start (v0, vk, ..., v1), which leaves each from its second vertex instead.
+  if (std::any_of(sc.begin(), sc.end(), [](const FeatureCurve& c) { return c.closed; })) {
+    auto routable = [&](const std::vector<FeatureCurve>& a, const std::vector<FeatureCurve>& b) {
+      try {
+        cut_tree(source, a, sb);
+        cut_tree(target, b, tb);
+        return true;
+      } catch (const FeatureError&) {
+        return false;
+      }
+    };
+    if (!routable(sc, tc)) {
+      std::vector<FeatureCurve> back_s = walked_back(source, sc), back_t = walked_back(target, tc);
+      if (routable(back_s, back_t)) {
+        sc = std::move(back_s);
+        tc = std::move(back_t);
+      }
+    }
+  }
   FeatureAlignment& fa = out.features;
   for (const FeatureCurve& c : sc) (c.is_point() ? fa.points : fa.curves) += 1;
   fa.boundaries = rs.boundary_loops.size();

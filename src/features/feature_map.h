@@ -19,7 +19,9 @@
 // cut closed again. Each feature curve then lies on the same two polygon sides in both
 // embeddings, so the meta-mesh edges along the source curve are exactly those along the target
 // curve: checked combinatorially, not assumed. g' is still reported, measured on the double cover
-// (features::doubled_genus) of each surface.
+// (features::doubled_genus) of each surface. A closed curve is cut along all but its closing
+// edge, in two halves; that edge stays whole, a chord between the same two corners of both
+// polygons (features::cut_tree), so it is aligned exactly too, and checked with the rest.
 //
 // For g >= 1 the cut graph is a canonical basis a1 b1 ... ag bg whose loops keep clear of the
 // feature tree (the routing treats the tree's edges as cut), a tether T0 from the base into one

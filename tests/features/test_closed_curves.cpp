@@ -278,9 +278,13 @@ BOOST_AUTO_TEST_CASE(closed_curves_on_a_torus, *boost::unit_test::label("quick")
   raw.relax = false;
   const FeatureMap fd = mapped_and_checked(d, on_d, false, -2);
   BOOST_TEST(fd.features.refinements >= 1u);
-  // A loop whose last vertex has no free neighbour outside: the refusal says what to change.
+  // A loop whose last vertex has no free neighbour outside: the tree leaves it from its second
+  // (the loop walked the other way from its start on both surfaces).
   const std::vector<std::size_t> tight = disc_rim(d.a, mesh::Face(0), 50);
-  const std::vector<FeatureSpec> on_tight{spec_of(d, "eye", tight), spec_of(d, "far", {379})};
+  mapped_and_checked(d, {spec_of(d, "eye", tight), spec_of(d, "far", {379})}, false, -2);
+  // Neither: the refusal says what to change.
+  const std::vector<std::size_t> tighter = disc_rim(d.a, mesh::Face(700), 200);
+  const std::vector<FeatureSpec> on_tight{spec_of(d, "eye", tighter), spec_of(d, "far", {379})};
   const std::string stuck = message([&] { map_with_features(d.a, d.c.b, resolve_curves(d.a, on_tight, true), resolve_curves(d.c.b, on_tight, false), raw); });
   BOOST_TEST(stuck.find("cannot join feature 1 ('eye') and feature 2 ('far')") != std::string::npos, stuck);
   BOOST_TEST(stuck.find("start it elsewhere") != std::string::npos, stuck);
