@@ -15,13 +15,13 @@
 #include <sstream>
 
 namespace topomap::features {
-namespace {
-
-using nlohmann::json;
-
 std::string describe(std::size_t index, const std::string& name) {
   return "feature " + std::to_string(index + 1) + (name.empty() ? std::string() : " ('" + name + "')");
 }
+
+namespace {
+
+using nlohmann::json;
 
 CurveSpec parse_curve(const json& c, const std::string& where) {
   CurveSpec s;

@@ -32,6 +32,9 @@ using mesh::Mesh;
 using mesh::Point3;
 using mesh::Vertex;
 
+// How messages name feature `index` (0-based): "feature 2 ('nose')", "feature 3".
+std::string describe(std::size_t index, const std::string& name);
+
 // A feature file or a curve that cannot be used; what() is one line naming the curve.
 class FeatureError : public std::runtime_error {
  public:

@@ -771,8 +771,7 @@ FeatureMap map_along_trees(const Mesh& source, const Mesh& target, const std::ve
   for (std::size_t k = 0, i = 0; k < m.source.sliced.chord_corners.size(); ++k, ++i) {
     while (!sc[i].closed) ++i;
     if (m.source.sliced.chord_corners[k] != m.target.sliced.chord_corners[k])
-      throw FeatureError("feature " + std::to_string(i + 1) + (sc[i].name.empty() ? "" : " ('" + sc[i].name + "')") +
-                         " is a closed curve with the other features on its left (as it runs) on one surface and on its right on the "
+      throw FeatureError(describe(i, sc[i].name) + " is a closed curve with the other features on its left (as it runs) on one surface and on its right on the "
                          "other: it is given in opposite directions on the two, or features lie across it on one");
   }
   fa.word = m.source.sliced.word;
@@ -871,11 +870,11 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
   if (sc.size() != tc.size()) throw FeatureError("unequal numbers of feature curves on the two sides");
   for (std::size_t i = 0; i < sc.size(); ++i)
     if (sc[i].is_point() != tc[i].is_point())
-      throw FeatureError("feature " + std::to_string(i + 1) + (sc[i].name.empty() ? "" : " ('" + sc[i].name + "')") + " is a " +
+      throw FeatureError(describe(i, sc[i].name) + " is a " +
                          (sc[i].is_point() ? "point" : "curve") + " on the source but a " + (tc[i].is_point() ? "point" : "curve") +
                          " on the target");
   for (std::size_t i = 0; i < sc.size(); ++i) {
-    const std::string what = "feature " + std::to_string(i + 1) + (sc[i].name.empty() ? "" : " ('" + sc[i].name + "')");
+    const std::string what = describe(i, sc[i].name);
     if (sc[i].closed != tc[i].closed)
       throw FeatureError(what + " is a " + (sc[i].closed ? "closed" : "open") + " curve on the source but " + (tc[i].closed ? "closed" : "open") +
                          " on the target (a closed curve's list ends at its first vertex again)");
@@ -893,11 +892,13 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
   // The tree joins a closed curve at its first vertex and leaves it from its last; where that
   // cannot be routed on one of the surfaces, both walk their closed curves the other way from
   // the same start (v0, vk, ..., v1), which leaves each from its second vertex instead.
+  std::optional<CutTree> source_tree;  // (the routable one's, used below)
   if (std::any_of(sc.begin(), sc.end(), [](const FeatureCurve& c) { return c.closed; })) {
     auto routable = [&](const std::vector<FeatureCurve>& a, const std::vector<FeatureCurve>& b) {
       try {
-        cut_tree(source, a, sb);
+        CutTree t = cut_tree(source, a, sb);
         cut_tree(target, b, tb);
+        source_tree = std::move(t);
         return true;
       } catch (const FeatureError&) {
         return false;
@@ -927,7 +928,7 @@ FeatureMap map_with_features(const Mesh& source, const Mesh& target, const std::
   if (rs.genus == 0 && fa.boundaries == 0 && only_points && !sc.empty() && (options.relax || sc.size() == 1) &&
       map_points_on_sphere(source, target, sc, tc, options, seconds_since(t_start), out))
     return out;
-  const CutTree ts = cut_tree(source, sc, sb);
+  const CutTree ts = source_tree ? std::move(*source_tree) : cut_tree(source, sc, sb);
   // Relaxing genus 0: the target's tethers follow the source's images under a map made without
   // the tree (the tree's sides only slide while relaxing, so tethers chosen on each side alone
   // would force one shortest path onto another).

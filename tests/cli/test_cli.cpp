@@ -784,16 +784,20 @@ BOOST_AUTO_TEST_CASE(map_with_features_aligns_them_and_verifies) {
   BOOST_TEST((jr["homology_matrix"] != jt["homology_matrix"]));
   BOOST_TEST(jr["certificate"]["valid"].get<bool>());
   BOOST_TEST(topomap("verify '" + turned_dir.string() + "'").code == 0);
-  // Basis choices and --homology with features: the class asked for, measured, verified.
-  const fs::path asked_dir = dir / "asked";
-  const Run asked = topomap("map " + data("torus.off") + " " + external("elk.off") + " --features " + data("features/torus_elk.json") +
-                            " --homology '[[2,1],[1,1]]' -o '" + asked_dir.string() + "'");
-  BOOST_TEST_REQUIRE(asked.code == 0, asked.err);
-  const auto ja = nlohmann::json::parse(slurp(asked_dir / "report.json"));
-  BOOST_TEST((ja["homology_matrix_measured"] == nlohmann::json::parse("[[2,1],[1,1]]")));
-  BOOST_TEST(ja["certificate"]["homology_matches_request"].get<bool>());
-  BOOST_TEST(ja["certificate"]["valid"].get<bool>());
-  BOOST_TEST(topomap("verify '" + asked_dir.string() + "'").code == 0);
+  // Basis choices and --homology with features: the class asked for, measured, verified (the
+  // second one deeper in the bases' enumeration: the search doubles while it is not found).
+  for (const std::string wanted : {"[[2,1],[1,1]]", "[[5,2],[2,1]]"}) {
+    const fs::path asked_dir = dir / ("asked" + wanted.substr(2, 1));
+    const Run asked = topomap("map " + data("torus.off") + " " + external("elk.off") + " --features " + data("features/torus_elk.json") +
+                              " --homology '" + wanted + "' -o '" + asked_dir.string() + "'");
+    BOOST_TEST_REQUIRE(asked.code == 0, wanted << ": " << asked.err);
+    const auto ja = nlohmann::json::parse(slurp(asked_dir / "report.json"));
+    BOOST_TEST((ja["homology_matrix_measured"] == nlohmann::json::parse(wanted)));
+    BOOST_TEST(ja["certificate"]["homology_matches_request"].get<bool>());
+    BOOST_TEST(ja["certificate"]["features_aligned"].get<bool>());
+    BOOST_TEST(ja["certificate"]["valid"].get<bool>());
+    BOOST_TEST(topomap("verify '" + asked_dir.string() + "'").code == 0);
+  }
   const fs::path basis_dir = dir / "b";
   const Run basis = topomap("map " + data("torus.off") + " " + external("elk.off") + " --features " + data("features/torus_elk.json") +
                             " --target-basis 2 -o '" + basis_dir.string() + "'");
@@ -803,15 +807,6 @@ BOOST_AUTO_TEST_CASE(map_with_features_aligns_them_and_verifies) {
   BOOST_TEST((jb["homology_matrix_measured"] == jb["homology_matrix"]));
   BOOST_TEST((jb["homology_matrix"] != jt["homology_matrix"]));
   BOOST_TEST(topomap("verify '" + basis_dir.string() + "'").code == 0);
-  // Deeper in the bases' enumeration (the search doubles while the class is not found).
-  const fs::path deep_dir = dir / "deep";
-  const Run deep = topomap("map " + data("torus.off") + " " + external("elk.off") + " --features " + data("features/torus_elk.json") +
-                           " --homology '[[5,2],[2,1]]' -o '" + deep_dir.string() + "'");
-  BOOST_TEST_REQUIRE(deep.code == 0, deep.err);
-  const auto jd = nlohmann::json::parse(slurp(deep_dir / "report.json"));
-  BOOST_TEST((jd["homology_matrix_measured"] == nlohmann::json::parse("[[5,2],[2,1]]")));
-  BOOST_TEST(jd["certificate"]["features_aligned"].get<bool>());
-  BOOST_TEST(topomap("verify '" + deep_dir.string() + "'").code == 0);
   // A class outside the search: one line naming what chooses among the classes inside it.
   const Run far = topomap("map " + data("torus.off") + " " + external("elk.off") + " --features " + data("features/torus_elk.json") +
                           " --homology '[[1,7],[0,1]]' -o '" + (dir / "far").string() + "'");
